@@ -451,3 +451,64 @@ fn every_model_serialises_the_exponential_keys() {
     }
     assert_eq!(serde_json::to_value(Atmosphere::Vacuum).unwrap(), serde_json::json!({ "model": "vacuum" }));
 }
+
+// ------------------------------------------- the top of the atmosphere ----
+
+/// A segment that ends where the vehicle rises through the top flies its
+/// trial steps on the atmosphere's smooth continuation (and one above the top
+/// on vacuum), so steps across the cut are not rejected; no state on the far
+/// side is kept. Every recorded sample must therefore see the model as it
+/// is: zero air at and above the top, the model's own below it.
+#[test]
+fn every_recorded_state_sees_the_atmosphere_cut_at_its_top() {
+    let falcon = file::load_str(include_str!("../../../vehicles/falcon9.toml")).unwrap();
+    let cases = [zmap_on("kerbin-seed"), zmap_on("kerbin-exponential"), falcon];
+    for f in &cases {
+        let body = &f.mission.body;
+        let top = body.atmosphere.top().unwrap();
+        let options = Options { sample_interval_s: Some(0.05), ..Options::default() };
+        let flight = flight::simulate(&f.vehicle, &f.mission, &options).unwrap();
+        let (mut above, mut below) = (0, 0);
+        for s in &flight.samples {
+            let air = body.atmosphere.air(s.altitude_m);
+            let name = &body.name;
+            assert_eq!(s.speed_of_sound_m_s, air.speed_of_sound_m_s, "{name} at {} m", s.altitude_m);
+            let q = 0.5 * air.density_kg_m3 * s.surface_speed_m_s * s.surface_speed_m_s;
+            assert!(
+                (s.dynamic_pressure_pa - q).abs() <= 1e-9 * q.max(1e-300),
+                "{name}: q {} vs {q}",
+                s.dynamic_pressure_pa
+            );
+            if s.altitude_m >= top {
+                assert_eq!(s.dynamic_pressure_pa, 0.0, "{name} at {} m", s.altitude_m);
+                above += 1;
+            } else {
+                below += 1;
+            }
+        }
+        assert!(above > 100 && below > 100, "{}: {above} above, {below} below", body.name);
+        // The segment ended at the top (the closed loop engages there on the Falcon 9).
+        let at_top = |e: &&flight::EventRecord| {
+            matches!(e.name, flight::EventName::AtmosphereExit | flight::EventName::GuidanceEngaged)
+                && (e.altitude_m - top).abs() < 1e-3
+        };
+        assert!(flight.events.iter().any(|e| at_top(&e)), "{}: no event at the top", body.name);
+    }
+}
+
+#[test]
+fn the_continuation_past_the_top_is_the_model_below_it_and_smooth_across() {
+    for atm in [Body::preset("kerbin-seed").unwrap().atmosphere, Atmosphere::US1976, Atmosphere::KERBIN_KSP] {
+        let top = atm.top().unwrap();
+        let cont = atm.continued_past_top();
+        for h in [0.0, 1000.0, 0.5 * top, top - 1.0, top - 1e-6] {
+            assert_eq!(cont.air(h), atm.air(h), "{atm:?} at {h} m");
+        }
+        // Just past the top the continuation takes over from just below it
+        // (the cut model drops to zero there).
+        let (below, past) = (cont.air(top - 1e-3), cont.air(top + 1e-3));
+        assert_relative_eq!(past.pressure_pa, below.pressure_pa, max_relative = 1e-6, epsilon = 1e-12);
+        assert_relative_eq!(past.density_kg_m3, below.density_kg_m3, max_relative = 1e-6, epsilon = 1e-15);
+        assert_eq!(atm.air(top + 1e-3).density_kg_m3, 0.0);
+    }
+}

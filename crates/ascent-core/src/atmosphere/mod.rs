@@ -242,6 +242,35 @@ impl Atmosphere {
         self.density(0.0)
     }
 
+    /// The model's smooth continuation past its top: the same air below the
+    /// top, and above it the model's own formulas carried on instead of the
+    /// cut to vacuum (the exponential goes on decaying; the 1976 standard
+    /// goes on into its tabulated thermosphere, up to the table's end).
+    /// Kerbin's KSP curves already reach zero pressure with zero slope at
+    /// their top, so they are returned as they are.
+    ///
+    /// For the equations of motion of a segment that lives below the top and
+    /// ends where the vehicle rises through it: its trial steps may reach past
+    /// the top, and the cut there (pressure and density jumping to zero) would
+    /// make every step across it fail the error test, while no state past the
+    /// top is kept (the event ends the segment there).
+    pub fn continued_past_top(&self) -> Atmosphere {
+        match *self {
+            Atmosphere::Exponential { surface_density_kg_m3, surface_pressure_pa, scale_height_m, .. } => {
+                Atmosphere::Exponential {
+                    surface_density_kg_m3,
+                    surface_pressure_pa,
+                    scale_height_m,
+                    top_altitude_m: f64::INFINITY,
+                }
+            }
+            Atmosphere::Us1976 { top_altitude_m, density_factor } => {
+                Atmosphere::Us1976 { top_altitude_m: top_altitude_m.max(us76::TABLE_TOP_M), density_factor }
+            }
+            Atmosphere::Vacuum | Atmosphere::KerbinKsp { .. } => *self,
+        }
+    }
+
     /// Altitude of the top of the atmosphere (m); `None` for vacuum.
     pub fn top(&self) -> Option<f64> {
         match *self {

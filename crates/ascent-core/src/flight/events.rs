@@ -267,13 +267,20 @@ impl Sequencer<'_> {
         }
         if let Some(top) = self.top() {
             if matches!(self.phase, Phase::Ascent | Phase::Coast | Phase::Circularise | Phase::ClosedLoop) {
+                // The segment ends at the top, so each side's model may go on
+                // smoothly past it for the trial steps that reach across (a
+                // cut there fails every such step's error test): below, the
+                // atmosphere's own continuation; above, vacuum. No state on
+                // the far side is kept.
                 if inside {
                     push(seg, EventKind::AltitudeUp(top), Tag::AtmosphereExit);
                     if !matches!(self.phase, Phase::Circularise | Phase::ClosedLoop) {
                         push(seg, EventKind::MaxQ, Tag::MaxQ);
                     }
+                    seg.atmosphere = seg.atmosphere.continued_past_top();
                 } else {
                     push(seg, EventKind::AltitudeDown(top), Tag::AtmosphereEntry);
+                    seg.atmosphere = crate::atmosphere::Atmosphere::Vacuum;
                 }
             }
         }
