@@ -505,33 +505,19 @@ impl<'a> Sequencer<'a> {
             let stopped = &mut self.telemetry_stopped;
             let last_sample_t = &mut self.last_sample_t;
             let next_sample = &mut self.next_sample_t;
-            let mut observer = |dense: &Dense<STATE_LEN>| {
-                if !record || *stopped {
-                    return;
-                }
-                let mut yy = [0.0; STATE_LEN];
-                // u = ∫throttle dt never decreases: keep the interpolated value
-                // between the step's ends (at loose tolerances the polynomial
-                // can wiggle where the throttle changes fast).
-                let (mut y_a, mut y_b) = ([0.0; STATE_LEN], [0.0; STATE_LEN]);
-                dense.eval(dense.t_start(), &mut y_a);
-                dense.eval(dense.t_end(), &mut y_b);
-                while *next_sample <= dense.t_end() {
-                    let ts = *next_sample;
-                    if ts > dense.t_start() || (ts == 0.0 && dense.t_start() == 0.0) {
-                        dense.eval(ts, &mut yy);
-                        yy[U] = yy[U].clamp(y_a[U].min(y_b[U]), y_a[U].max(y_b[U]));
-                        let s = make_sample(&seg, ts, &yy, phase, burning, None, &frame);
-                        *last_sample_t = Some(ts);
-                        if let ControlFlow::Break(()) = sink.sample(&s) {
-                            *stopped = true;
-                            return;
-                        }
-                    }
-                    *next_sample += sample_dt;
-                }
+            let mut observer = Sampler {
+                record,
+                stopped,
+                last_sample_t,
+                next_sample,
+                sample_dt,
+                sink,
+                seg: &seg,
+                phase,
+                burning,
+                frame: &frame,
             };
-            let stop = integrate::solve(
+            let stop = integrate::solve_observed(
                 &seg,
                 self.t,
                 &self.y,
@@ -829,5 +815,55 @@ fn serial_vacuum_dv(v: &Vehicle) -> f64 {
         dv
     } else {
         f64::INFINITY
+    }
+}
+
+/// The telemetry's look at each accepted step: the samples due inside it,
+/// interpolated. It declines the steps no sample falls in (all of them when
+/// nothing is recorded), so a method whose interpolant costs evaluations
+/// builds it only where a sample or an event needs it.
+struct Sampler<'s, 'a> {
+    record: bool,
+    stopped: &'s mut bool,
+    last_sample_t: &'s mut Option<f64>,
+    next_sample: &'s mut f64,
+    sample_dt: f64,
+    sink: &'s mut dyn TelemetrySink,
+    seg: &'s Segment<'a>,
+    phase: Phase,
+    burning: StageSet,
+    frame: &'s Frame,
+}
+
+impl integrate::Observer<STATE_LEN> for Sampler<'_, '_> {
+    fn wants(&mut self, _t0: f64, t1: f64) -> bool {
+        self.record && !*self.stopped && *self.next_sample <= t1
+    }
+
+    fn step(&mut self, dense: &Dense<STATE_LEN>) {
+        if !self.record || *self.stopped {
+            return;
+        }
+        let mut yy = [0.0; STATE_LEN];
+        // u = ∫throttle dt never decreases: keep the interpolated value
+        // between the step's ends (at loose tolerances the polynomial
+        // can wiggle where the throttle changes fast).
+        let (mut y_a, mut y_b) = ([0.0; STATE_LEN], [0.0; STATE_LEN]);
+        dense.eval(dense.t_start(), &mut y_a);
+        dense.eval(dense.t_end(), &mut y_b);
+        while *self.next_sample <= dense.t_end() {
+            let ts = *self.next_sample;
+            if ts > dense.t_start() || (ts == 0.0 && dense.t_start() == 0.0) {
+                dense.eval(ts, &mut yy);
+                yy[U] = yy[U].clamp(y_a[U].min(y_b[U]), y_a[U].max(y_b[U]));
+                let s = make_sample(self.seg, ts, &yy, self.phase, self.burning, None, self.frame);
+                *self.last_sample_t = Some(ts);
+                if let ControlFlow::Break(()) = self.sink.sample(&s) {
+                    *self.stopped = true;
+                    return;
+                }
+            }
+            *self.next_sample += self.sample_dt;
+        }
     }
 }

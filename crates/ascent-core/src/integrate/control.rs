@@ -23,9 +23,10 @@ pub(super) struct Controller {
     /// Bounds of the factor after an accepted step.
     min_factor: f64,
     max_factor: f64,
-    /// The previous accepted step and its error (0: none yet).
+    /// The previous accepted step (0: none yet) and its error to the power
+    /// 1/k (kept as the power: one `powf` per step instead of two).
     h_accepted: f64,
-    err_accepted: f64,
+    err_accepted_pow: f64,
     /// Whether the last attempt was rejected.
     rejected_last: bool,
 }
@@ -40,7 +41,7 @@ impl Controller {
             min_factor,
             max_factor,
             h_accepted: 0.0,
-            err_accepted: 0.0,
+            err_accepted_pow: 0.0,
             rejected_last: false,
         }
     }
@@ -48,10 +49,13 @@ impl Controller {
     /// The step after accepting one of length `h` with scaled error `err` (≤ 1).
     pub(super) fn accepted(&mut self, h: f64, err: f64) -> f64 {
         let err = err.max(1e-10);
-        let mut fac = self.safety * err.powf(-self.exponent);
+        // q = err^(−1/k); the predictive factor's (err_{n−1}/err_n²)^(1/k)
+        // is err_{n−1}^(1/k)·q².
+        let q = err.powf(-self.exponent);
+        let mut fac = self.safety * q;
         if self.h_accepted > 0.0 {
             // Gustafsson: the error's trend, err_{n−1}/err_n, predicts the next.
-            let predicted = self.safety * (h / self.h_accepted) * (self.err_accepted / (err * err)).powf(self.exponent);
+            let predicted = self.safety * (h / self.h_accepted) * (self.err_accepted_pow * q * q);
             fac = fac.min(predicted);
         }
         fac = fac.clamp(self.min_factor, self.max_factor);
@@ -60,7 +64,7 @@ impl Controller {
         }
         self.h_accepted = h;
         // As RADAU5: a tiny error says nothing about the trend.
-        self.err_accepted = err.max(1e-2);
+        self.err_accepted_pow = if err >= 1e-2 { 1.0 / q } else { 1e-2f64.powf(self.exponent) };
         self.rejected_last = false;
         h * fac
     }

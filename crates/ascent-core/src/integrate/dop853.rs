@@ -2,7 +2,8 @@
 //! orders 5 and 3 and a continuous extension of order 7, by Dormand & Prince
 //! as given by Hairer, Nørsett & Wanner (*Solving ODEs I*, 2nd ed., §II.10,
 //! code DOP853). Twelve stages per step, the thirteenth (at the step's end) is
-//! the next step's first (FSAL); the dense output needs three more. The
+//! the next step's first (FSAL); the dense output needs three more, spent
+//! only on the steps an event is located in or the observer wants. The
 //! coefficients are in `dop853_coefficients.rs`.
 //!
 //! The error norm blends the two estimates as DOP853 does:
@@ -14,11 +15,11 @@
 //! interpolant.
 
 use super::control::Controller;
-use super::dense::{Interpolant, ROWS};
+use super::dense::Interpolant;
 use super::dop853_coefficients::{A, C, D, E3, E5, STAGES, STAGES_DENSE};
 use super::dopri5::{initial_step, validate};
-use super::events::{finish_step, EventState, Next};
-use super::{all_finite, Dense, IntegrateError, Problem, Settings, Stats, Stop};
+use super::events::{finish_step, EventState, LazyDense, Next};
+use super::{all_finite, Dense, IntegrateError, Observer, Problem, Settings, Stats, Stop};
 
 /// y + h·Σ_{j<s} a_sj·k_j into `out` (the stage's argument).
 #[inline]
@@ -67,7 +68,7 @@ pub(super) fn dop853<const N: usize, P: Problem<N>>(
     t_end: f64,
     s: &Settings<N>,
     stats: &mut Stats,
-    observer: &mut dyn FnMut(&Dense<N>),
+    observer: &mut dyn Observer<N>,
 ) -> Result<Stop<N>, IntegrateError> {
     validate(s)?;
     let mut t = t0;
@@ -123,32 +124,38 @@ pub(super) fn dop853<const N: usize, P: Problem<N>>(
             continue;
         }
         stats.accepted_steps += 1;
-        // FSAL stage, then the three extra stages of the dense output.
+        // The FSAL stage (the next step's first); the three extra stages of
+        // the dense output only if an event or the observer needs it.
         let mut f_new = [0.0; N];
         p.rhs(t_new, &y1, &mut f_new);
         k[STAGES] = f_new;
-        for st in STAGES + 1..STAGES_DENSE {
-            stage_argument(&y, h, &k, st, &mut yt);
-            p.rhs(t + C[st] * h, &yt, &mut k[st]);
-        }
-        stats.rhs_evaluations += 1 + (STAGES_DENSE - STAGES - 1) as u64;
-        let mut dense = Dense { t0: t, h, t_stop: t_new, kind: Interpolant::Dop853, c: [[0.0; N]; ROWS] };
-        for i in 0..N {
-            let dy = y1[i] - y[i];
-            let bspl = h * k[0][i] - dy;
-            dense.c[0][i] = y[i];
-            dense.c[1][i] = dy;
-            dense.c[2][i] = bspl;
-            dense.c[3][i] = dy - h * f_new[i] - bspl;
-            for (r, d) in D.iter().enumerate() {
-                let mut acc = 0.0;
-                for j in 0..STAGES_DENSE {
-                    acc += d[j] * k[j][i];
-                }
-                dense.c[4 + r][i] = h * acc;
-            }
-        }
+        stats.rhs_evaluations += 1;
         let h_next = control.accepted(h, en).min(s.max_step_s);
+        let (ya, yb, kk) = (&y, &y1, &mut k);
+        let mut complete = |dense: &mut Dense<N>, stats: &mut Stats| {
+            let mut yt = [0.0; N];
+            for st in STAGES + 1..STAGES_DENSE {
+                stage_argument(ya, h, kk, st, &mut yt);
+                p.rhs(t + C[st] * h, &yt, &mut kk[st]);
+            }
+            stats.rhs_evaluations += (STAGES_DENSE - STAGES - 1) as u64;
+            for i in 0..N {
+                let dy = yb[i] - ya[i];
+                let bspl = h * kk[0][i] - dy;
+                dense.c[0][i] = ya[i];
+                dense.c[1][i] = dy;
+                dense.c[2][i] = bspl;
+                dense.c[3][i] = dy - h * kk[STAGES][i] - bspl;
+                for (r, d) in D.iter().enumerate() {
+                    let mut acc = 0.0;
+                    for j in 0..STAGES_DENSE {
+                        acc += d[j] * kk[j][i];
+                    }
+                    dense.c[4 + r][i] = h * acc;
+                }
+            }
+        };
+        let mut dense = LazyDense::new(t, h, t_new, Interpolant::Dop853, &mut complete);
         match finish_step(p, &mut ev, &mut dense, &y1, (t, h, h_next), &mut redo, &mut control, stats, observer)? {
             Next::Redo(short) => {
                 h = short;

@@ -2,9 +2,9 @@
 //! the starting-step heuristic (Hairer, Nørsett & Wanner, ODE I, §II.4–6).
 
 use super::control::Controller;
-use super::dense::{Interpolant, ROWS};
-use super::events::{finish_step, EventState, Next};
-use super::{all_finite, lin, Dense, IntegrateError, Problem, Settings, Stats, Stop};
+use super::dense::Interpolant;
+use super::events::{finish_step, EventState, LazyDense, Next};
+use super::{all_finite, lin, Dense, IntegrateError, Observer, Problem, Settings, Stats, Stop};
 
 // Dormand–Prince 5(4) coefficients.
 const C2: f64 = 1.0 / 5.0;
@@ -123,7 +123,7 @@ pub(super) fn dopri5<const N: usize, P: Problem<N>>(
     t_end: f64,
     s: &Settings<N>,
     stats: &mut Stats,
-    observer: &mut dyn FnMut(&Dense<N>),
+    observer: &mut dyn Observer<N>,
 ) -> Result<Stop<N>, IntegrateError> {
     validate(s)?;
     let mut t = t0;
@@ -185,16 +185,19 @@ pub(super) fn dopri5<const N: usize, P: Problem<N>>(
         }
         if en <= 1.0 {
             stats.accepted_steps += 1;
-            let mut dense = Dense { t0: t, h, t_stop: t_new, kind: Interpolant::Dopri5, c: [[0.0; N]; ROWS] };
-            for i in 0..N {
-                let ydiff = y1[i] - y[i];
-                let bspl = h * k1[i] - ydiff;
-                dense.c[0][i] = y[i];
-                dense.c[1][i] = ydiff;
-                dense.c[2][i] = bspl;
-                dense.c[3][i] = ydiff - h * k7[i] - bspl;
-                dense.c[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-            }
+            let (ya, yb, ka, kc, kd, ke, kf, kg) = (&y, &y1, &k1, &k3, &k4, &k5, &k6, &k7);
+            let mut complete = |dense: &mut Dense<N>, _: &mut Stats| {
+                for i in 0..N {
+                    let ydiff = yb[i] - ya[i];
+                    let bspl = h * ka[i] - ydiff;
+                    dense.c[0][i] = ya[i];
+                    dense.c[1][i] = ydiff;
+                    dense.c[2][i] = bspl;
+                    dense.c[3][i] = ydiff - h * kg[i] - bspl;
+                    dense.c[4][i] = h * (D1 * ka[i] + D3 * kc[i] + D4 * kd[i] + D5 * ke[i] + D6 * kf[i] + D7 * kg[i]);
+                }
+            };
+            let mut dense = LazyDense::new(t, h, t_new, Interpolant::Dopri5, &mut complete);
             let h_next = control.accepted(h, en).min(s.max_step_s);
             // The events are checked once per step: a redone step leaves the
             // accepted values as they were.

@@ -4,7 +4,7 @@
 //! by [`crate::roots::anderson_bjorck`].
 
 use super::control::Controller;
-use super::{Dense, Direction, IntegrateError, Problem, Stats, Stop, EVENT_TIME_TOLERANCE_S};
+use super::{Dense, Direction, IntegrateError, Observer, Problem, Stats, Stop, EVENT_TIME_TOLERANCE_S};
 use crate::roots::{self, Bracket, RootError};
 
 /// The event values g_i at the last accepted point, with scratch space for
@@ -128,25 +128,63 @@ fn locate<const N: usize, P: Problem<N>>(
     far_end(result, index, a, b)
 }
 
+/// Completes an accepted step's interpolant: the evaluations it needs
+/// beyond the step's own (counted into the [`Stats`]) and its coefficients.
+pub(super) type Completion<'a, const N: usize> = &'a mut dyn FnMut(&mut Dense<N>, &mut Stats);
+
+/// An accepted step's interpolant, completed on first use. DOP853's needs
+/// three more right-hand-side evaluations per step: they are spent only on
+/// the steps an event is located in or the observer wants, not on every step
+/// of a flight nobody records.
+pub(super) struct LazyDense<'a, const N: usize> {
+    /// The interpolant: its span at once, its coefficients once completed.
+    dense: Dense<N>,
+    complete: Option<Completion<'a, N>>,
+}
+
+impl<'a, const N: usize> LazyDense<'a, N> {
+    /// An interpolant over [t0, t0 + h] (ending at `t_stop`) of `kind`,
+    /// whose coefficients `complete` fills in when first needed.
+    pub(super) fn new(
+        t0: f64,
+        h: f64,
+        t_stop: f64,
+        kind: super::dense::Interpolant,
+        complete: Completion<'a, N>,
+    ) -> Self {
+        LazyDense { dense: Dense { t0, h, t_stop, kind, c: [[0.0; N]; super::dense::ROWS] }, complete: Some(complete) }
+    }
+
+    /// The complete interpolant.
+    pub(super) fn get(&mut self, stats: &mut Stats) -> &mut Dense<N> {
+        if let Some(complete) = self.complete.take() {
+            complete(&mut self.dense, stats);
+        }
+        &mut self.dense
+    }
+}
+
 /// Check events over a step; return the earliest triggered (index, time).
 /// The values at the step's end are left in `g_new`: [`EventState::advance`]
 /// makes them the accepted ones once the step is taken (so each step
 /// evaluates every event function once, and its end values start the next).
+/// The interpolant is completed only when a crossing is to be located.
 pub(super) fn check_events<const N: usize, P: Problem<N>>(
     p: &P,
     ev: &mut EventState,
-    dense: &Dense<N>,
+    dense: &mut LazyDense<N>,
     y1: &[f64; N],
     stats: &mut Stats,
 ) -> Result<Option<(usize, f64)>, IntegrateError> {
-    let t0 = dense.t_start();
-    let t1 = dense.t_end();
+    let t0 = dense.dense.t_start();
+    let t1 = dense.dense.t_end();
     let mut best: Option<(usize, f64)> = None;
     ev.evaluate_new(p, t1, y1, stats);
     for i in 0..ev.n() {
         let (g_old, g_now) = (ev.g[i], ev.g_new[i]);
         if let Some(rising) = crossing(p.event_direction(i), g_old, g_now) {
-            let t = locate(p, i, dense, rising, t0, g_old, t1, g_now, stats)?;
+            let d = dense.get(stats);
+            let t = locate(p, i, d, rising, t0, g_old, t1, g_now, stats)?;
             if best.is_none_or(|(_, tb)| t < tb) {
                 best = Some((i, t));
             }
@@ -157,27 +195,31 @@ pub(super) fn check_events<const N: usize, P: Problem<N>>(
 
 /// After an accepted step whose events `hit` were checked by
 /// [`check_events`]: make the step's end values the accepted ones, show the
-/// step (cut at an event) to the observer, and return the stop if an event
-/// ends the solution.
+/// step (cut at an event) to the observer if it wants it, and return the
+/// stop if an event ends the solution.
 pub(super) fn accept<const N: usize>(
     ev: &mut EventState,
     hit: Option<(usize, f64)>,
-    dense: &mut Dense<N>,
+    dense: &mut LazyDense<N>,
     y1: &[f64; N],
     next_step_s: f64,
-    observer: &mut dyn FnMut(&Dense<N>),
+    observer: &mut dyn Observer<N>,
+    stats: &mut Stats,
 ) -> Option<Stop<N>> {
     ev.advance();
-    let t_new = dense.t_stop;
+    let t_new = dense.dense.t_stop;
     let stop = hit.map(|(index, te)| {
         let mut y = *y1;
         if te < t_new {
-            dense.eval(te, &mut y);
-            dense.t_stop = te;
+            let d = dense.get(stats);
+            d.eval(te, &mut y);
+            d.t_stop = te;
         }
         Stop { t: te.min(t_new), y, event: Some(index), next_step_s }
     });
-    observer(dense);
+    if observer.wants(dense.dense.t_start(), dense.dense.t_end()) {
+        observer.step(dense.get(stats));
+    }
     stop
 }
 
@@ -202,13 +244,13 @@ const MAX_KINK_REDOS: u32 = 6;
 pub(super) fn finish_step<const N: usize, P: Problem<N>>(
     p: &P,
     ev: &mut EventState,
-    dense: &mut Dense<N>,
+    dense: &mut LazyDense<N>,
     y1: &[f64; N],
     (t, h, h_next): (f64, f64, f64),
     redo: &mut u32,
     control: &mut Controller,
     stats: &mut Stats,
-    observer: &mut dyn FnMut(&Dense<N>),
+    observer: &mut dyn Observer<N>,
 ) -> Result<Next<N>, IntegrateError> {
     let hit = check_events(p, ev, dense, y1, stats)?;
     if let Some((index, te)) = hit {
@@ -221,7 +263,7 @@ pub(super) fn finish_step<const N: usize, P: Problem<N>>(
         }
     }
     *redo = 0;
-    Ok(match accept(ev, hit, dense, y1, h_next, observer) {
+    Ok(match accept(ev, hit, dense, y1, h_next, observer, stats) {
         Some(stop) => Next::Stop(stop),
         None => Next::Advance,
     })

@@ -218,9 +218,45 @@ fn all_finite<const N: usize>(y: &[f64; N]) -> bool {
     y.iter().all(|v| v.is_finite())
 }
 
+/// What looks at a solution's accepted steps (telemetry, say).
+///
+/// Any `FnMut(&Dense<N>)` closure is one that wants every step. An observer
+/// that only needs some steps says so in [`Observer::wants`]: a method whose
+/// interpolant costs extra right-hand-side evaluations (DOP853's three per
+/// step) then builds it only for the steps wanted and for those an event is
+/// located in.
+pub trait Observer<const N: usize> {
+    /// Whether the accepted step over [t0, t1] is to be shown to
+    /// [`Observer::step`] (asked once per accepted step, before it).
+    fn wants(&mut self, _t0: f64, _t1: f64) -> bool {
+        true
+    }
+    /// An accepted step's interpolant (cut at the event that ends the
+    /// solution, if one does).
+    fn step(&mut self, dense: &Dense<N>);
+}
+
+impl<const N: usize, F: FnMut(&Dense<N>)> Observer<N> for F {
+    fn step(&mut self, dense: &Dense<N>) {
+        self(dense)
+    }
+}
+
+/// An observer that looks at nothing: the cheapest solution.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Unobserved;
+
+impl<const N: usize> Observer<N> for Unobserved {
+    fn wants(&mut self, _t0: f64, _t1: f64) -> bool {
+        false
+    }
+    fn step(&mut self, _dense: &Dense<N>) {}
+}
+
 /// Integrate `problem` from (t0, y0) toward `t_end` (> t0), stopping at the
 /// first event or at `t_end`. `observer` sees every accepted step's
-/// interpolant (up to the stop), e.g. to record samples.
+/// interpolant (up to the stop), e.g. to record samples; see
+/// [`solve_observed`] for an observer that needs only some steps.
 pub fn solve<const N: usize, P: Problem<N>>(
     problem: &P,
     t0: f64,
@@ -229,6 +265,21 @@ pub fn solve<const N: usize, P: Problem<N>>(
     settings: &Settings<N>,
     stats: &mut Stats,
     observer: &mut dyn FnMut(&Dense<N>),
+) -> Result<Stop<N>, IntegrateError> {
+    let mut observer = observer;
+    solve_observed(problem, t0, y0, t_end, settings, stats, &mut observer)
+}
+
+/// [`solve`] with an [`Observer`], which may decline steps it does not need
+/// ([`Unobserved`] declines all).
+pub fn solve_observed<const N: usize, P: Problem<N>>(
+    problem: &P,
+    t0: f64,
+    y0: &[f64; N],
+    t_end: f64,
+    settings: &Settings<N>,
+    stats: &mut Stats,
+    observer: &mut dyn Observer<N>,
 ) -> Result<Stop<N>, IntegrateError> {
     if !(t_end.is_finite() && t0.is_finite()) || t_end < t0 {
         return Err(IntegrateError::BadSettings { what: "t_end", value: t_end });
@@ -303,6 +354,68 @@ mod tests {
 
     fn err(y: &[f64; 4], z: &[f64; 4]) -> f64 {
         y.iter().zip(z).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt()
+    }
+
+    /// An observer that wants only the steps containing `t_want`, and counts
+    /// what it was shown.
+    struct WantsOne {
+        t_want: f64,
+        shown: u32,
+        held: Option<[f64; 4]>,
+    }
+
+    impl Observer<4> for WantsOne {
+        fn wants(&mut self, t0: f64, t1: f64) -> bool {
+            t0 < self.t_want && self.t_want <= t1
+        }
+        fn step(&mut self, dense: &Dense<4>) {
+            self.shown += 1;
+            let mut y = [0.0; 4];
+            dense.eval(self.t_want, &mut y);
+            self.held = Some(y);
+        }
+    }
+
+    #[test]
+    fn dop853_builds_its_interpolant_only_where_it_is_looked_at() {
+        // y = 0 from above ends the solution at the first node crossing: an
+        // event located in its last step.
+        let p = Kepler { events: vec![(|y| y[1], Direction::Falling)] };
+        let s = settings(Method::DormandPrince853, 1e-11, 0.3);
+        let t_end = 10.0;
+        let mut every = Stats::default();
+        let mut seen = 0u64;
+        let mut y_seen = [0.0; 4];
+        let a = solve(&p, 0.0, &periapsis(), t_end, &s, &mut every, &mut |d| {
+            seen += 1;
+            if d.t_start() < 1.0 && 1.0 <= d.t_end() {
+                d.eval(1.0, &mut y_seen);
+            }
+        })
+        .unwrap();
+        let mut none = Stats::default();
+        let b = solve_observed(&p, 0.0, &periapsis(), t_end, &s, &mut none, &mut Unobserved).unwrap();
+        let mut one = Stats::default();
+        let mut obs = WantsOne { t_want: 1.0, shown: 0, held: None };
+        let c = solve_observed(&p, 0.0, &periapsis(), t_end, &s, &mut one, &mut obs).unwrap();
+        // The same solution whoever looks, and the same interpolant where looked at.
+        assert!(a.event.is_some() && a.t > 1.0);
+        assert_eq!((a.t, a.y), (b.t, b.y));
+        assert_eq!((a.t, a.y), (c.t, c.y));
+        assert_eq!(obs.shown, 1);
+        assert_eq!(obs.held, Some(y_seen));
+        assert_eq!(seen, every.accepted_steps);
+        assert_eq!(every.accepted_steps, none.accepted_steps);
+        // Three evaluations for each interpolant: every step's when all are
+        // watched; only the event's step when none is, one more when one is.
+        assert_eq!(every.rhs_evaluations - none.rhs_evaluations, 3 * (every.accepted_steps - 1));
+        assert_eq!(one.rhs_evaluations - none.rhs_evaluations, 3);
+        // Dormand–Prince 5(4)'s interpolant is free: the counts agree.
+        let s5 = settings(Method::DormandPrince45, 1e-11, 0.3);
+        let (mut e5, mut n5) = (Stats::default(), Stats::default());
+        let a5 = solve(&p, 0.0, &periapsis(), t_end, &s5, &mut e5, &mut |_| {}).unwrap();
+        let b5 = solve_observed(&p, 0.0, &periapsis(), t_end, &s5, &mut n5, &mut Unobserved).unwrap();
+        assert_eq!((a5.t, a5.y, e5), (b5.t, b5.y, n5));
     }
 
     #[test]

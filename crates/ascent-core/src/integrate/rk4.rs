@@ -3,7 +3,7 @@
 
 use super::dense::{Interpolant, ROWS};
 use super::events::{crossing, far_end, find, EventState};
-use super::{all_finite, lin, Dense, IntegrateError, Problem, Settings, Stats, Stop, EVENT_TIME_TOLERANCE_S};
+use super::{all_finite, lin, Dense, IntegrateError, Observer, Problem, Settings, Stats, Stop, EVENT_TIME_TOLERANCE_S};
 use crate::roots::Bracket;
 
 /// One classical RK4 step of length `h` from (t, y) with f(t, y) = `k1`;
@@ -50,7 +50,7 @@ pub(super) fn rk4<const N: usize, P: Problem<N>>(
     step: f64,
     settings: &Settings<N>,
     stats: &mut Stats,
-    observer: &mut dyn FnMut(&Dense<N>),
+    observer: &mut dyn Observer<N>,
 ) -> Result<Stop<N>, IntegrateError> {
     let max_steps = settings.max_steps;
     let mut t = t0;
@@ -117,7 +117,9 @@ pub(super) fn rk4<const N: usize, P: Problem<N>>(
                 d.c[2][i] = tau * k1[i];
                 d.c[3][i] = tau * fe[i];
             }
-            observer(&d);
+            if observer.wants(d.t0, d.t_stop) {
+                observer.step(&d);
+            }
             return Ok(Stop { t: t + tau, y: ye, event: Some(index), next_step_s: step });
         }
         // Only a step free of events is judged for stability: a step across
@@ -126,7 +128,9 @@ pub(super) fn rk4<const N: usize, P: Problem<N>>(
             return Err(IntegrateError::Unstable { t_s: t, step_s: h, h_lambda: h * lambda });
         }
         ev.advance();
-        observer(&dense);
+        if observer.wants(dense.t0, dense.t_stop) {
+            observer.step(&dense);
+        }
         t = t_new;
         y = y1;
         k1 = f1;
