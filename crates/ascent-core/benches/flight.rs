@@ -115,6 +115,22 @@ fn rhs(c: &mut Criterion) {
             black_box(dy[3])
         })
     });
+    // The circularisation burn in vacuum on the null-radial law (the kick
+    // stage of the Z-MAP burns for about 300 s: most of a flight's steps).
+    let kick = Propulsion { thrust_vac_n: 0.65 * 3089.1, thrust_pressure_n: 0.0, mass_flow_kg_s: 0.65 };
+    let mut seg = Segment::point_mass(body.mu_m3_s2, body.radius_m, kick, 245.0, Steer::NullRadial(3089.1));
+    seg.mass_floor_kg = 50.0;
+    seg.plane_normal = ascent_core::Vec3::new(0.0, 0.0, 1.0);
+    let r = body.radius_m + 80_000.0;
+    let y: State = [r, 0.0, 0.0, 15.0, 2150.0, 0.0, 30.0, 100.0, 10.0, 0.0, 1.0];
+    seg.rhs(20.0, &y, &mut dy);
+    assert!(dy.iter().all(|v| v.is_finite()), "{dy:?}");
+    c.bench_function("right-hand side, circularisation burn (null-radial law)", |b| {
+        b.iter(|| {
+            seg.rhs(black_box(20.0), black_box(&y), &mut dy);
+            black_box(dy[3])
+        })
+    });
 }
 
 criterion_group!(benches, flights, rhs, reference_flight);

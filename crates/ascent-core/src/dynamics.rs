@@ -295,6 +295,12 @@ impl<'a> Segment<'a> {
         (self.mass0_kg - self.propulsion.mass_flow_kg_s * y[U]).max(self.mass_floor_kg)
     }
 
+    /// Gravitational acceleration at `r` with 1/|r| = `inv_rn`, m/s².
+    #[inline]
+    fn gravity(&self, r: &Vec3, inv_rn: f64) -> Vec3 {
+        r * (-self.mu * (inv_rn * inv_rn * inv_rn))
+    }
+
     /// Velocity of the surface (co-rotating atmosphere) at `r`, m/s.
     #[inline]
     pub fn surface_velocity(&self, r: &Vec3) -> Vec3 {
@@ -307,6 +313,7 @@ impl<'a> Segment<'a> {
         let r = position(y);
         let v = velocity(y);
         let rn = r.norm();
+        let inv_rn = 1.0 / rn;
         let altitude_m = rn - self.radius_m;
         let v_rel = v - self.surface_velocity(&r);
         let air = self.atmosphere.air(altitude_m);
@@ -316,7 +323,7 @@ impl<'a> Segment<'a> {
         let mach = if speed_of_sound_m_s > 0.0 { vr2.sqrt() / speed_of_sound_m_s } else { 0.0 };
         let q = 0.5 * density * vr2;
         let mass_kg = self.mass(y);
-        let gravity = r * (-self.mu / (rn * rn * rn));
+        let gravity = self.gravity(&r, inv_rn);
         let thrust_full_n = self.propulsion.thrust(pressure, self.p_sl);
         let (throttle, direction) = if thrust_full_n > 0.0 {
             let limited = guidance::throttle(thrust_full_n, mass_kg, q, self.max_accel, self.max_q);
@@ -337,7 +344,7 @@ impl<'a> Segment<'a> {
             };
             (thr, self.steer.steer(&context))
         } else {
-            (0.0, r / rn)
+            (0.0, r * inv_rn)
         };
         let thrust_n = thrust_full_n * throttle;
         let cd_area_m2 = if self.drag_table.is_empty() {
@@ -353,7 +360,7 @@ impl<'a> Segment<'a> {
         let accel = if self.on_pad {
             Vec3::new(-self.omega * self.omega * r.x, -self.omega * self.omega * r.y, 0.0)
         } else {
-            gravity + (direction * thrust_n + drag) / mass_kg
+            gravity + (direction * thrust_n + drag) * (1.0 / mass_kg)
         };
         Derived {
             r,
@@ -387,30 +394,42 @@ impl<'a> Segment<'a> {
 
     /// Rate of change of dynamic pressure, Pa/s.
     pub fn q_rate(&self, d: &Derived) -> f64 {
-        if d.density <= 0.0 {
+        self.q_rate_of(&d.r, d.rn, &d.v, &d.v_rel, d.altitude_m, d.density, &d.accel)
+    }
+
+    /// [`Segment::q_rate`] from its ingredients.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn q_rate_of(&self, r: &Vec3, rn: f64, v: &Vec3, v_rel: &Vec3, altitude_m: f64, density: f64, accel: &Vec3) -> f64 {
+        if density <= 0.0 {
             return 0.0;
         }
-        let up = d.r / d.rn;
-        let hdot = d.v.dot(&up);
+        let up = r / rn;
+        let hdot = v.dot(&up);
         let omega = Vec3::new(0.0, 0.0, self.omega);
-        let a_rel = d.accel - omega.cross(&d.v);
+        let a_rel = accel - omega.cross(v);
         let drho = match self.atmosphere {
-            Atmosphere::Exponential { .. } | Atmosphere::Vacuum => -d.density / self.scale_height_m * hdot,
-            _ => self.atmosphere.density_gradient(d.altitude_m) * hdot,
+            Atmosphere::Exponential { .. } | Atmosphere::Vacuum => -density / self.scale_height_m * hdot,
+            _ => self.atmosphere.density_gradient(altitude_m) * hdot,
         };
-        0.5 * drho * d.v_rel.norm_squared() + d.density * d.v_rel.dot(&a_rel)
+        0.5 * drho * v_rel.norm_squared() + density * v_rel.dot(&a_rel)
     }
 
     /// Rate of change of the osculating eccentricity, 1/s.
     pub fn eccentricity_rate(&self, d: &Derived) -> f64 {
-        let h = d.r.cross(&d.v);
-        let e_vec = d.v.cross(&h) / self.mu - d.r / d.rn;
+        self.eccentricity_rate_of(&d.r, d.rn, &d.v, &(d.accel - d.gravity))
+    }
+
+    /// [`Segment::eccentricity_rate`] with the non-gravitational acceleration `a_t`.
+    #[inline]
+    fn eccentricity_rate_of(&self, r: &Vec3, rn: f64, v: &Vec3, a_t: &Vec3) -> f64 {
+        let h = r.cross(v);
+        let e_vec = v.cross(&h) / self.mu - r / rn;
         let en = e_vec.norm();
         if en < 1e-15 {
             return 0.0;
         }
-        let a_t = d.accel - d.gravity;
-        let de = (a_t.cross(&h) + d.v.cross(&d.r.cross(&a_t))) / self.mu;
+        let de = (a_t.cross(&h) + v.cross(&r.cross(a_t))) / self.mu;
         e_vec.dot(&de) / en
     }
 
@@ -514,7 +533,8 @@ impl Problem<STATE_LEN> for Segment<'_> {
         dy[4] = d.accel.y;
         dy[5] = d.accel.z;
         dy[U] = d.throttle;
-        let t_over_m = d.thrust_n / d.mass_kg;
+        let inv_m = 1.0 / d.mass_kg;
+        let t_over_m = d.thrust_n * inv_m;
         dy[IDEAL] = t_over_m;
         if self.on_pad {
             // Held by the pad: |v| does not change, so all the thrust is
@@ -529,7 +549,7 @@ impl Problem<STATE_LEN> for Segment<'_> {
         // taking that direction keeps d|v|/dt = v̂·a, so the identity holds
         // even when the thrust is not along the acceleration at lift-off.
         let vhat = if vn > MIN_SPEED_M_S {
-            d.v / vn
+            d.v * (1.0 / vn)
         } else {
             let an = d.accel.norm();
             if an > 0.0 {
@@ -539,7 +559,7 @@ impl Problem<STATE_LEN> for Segment<'_> {
             }
         };
         dy[GRAVITY] = -d.gravity.dot(&vhat);
-        dy[DRAG] = -d.drag.dot(&vhat) / d.mass_kg;
+        dy[DRAG] = -d.drag.dot(&vhat) * inv_m;
         dy[STEERING] = t_over_m * (1.0 - d.direction.dot(&vhat));
     }
 
@@ -549,6 +569,32 @@ impl Problem<STATE_LEN> for Segment<'_> {
 
     fn event(&self, index: usize, t: f64, y: &State) -> f64 {
         match self.events.get(index) {
+            Some(e) => self.event_value(e, t, y),
+            None => 1.0,
+        }
+    }
+
+    /// The rate-of-change events (the eccentricity's minimum, max-Q) take
+    /// the acceleration from `dy` (the right-hand side writes the derived
+    /// acceleration there), so the step ends need no second derivation;
+    /// the values are those of [`Problem::event`] to the bit.
+    fn event_with_derivative(&self, index: usize, t: f64, y: &State, dy: &State) -> f64 {
+        match self.events.get(index) {
+            Some(EventKind::EccentricityMinimum) => {
+                let (r, v) = (position(y), velocity(y));
+                let rn = r.norm();
+                let accel = Vec3::new(dy[3], dy[4], dy[5]);
+                self.eccentricity_rate_of(&r, rn, &v, &(accel - self.gravity(&r, 1.0 / rn)))
+            }
+            Some(EventKind::MaxQ) => {
+                let (r, v) = (position(y), velocity(y));
+                let rn = r.norm();
+                let altitude_m = rn - self.radius_m;
+                let v_rel = v - self.surface_velocity(&r);
+                let density = self.atmosphere.air(altitude_m).density_kg_m3;
+                let accel = Vec3::new(dy[3], dy[4], dy[5]);
+                self.q_rate_of(&r, rn, &v, &v_rel, altitude_m, density, &accel)
+            }
             Some(e) => self.event_value(e, t, y),
             None => 1.0,
         }
@@ -567,6 +613,49 @@ impl Problem<STATE_LEN> for Segment<'_> {
             // The atmosphere's top: density and pressure drop to zero.
             Some(EventKind::AltitudeUp(h) | EventKind::AltitudeDown(h)) => self.atmosphere.top() == Some(*h),
             _ => false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::body::Body;
+
+    #[test]
+    fn events_from_the_known_derivative_are_the_events_to_the_bit() {
+        let body = Body::kerbin();
+        let propulsion = Propulsion { thrust_vac_n: 60_000.0, thrust_pressure_n: -9_000.0, mass_flow_kg_s: 17.7 };
+        for (steer, on_pad) in [
+            (Steer::Exponential(150.0), false),
+            (Steer::NullRadial(3383.3), false),
+            (Steer::Prograde, false),
+            (Steer::Vertical, true),
+        ] {
+            let mut seg = Segment::point_mass(body.mu_m3_s2, body.radius_m, propulsion, 3_300.0, steer);
+            seg.atmosphere = body.atmosphere;
+            seg.p_sl = 101_325.0;
+            seg.omega = body.rotation_rate_rad_s;
+            seg.cd_area_m2 = 0.8;
+            seg.on_pad = on_pad;
+            seg.mass_floor_kg = 1_000.0;
+            seg.events = vec![EventKind::EccentricityMinimum, EventKind::MaxQ, EventKind::Apoapsis];
+            for k in 0..200 {
+                let f = k as f64;
+                let alt = 500.0 * f;
+                let r = body.radius_m + alt;
+                let (s, c) = (0.013 * f).sin_cos();
+                let y: State =
+                    [r * c, r * s, 30.0 * s, -900.0 * s + 50.0, 900.0 * c + 10.0 * f, 3.0, 0.5 * f, 0.0, 0.0, 0.0, 0.0];
+                let mut dy = [0.0; STATE_LEN];
+                let t = 2.0 * f;
+                seg.rhs(t, &y, &mut dy);
+                for i in 0..seg.events.len() {
+                    let plain = seg.event(i, t, &y);
+                    let with = seg.event_with_derivative(i, t, &y, &dy);
+                    assert_eq!(plain.to_bits(), with.to_bits(), "event {i} at {alt} m: {plain} vs {with}");
+                }
+            }
         }
     }
 }

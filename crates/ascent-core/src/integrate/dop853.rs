@@ -76,7 +76,7 @@ pub(super) fn dop853<const N: usize, P: Problem<N>>(
     let mut k = [[0.0; N]; STAGES_DENSE];
     p.rhs(t, &y, &mut k[0]);
     stats.rhs_evaluations += 1;
-    let mut ev = EventState::new(p, t, &y, stats);
+    let mut ev = EventState::new(p, t, &y, &k[0], stats);
     let mut h = if s.initial_step_s > 0.0 {
         s.initial_step_s.min(s.max_step_s)
     } else {
@@ -156,7 +156,17 @@ pub(super) fn dop853<const N: usize, P: Problem<N>>(
             }
         };
         let mut dense = LazyDense::new(t, h, t_new, Interpolant::Dop853, &mut complete);
-        match finish_step(p, &mut ev, &mut dense, &y1, (t, h, h_next), &mut redo, &mut control, stats, observer)? {
+        match finish_step(
+            p,
+            &mut ev,
+            &mut dense,
+            (&y1, &f_new),
+            (t, h, h_next),
+            &mut redo,
+            &mut control,
+            stats,
+            observer,
+        )? {
             Next::Redo(short) => {
                 h = short;
                 continue;

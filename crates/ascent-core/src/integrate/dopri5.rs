@@ -131,7 +131,7 @@ pub(super) fn dopri5<const N: usize, P: Problem<N>>(
     let mut k1 = [0.0; N];
     p.rhs(t, &y, &mut k1);
     stats.rhs_evaluations += 1;
-    let mut ev = EventState::new(p, t, &y, stats);
+    let mut ev = EventState::new(p, t, &y, &k1, stats);
     let mut h = if s.initial_step_s > 0.0 {
         s.initial_step_s.min(s.max_step_s)
     } else {
@@ -156,18 +156,18 @@ pub(super) fn dopri5<const N: usize, P: Problem<N>>(
         if h <= 8.0 * f64::EPSILON * t.abs().max(1.0) && !last {
             return Err(IntegrateError::StepSizeUnderflow { t_s: t });
         }
-        lin(&y, h, &[(A21, &k1)], &mut yt);
+        lin(&y, h, [(A21, &k1)], &mut yt);
         p.rhs(t + C2 * h, &yt, &mut k2);
-        lin(&y, h, &[(A31, &k1), (A32, &k2)], &mut yt);
+        lin(&y, h, [(A31, &k1), (A32, &k2)], &mut yt);
         p.rhs(t + C3 * h, &yt, &mut k3);
-        lin(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)], &mut yt);
+        lin(&y, h, [(A41, &k1), (A42, &k2), (A43, &k3)], &mut yt);
         p.rhs(t + C4 * h, &yt, &mut k4);
-        lin(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)], &mut yt);
+        lin(&y, h, [(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)], &mut yt);
         p.rhs(t + C5 * h, &yt, &mut k5);
-        lin(&y, h, &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)], &mut yt);
+        lin(&y, h, [(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)], &mut yt);
         let t_new = if last { t_end } else { t + h };
         p.rhs(t_new, &yt, &mut k6);
-        lin(&y, h, &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)], &mut y1);
+        lin(&y, h, [(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)], &mut y1);
         p.rhs(t_new, &y1, &mut k7);
         stats.rhs_evaluations += 6;
         for i in 0..N {
@@ -201,7 +201,17 @@ pub(super) fn dopri5<const N: usize, P: Problem<N>>(
             let h_next = control.accepted(h, en).min(s.max_step_s);
             // The events are checked once per step: a redone step leaves the
             // accepted values as they were.
-            match finish_step(p, &mut ev, &mut dense, &y1, (t, h, h_next), &mut redo, &mut control, stats, observer)? {
+            match finish_step(
+                p,
+                &mut ev,
+                &mut dense,
+                (&y1, &k7),
+                (t, h, h_next),
+                &mut redo,
+                &mut control,
+                stats,
+                observer,
+            )? {
                 Next::Redo(short) => {
                     h = short;
                     continue;

@@ -17,9 +17,15 @@ pub(super) struct EventState {
 }
 
 impl EventState {
-    pub(super) fn new<const N: usize, P: Problem<N>>(p: &P, t: f64, y: &[f64; N], stats: &mut Stats) -> EventState {
+    pub(super) fn new<const N: usize, P: Problem<N>>(
+        p: &P,
+        t: f64,
+        y: &[f64; N],
+        dy: &[f64; N],
+        stats: &mut Stats,
+    ) -> EventState {
         let n = p.event_count();
-        let g: Vec<f64> = (0..n).map(|i| p.event(i, t, y)).collect();
+        let g: Vec<f64> = (0..n).map(|i| p.event_with_derivative(i, t, y, dy)).collect();
         stats.event_evaluations += n as u64;
         EventState { g, g_new: vec![0.0; n] }
     }
@@ -29,16 +35,17 @@ impl EventState {
         self.g.len()
     }
 
-    /// Evaluate every event function at (t, y) into `g_new`.
+    /// Evaluate every event function at (t, y), where f(t, y) = `dy`, into `g_new`.
     pub(super) fn evaluate_new<const N: usize, P: Problem<N>>(
         &mut self,
         p: &P,
         t: f64,
         y: &[f64; N],
+        dy: &[f64; N],
         stats: &mut Stats,
     ) {
         for (i, gn) in self.g_new.iter_mut().enumerate() {
-            *gn = p.event(i, t, y);
+            *gn = p.event_with_derivative(i, t, y, dy);
         }
         stats.event_evaluations += self.g_new.len() as u64;
     }
@@ -173,13 +180,13 @@ pub(super) fn check_events<const N: usize, P: Problem<N>>(
     p: &P,
     ev: &mut EventState,
     dense: &mut LazyDense<N>,
-    y1: &[f64; N],
+    (y1, f1): (&[f64; N], &[f64; N]),
     stats: &mut Stats,
 ) -> Result<Option<(usize, f64)>, IntegrateError> {
     let t0 = dense.dense.t_start();
     let t1 = dense.dense.t_end();
     let mut best: Option<(usize, f64)> = None;
-    ev.evaluate_new(p, t1, y1, stats);
+    ev.evaluate_new(p, t1, y1, f1, stats);
     for i in 0..ev.n() {
         let (g_old, g_now) = (ev.g[i], ev.g_new[i]);
         if let Some(rising) = crossing(p.event_direction(i), g_old, g_now) {
@@ -245,14 +252,14 @@ pub(super) fn finish_step<const N: usize, P: Problem<N>>(
     p: &P,
     ev: &mut EventState,
     dense: &mut LazyDense<N>,
-    y1: &[f64; N],
+    (y1, f1): (&[f64; N], &[f64; N]),
     (t, h, h_next): (f64, f64, f64),
     redo: &mut u32,
     control: &mut Controller,
     stats: &mut Stats,
     observer: &mut dyn Observer<N>,
 ) -> Result<Next<N>, IntegrateError> {
-    let hit = check_events(p, ev, dense, y1, stats)?;
+    let hit = check_events(p, ev, dense, (y1, f1), stats)?;
     if let Some((index, te)) = hit {
         let short = te - t;
         if *redo < MAX_KINK_REDOS && p.event_is_kink(index) && short < 0.9 * h && short > 1e-9 * h.max(1e-9) {

@@ -68,6 +68,15 @@ pub trait Problem<const N: usize> {
     fn event(&self, _index: usize, _t: f64, _y: &[f64; N]) -> f64 {
         1.0
     }
+    /// Event function `index` at (t, y) where the derivative f(t, y) = `dy`
+    /// is already known: the start and the end of every step (the first
+    /// stage, and the last with FSAL), where each event is checked. It must
+    /// return what [`Problem::event`] returns there; a problem whose event
+    /// is a rate of change (an extremum) can read it from `dy` instead of
+    /// working out the derivative again. The default ignores `dy`.
+    fn event_with_derivative(&self, index: usize, t: f64, y: &[f64; N], _dy: &[f64; N]) -> f64 {
+        self.event(index, t, y)
+    }
     /// Which crossings of event `index` stop the solution.
     fn event_direction(&self, _index: usize) -> Direction {
         Direction::Either
@@ -203,11 +212,15 @@ pub struct Stop<const N: usize> {
     pub next_step_s: f64,
 }
 
-#[inline]
-fn lin<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])], out: &mut [f64; N]) {
+/// y + h·Σ a_j·k_j into `out`, summed in the order given. The number of
+/// terms is a constant, so the sum unrolls and the loop over components
+/// vectorises (it was a loop over a slice of terms, not inlined: 5–7 % of a
+/// flight).
+#[inline(always)]
+fn lin<const N: usize, const M: usize>(y: &[f64; N], h: f64, terms: [(f64, &[f64; N]); M], out: &mut [f64; N]) {
     for i in 0..N {
         let mut s = 0.0;
-        for (a, k) in terms {
+        for (a, k) in &terms {
             s += a * k[i];
         }
         out[i] = y[i] + h * s;

@@ -20,13 +20,13 @@ fn rk4_step<const N: usize, P: Problem<N>>(
     stats: &mut Stats,
 ) -> ([f64; N], f64) {
     let (mut k2, mut k3, mut k4, mut yt, mut y1) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
-    lin(y, h, &[(0.5, k1)], &mut yt);
+    lin(y, h, [(0.5, k1)], &mut yt);
     p.rhs(t + 0.5 * h, &yt, &mut k2);
-    lin(y, h, &[(0.5, &k2)], &mut yt);
+    lin(y, h, [(0.5, &k2)], &mut yt);
     p.rhs(t + 0.5 * h, &yt, &mut k3);
-    lin(y, h, &[(1.0, &k3)], &mut yt);
+    lin(y, h, [(1.0, &k3)], &mut yt);
     p.rhs(t + h, &yt, &mut k4);
-    lin(y, h, &[(1.0 / 6.0, k1), (1.0 / 3.0, &k2), (1.0 / 3.0, &k3), (1.0 / 6.0, &k4)], &mut y1);
+    lin(y, h, [(1.0 / 6.0, k1), (1.0 / 3.0, &k2), (1.0 / 3.0, &k3), (1.0 / 6.0, &k4)], &mut y1);
     stats.rhs_evaluations += 3;
     let (mut num, mut den) = (0.0, 0.0);
     for i in 0..N {
@@ -58,7 +58,7 @@ pub(super) fn rk4<const N: usize, P: Problem<N>>(
     let mut k1 = [0.0; N];
     p.rhs(t, &y, &mut k1);
     stats.rhs_evaluations += 1;
-    let mut ev = EventState::new(p, t, &y, stats);
+    let mut ev = EventState::new(p, t, &y, &k1, stats);
     let mut f1 = [0.0; N];
     let mut weights = [0.0; N];
     let mut steps = 0u64;
@@ -90,7 +90,7 @@ pub(super) fn rk4<const N: usize, P: Problem<N>>(
         // Events: detected on the step's end values, then located by
         // re-stepping from the step's start (g of the RK4 solution itself, not
         // of an interpolant, which is poor across a kink such as a burnout).
-        ev.evaluate_new(p, t_new, &y1, stats);
+        ev.evaluate_new(p, t_new, &y1, &f1, stats);
         let mut hit: Option<(usize, f64, bool)> = None;
         for i in 0..ev.n() {
             if let Some(rising) = crossing(p.event_direction(i), ev.g[i], ev.g_new[i]) {
