@@ -5,14 +5,41 @@
 //! as Rust's `{}` prints an `f64` (never an exponent), so the bytes are those
 //! the `csv` crate wrote before (tested against it on real flights); text
 //! cells are quoted by the same rules (a `,`, `"`, `\r` or `\n` inside).
+//!
+//! A number's text depends on its bits alone, and many cells repeat a cell
+//! of the previous row (the speed of sound in an isothermal layer, zero drag
+//! above the atmosphere, the throttle, the time of a row taken at an event)
+//! or of the same row (the surface speed is the inertial speed on a body that
+//! does not turn): a small table keyed by the bits remembers where the text
+//! of a recent number lies in this row or the previous one and copies those
+//! bytes instead of formatting again. The stage set is remembered the same way.
 
-use ascent_core::flight::{self, Sample};
-use std::fmt::Write as FmtWrite;
+use ascent_core::flight::{self, Sample, StageSet};
 use std::io::{self, BufWriter, Write};
 
 /// Column names of the telemetry CSV, units in the names: the core's
 /// telemetry schema, defined once there.
 pub const CSV_HEADER: [&str; flight::COLUMN_COUNT] = flight::COLUMNS;
+
+/// Slots of the number memo (a power of two): room for the two rows' 60-odd
+/// numbers with few collisions; 8 KiB.
+const MEMO_SLOTS: usize = 256;
+
+/// Where the text of a recently written number lies.
+#[derive(Clone, Copy)]
+struct Memo {
+    /// The number's bits.
+    bits: u64,
+    /// The row it was written in (this row or the one before; older rows'
+    /// bytes are gone, so their entries never match).
+    row: u64,
+    /// Its bytes in that row's buffer.
+    start: usize,
+    len: usize,
+}
+
+/// An entry no row matches (rows are numbered from 2).
+const STALE: Memo = Memo { bits: 0, row: 0, start: 0, len: 0 };
 
 /// Writes the telemetry CSV: [`write_header`](Self::write_header) once, then
 /// [`write_row`](Self::write_row) per sample in time order, then
@@ -21,11 +48,21 @@ pub struct TelemetryWriter<W: Write> {
     out: BufWriter<W>,
     /// The row being built.
     row: Vec<u8>,
-    /// Scratch text for the stage set and event cells.
-    buf: String,
+    /// The previous row's bytes (the memo copies from them).
+    prev: Vec<u8>,
+    /// The number of the row being built (from 2: see [`STALE`]).
+    row_no: u64,
+    /// Recent numbers by a hash of their bits.
+    memo: Box<[Memo; MEMO_SLOTS]>,
+    /// The previous row's stage set and where its text lies in `prev`.
+    stages: Option<(StageSet, usize, usize)>,
+    /// Scratch for an event label (quoted as one cell).
+    label: Vec<u8>,
     digits: zmij::Buffer,
     /// Stage names, for the `event` column's `name:stage` labels.
     stage_names: Vec<String>,
+    /// Number cells copied from the memo instead of formatted.
+    memo_hits: u64,
 }
 
 impl<W: Write> TelemetryWriter<W> {
@@ -34,23 +71,28 @@ impl<W: Write> TelemetryWriter<W> {
         TelemetryWriter {
             out: BufWriter::with_capacity(8 * 1024, out),
             row: Vec::with_capacity(512),
-            buf: String::with_capacity(32),
+            prev: Vec::with_capacity(512),
+            row_no: 2,
+            memo: Box::new([STALE; MEMO_SLOTS]),
+            stages: None,
+            label: Vec::with_capacity(64),
             digits: zmij::Buffer::new(),
             stage_names,
+            memo_hits: 0,
         }
     }
 
     /// The header line.
     pub fn write_header(&mut self) -> io::Result<()> {
-        self.row.clear();
+        let mut line = Vec::with_capacity(512);
         for (i, name) in CSV_HEADER.iter().enumerate() {
             if i > 0 {
-                self.row.push(b',');
+                line.push(b',');
             }
-            push_text(&mut self.row, name.as_bytes());
+            push_text(&mut line, name.as_bytes());
         }
-        self.row.push(b'\n');
-        self.out.write_all(&self.row)
+        line.push(b'\n');
+        self.out.write_all(&line)
     }
 
     /// One sample's row, its cells in the order of the core's schema: the
@@ -58,34 +100,85 @@ impl<W: Write> TelemetryWriter<W> {
     /// straight from [`Sample::numbers`] (no [`Field`](ascent_core::flight::Field) array per row).
     pub fn write_row(&mut self, s: &Sample) -> io::Result<()> {
         self.row.clear();
-        push_number(&mut self.row, &mut self.digits, s.t_s);
+        self.number(s.t_s);
         self.row.push(b',');
         push_text(&mut self.row, s.phase.name().as_bytes());
         self.row.push(b',');
-        self.buf.clear();
-        let _ = FmtWrite::write_fmt(&mut self.buf, format_args!("{}", s.stages));
-        push_text(&mut self.row, self.buf.as_bytes());
+        self.stage_set(&s.stages);
         self.row.push(b',');
         if let Some(e) = s.event {
-            self.buf.clear();
-            let _ = FmtWrite::write_fmt(&mut self.buf, format_args!("{}", e.name));
+            self.label.clear();
+            self.label.extend_from_slice(e.name.as_str().as_bytes());
             if let Some(name) = e.stage.and_then(|i| self.stage_names.get(i)) {
-                self.buf.push(':');
-                self.buf.push_str(name);
+                self.label.push(b':');
+                self.label.extend_from_slice(name.as_bytes());
             }
-            push_text(&mut self.row, self.buf.as_bytes());
+            push_text(&mut self.row, &self.label);
         }
         for x in s.numbers() {
             self.row.push(b',');
-            push_number(&mut self.row, &mut self.digits, x);
+            self.number(x);
         }
         self.row.push(b'\n');
-        self.out.write_all(&self.row)
+        let written = self.out.write_all(&self.row);
+        // This row's bytes become the previous row's, whatever the write
+        // did: the memo's entries for this row point into them.
+        std::mem::swap(&mut self.row, &mut self.prev);
+        self.row_no += 1;
+        written
     }
 
     /// Flush what is buffered and give the output back.
     pub fn finish(self) -> io::Result<W> {
         self.out.into_inner().map_err(|e| e.into_error())
+    }
+
+    /// Number cells so far copied from the memo instead of formatted (the
+    /// bench and the tests read it; the binary does not).
+    #[allow(dead_code)]
+    pub fn memo_hits(&self) -> u64 {
+        self.memo_hits
+    }
+
+    /// A number cell, copied from this row or the previous one when a
+    /// number with the same bits was written there (same bits, same text:
+    /// `0` and `-0` differ, every NaN is an empty cell either way).
+    fn number(&mut self, x: f64) {
+        let bits = x.to_bits();
+        // Fibonacci hashing: the top bits of the product spread every bit.
+        let slot = &mut self.memo[(bits.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 56) as usize % MEMO_SLOTS];
+        let start = self.row.len();
+        if slot.bits == bits && slot.row + 1 >= self.row_no {
+            let range = slot.start..slot.start + slot.len;
+            if slot.row == self.row_no {
+                self.row.extend_from_within(range);
+            } else {
+                self.row.extend_from_slice(&self.prev[range]);
+            }
+            self.memo_hits += 1;
+        } else {
+            push_number(&mut self.row, &mut self.digits, x);
+        }
+        *slot = Memo { bits, row: self.row_no, start, len: self.row.len() - start };
+    }
+
+    /// The stage-set cell (`1+2`, empty when none burn): the previous row's
+    /// bytes when the set is the same, else its numbers written directly
+    /// (digits and `+` never need quoting).
+    fn stage_set(&mut self, set: &StageSet) {
+        let start = self.row.len();
+        match self.stages {
+            Some((last, at, len)) if last == *set => self.row.extend_from_slice(&self.prev[at..at + len]),
+            _ => {
+                for (k, i) in set.iter().enumerate() {
+                    if k > 0 {
+                        self.row.push(b'+');
+                    }
+                    push_unsigned(&mut self.row, i as u64 + 1);
+                }
+            }
+        }
+        self.stages = Some((*set, start, self.row.len() - start));
     }
 }
 
@@ -119,10 +212,15 @@ fn push_number(row: &mut Vec<u8>, digits_buf: &mut zmij::Buffer, x: f64) {
         row.extend_from_slice(if x > 0.0 { b"inf" } else { b"-inf" });
         return;
     }
-    if x.fract() == 0.0 && x.abs() < 1e15 {
-        // Whole numbers (zero thrust, full throttle, round masses): their
-        // digits, as `{}` prints them (`-0` for negative zero).
-        push_integer(row, x);
+    // Whole numbers (zero thrust, full throttle, round masses): their
+    // digits, as `{}` prints them (`-0` for negative zero). Below 10¹⁵ the
+    // conversion truncates exactly, so it gives `x` back only for a whole
+    // number (two SSE2 conversions, where `fract` is a call to `trunc`).
+    if x.abs() < 1e15 && (x as i64) as f64 == x {
+        if x.is_sign_negative() {
+            row.push(b'-');
+        }
+        push_unsigned(row, x.abs() as u64);
         return;
     }
     if may_tie(x) {
@@ -133,21 +231,18 @@ fn push_number(row: &mut Vec<u8>, digits_buf: &mut zmij::Buffer, x: f64) {
         return;
     }
     let text = digits_buf.format_finite(x).as_bytes();
-    if !text.contains(&b'e') {
+    let Some(e) = exponent_at(text) else {
         // the formatter's plain notation (|x| from 1e-5 to below 1e16): the digits and
         // point as `{}` writes them, but for a whole number's `.0`.
         row.extend_from_slice(text.strip_suffix(b".0").unwrap_or(text));
         return;
-    }
-    let (negative, text) = match text.split_first() {
-        Some((b'-', rest)) => (true, rest),
-        _ => (false, text),
     };
-    // it writes d.ddd, ddd.d or d.ddde±x: split off the exponent, collect
-    // the digits and where the decimal point falls among them.
-    let (mantissa, exponent) = match text.iter().position(|&b| b == b'e') {
-        Some(i) => (&text[..i], parse_exponent(&text[i + 1..])),
-        None => (text, 0),
+    // it writes d.ddde±x: split off the exponent, collect the digits and
+    // where the decimal point falls among them.
+    let (mantissa, exponent) = (&text[..e], parse_exponent(&text[e + 1..]));
+    let (negative, mantissa) = match mantissa.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        _ => (false, mantissa),
     };
     let mut digits = [0u8; 24];
     let mut n = 0usize;
@@ -190,13 +285,8 @@ fn push_number(row: &mut Vec<u8>, digits_buf: &mut zmij::Buffer, x: f64) {
     }
 }
 
-/// A whole number below 10¹⁵ in magnitude, as `{}` prints it.
-fn push_integer(row: &mut Vec<u8>, x: f64) {
-    if x.is_sign_negative() {
-        row.push(b'-');
-    }
-    // Exact: |x| < 10¹⁵ < 2⁵³.
-    let mut n = x.abs() as u64;
+/// An unsigned integer's decimal digits.
+fn push_unsigned(row: &mut Vec<u8>, mut n: u64) {
     let mut digits = [0u8; 20];
     let mut i = digits.len();
     loop {
@@ -208,6 +298,15 @@ fn push_integer(row: &mut Vec<u8>, x: f64) {
         }
     }
     row.extend_from_slice(&digits[i..]);
+}
+
+/// Where the `e` of the formatter's scientific notation is, if it used it:
+/// it always writes a sign and one to three digits after the `e`
+/// (`1e+16`, `1.5e-7`, `5e-324`), so only three places need a look (no
+/// scan of the whole text).
+fn exponent_at(text: &[u8]) -> Option<usize> {
+    let n = text.len();
+    (3..=5).map(|k| n.wrapping_sub(k)).find(|&i| text.get(i) == Some(&b'e'))
 }
 
 /// Whether the exact binary value of `x` has a decimal expansion short enough
@@ -226,8 +325,12 @@ fn may_tie(x: f64) -> bool {
         return true;
     }
     let tz = m.trailing_zeros() as i32;
-    let odd_bits = 64 - (m >> tz).leading_zeros() as i32;
     let e_low = e + tz;
+    if e_low < -27 {
+        // 28·log₁₀5 > 19.5 already: most telemetry values end here.
+        return false;
+    }
+    let odd_bits = 64 - (m >> tz).leading_zeros() as i32;
     if e_low >= 0 {
         return x.abs() >= 1e15;
     }
@@ -374,6 +477,131 @@ mod tests {
             let y = (state >> 11) as f64 / (1u64 << 53) as f64 * 10f64.powi((i % 40) - 20);
             assert_eq!(formatted(y), format!("{y}"), "{y:e}");
         }
+    }
+
+    /// The CSV of samples through the csv crate and `format!("{x}")`,
+    /// cell by cell from [`Sample::numbers`] (for samples made up here,
+    /// whose derived columns are not those of a flight).
+    fn plain_reference(samples: &[Sample], names: &[String]) -> Vec<u8> {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(CSV_HEADER).unwrap();
+        let num = |x: f64| if x.is_nan() { String::new() } else { format!("{x}") };
+        for s in samples {
+            let event = s.event.map_or(String::new(), |e| e.label(names));
+            let mut row = vec![num(s.t_s), s.phase.name().to_string(), s.stages.to_string(), event];
+            row.extend(s.numbers().map(num));
+            w.write_record(&row).unwrap();
+        }
+        w.into_inner().unwrap()
+    }
+
+    /// Every number cell of a sample, in the order of [`Sample::numbers`].
+    fn numbers_mut(s: &mut Sample) -> [&mut f64; flight::COLUMN_COUNT - flight::LEADING_COLUMNS] {
+        [
+            &mut s.mass_kg,
+            &mut s.altitude_m,
+            &mut s.downrange_m,
+            &mut s.speed_m_s,
+            &mut s.surface_speed_m_s,
+            &mut s.vertical_speed_m_s,
+            &mut s.flight_path_angle_deg,
+            &mut s.pitch_deg,
+            &mut s.throttle,
+            &mut s.thrust_n,
+            &mut s.drag_n,
+            &mut s.dynamic_pressure_pa,
+            &mut s.acceleration_g,
+            &mut s.apoapsis_altitude_m,
+            &mut s.periapsis_altitude_m,
+            &mut s.dv_ideal_m_s,
+            &mut s.loss_gravity_m_s,
+            &mut s.loss_drag_m_s,
+            &mut s.loss_steering_m_s,
+            &mut s.x_m,
+            &mut s.y_m,
+            &mut s.z_m,
+            &mut s.vx_m_s,
+            &mut s.vy_m_s,
+            &mut s.vz_m_s,
+            &mut s.dv_residual_m_s,
+            &mut s.speed_change_m_s,
+            &mut s.mach,
+            &mut s.speed_of_sound_m_s,
+        ]
+    }
+
+    #[test]
+    fn the_memo_never_copies_a_stale_cell() {
+        let f = file::load_str(file::ZMAP_TOML).unwrap();
+        let flight = flight::simulate(&f.vehicle, &f.mission, &Options::default()).unwrap();
+        let names: Vec<String> = f.vehicle.stages.iter().map(|s| s.name.clone()).collect();
+        let template = flight.samples[flight.samples.len() / 2].clone();
+        // Values whose bits differ but whose texts are close or equal in
+        // part (0 and -0, two NaNs, 1 and the next double, tiny and huge
+        // magnitudes, a tie the formatter must not round to even).
+        let pool = [
+            0.0,
+            -0.0,
+            f64::NAN,
+            -f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            1.0,
+            1.0 + f64::EPSILON,
+            -1.0,
+            0.1,
+            1e-7,
+            1.5806081361324536e-12,
+            1e21,
+            5e-324,
+            f64::MAX,
+            323.02129341577466,
+            563768.8489999999,
+            9007199254740993.0,
+            123456.789,
+            -2.04119611950866,
+        ];
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = |n: usize| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 33) as usize % n
+        };
+        let mut samples = Vec::new();
+        for row in 0..2000 {
+            let mut s = template.clone();
+            // A column that changes back and forth, one that repeats the
+            // previous row, the rest drawn from the pool (so a cell often
+            // equals one in this row or the last, or one two rows back, whose
+            // bytes are gone), and the memo's slots collide.
+            s.t_s = if row % 2 == 0 { 1.25 } else { -1.25 };
+            for (k, x) in numbers_mut(&mut s).into_iter().enumerate() {
+                *x = match k {
+                    0 => [0.0, -0.0][row % 2],
+                    1 => 97070.123,
+                    _ if next(4) == 0 => (row as f64 + 0.5) * 1e-3 * k as f64,
+                    _ => pool[next(pool.len())],
+                };
+            }
+            // The stage set changes back and forth too, empty at times.
+            s.stages = StageSet::EMPTY;
+            for i in 0..next(4) {
+                s.stages.insert(i * 3);
+            }
+            s.event = (row % 7 == 0)
+                .then_some(flight::SampleEvent { name: flight::EventName::Ignition, stage: Some(row % 3) });
+            samples.push(s);
+        }
+        let mut w = TelemetryWriter::new(Vec::new(), names.clone());
+        w.write_header().unwrap();
+        for s in &samples {
+            w.write_row(s).unwrap();
+        }
+        let hits = w.memo_hits();
+        let csv = w.finish().unwrap();
+        assert_eq!(String::from_utf8(csv).unwrap(), String::from_utf8(plain_reference(&samples, &names)).unwrap());
+        // The memo was used, and not for every cell.
+        let cells = samples.len() as u64 * 30;
+        assert!(hits > cells / 10 && hits < cells, "{hits} of {cells}");
     }
 
     #[test]
