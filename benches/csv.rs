@@ -1,12 +1,12 @@
 //! Speed of writing telemetry rows (BENCHMARKS.md): the binary's CSV writer
 //! (`src/export/csv.rs`, compiled in here by path, as the binary has no
-//! library target) on the samples of a real Z-MAP flight.
+//! library target) on the samples of real Z-MAP flights.
 //!
 //! `cargo bench --bench csv` — time per batch of rows into a reused
 //! in-memory buffer (criterion also prints rows/s), for the current writer,
-//! the one before its memo (`csv_before.rs`) and the csv-crate writer
-//! (`csv_baseline.rs`); divide by the row count it prints (it also prints
-//! how many number cells the memo copied).
+//! the one before its last pass (`csv_before.rs`) and the csv-crate writer
+//! (`csv_baseline.rs`), on the drag-on flight (the figure of record) and
+//! on the default flight; divide by the row counts it prints.
 
 #[allow(dead_code, unused_imports)]
 #[path = "../src/export/csv.rs"]
@@ -16,68 +16,68 @@ mod csv_baseline;
 mod csv_before;
 
 use ascent_core::file;
-use ascent_core::flight::{self, simulate};
+use ascent_core::flight::{simulate, Sample};
 use ascent_core::mission::Options;
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion, Throughput};
 use std::hint::black_box;
 
-fn rows(c: &mut Criterion) {
-    let z = file::load_str(file::ZMAP_TOML).expect("the embedded vehicle loads");
-    let mut mission = z.mission.clone();
-    mission.drag = true;
-    let f = simulate(&z.vehicle, &mission, &Options::default()).expect("the flight runs");
-    let names: Vec<String> = z.vehicle.stages.iter().map(|s| s.name.clone()).collect();
-    eprintln!("{} rows per batch", f.samples.len());
-    let mut group = c.benchmark_group("telemetry csv");
-    group.throughput(Throughput::Elements(f.samples.len() as u64));
-    let mut out: Vec<u8> = Vec::with_capacity(1 << 20);
-    group.bench_function("rows of a Z-MAP flight (drag on, 1 Hz)", |b| {
-        b.iter(|| {
-            out.clear();
-            let mut w = csv_writer::TelemetryWriter::new(&mut out, names.clone());
-            for s in &f.samples {
-                w.write_row(black_box(s)).expect("writes to memory");
-            }
-            let _ = w.finish().expect("flushes to memory");
+/// Times writing `samples` with one writer type: `$w` is its module.
+macro_rules! bench_writer {
+    ($group:expr, $label:expr, $w:ident, $samples:expr, $names:expr, $out:expr) => {
+        $group.bench_function($label, |b| {
+            b.iter(|| {
+                $out.clear();
+                let mut w = $w::TelemetryWriter::new(&mut *$out, $names.clone());
+                for s in $samples {
+                    w.write_row(black_box(s)).expect("writes to memory");
+                }
+                let _ = w.finish().expect("flushes to memory");
+            })
         })
-    });
-    group.bench_function("rows of a Z-MAP flight (drag on, 1 Hz), writer before the memo", |b| {
-        b.iter(|| {
-            out.clear();
-            let mut w = csv_before::TelemetryWriter::new(&mut out, names.clone());
-            for s in &f.samples {
-                w.write_row(black_box(s)).expect("writes to memory");
-            }
-            let _ = w.finish().expect("flushes to memory");
-        })
-    });
-    group.bench_function("rows of a Z-MAP flight (drag on, 1 Hz), writer before (csv crate)", |b| {
-        b.iter(|| {
-            out.clear();
-            let mut w = csv_baseline::TelemetryWriter::new(&mut out, names.clone());
-            for s in &f.samples {
-                w.write_row(black_box(s)).expect("writes to memory");
-            }
-            let _ = w.finish().expect("flushes to memory");
-        })
-    });
-    // The three write the same bytes.
-    let mut a = csv_writer::TelemetryWriter::new(Vec::new(), names.clone());
-    let mut b = csv_baseline::TelemetryWriter::new(Vec::new(), names.clone());
-    let mut c = csv_before::TelemetryWriter::new(Vec::new(), names.clone());
-    for s in &f.samples {
+    };
+}
+
+/// The three writers on one flight's samples, after checking that they
+/// write the same bytes.
+fn flight_rows(
+    group: &mut BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    flight: &str,
+    samples: &[Sample],
+    names: &[String],
+    with_csv_crate: bool,
+) {
+    let mut a = csv_writer::TelemetryWriter::new(Vec::new(), names.to_vec());
+    let mut b = csv_baseline::TelemetryWriter::new(Vec::new(), names.to_vec());
+    let mut c = csv_before::TelemetryWriter::new(Vec::new(), names.to_vec());
+    for s in samples {
         a.write_row(s).expect("writes to memory");
         b.write_row(s).expect("writes to memory");
         c.write_row(s).expect("writes to memory");
     }
-    eprintln!(
-        "{} of {} number cells copied from the memo",
-        a.memo_hits(),
-        f.samples.len() * (flight::COLUMN_COUNT - 3)
-    );
     let a = a.finish().expect("flushes");
     assert_eq!(a, b.finish().expect("flushes"));
     assert_eq!(a, c.finish().expect("flushes"));
+    eprintln!("{flight}: {} rows per batch", samples.len());
+    group.throughput(Throughput::Elements(samples.len() as u64));
+    let names = names.to_vec();
+    let out = &mut Vec::with_capacity(1 << 20);
+    bench_writer!(group, format!("rows of {flight}"), csv_writer, samples, names, out);
+    bench_writer!(group, format!("rows of {flight}, writer before"), csv_before, samples, names, out);
+    if with_csv_crate {
+        bench_writer!(group, format!("rows of {flight}, writer before (csv crate)"), csv_baseline, samples, names, out);
+    }
+}
+
+fn rows(c: &mut Criterion) {
+    let z = file::load_str(file::ZMAP_TOML).expect("the embedded vehicle loads");
+    let names: Vec<String> = z.vehicle.stages.iter().map(|s| s.name.clone()).collect();
+    let mut group = c.benchmark_group("telemetry csv");
+    let mut mission = z.mission.clone();
+    mission.drag = true;
+    let f = simulate(&z.vehicle, &mission, &Options::default()).expect("the flight runs");
+    flight_rows(&mut group, "a Z-MAP flight (drag on, 1 Hz)", &f.samples, &names, true);
+    let f = simulate(&z.vehicle, &z.mission, &Options::default()).expect("the flight runs");
+    flight_rows(&mut group, "the default Z-MAP flight (1 Hz)", &f.samples, &names, false);
     group.finish();
 }
 

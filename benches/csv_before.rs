@@ -1,7 +1,8 @@
-//! The telemetry row writer as it was before the per-column memo (`zmij`
-//! digits laid out as Rust's `{}`, one reused row buffer, the stage set
-//! through `fmt`): the "before" that the `csv` bench times beside the
-//! current writer (`src/export/csv.rs`) in the same run, on the same rows.
+//! The telemetry row writer as it was before its third pass (`zmij` digits
+//! laid out as Rust's `{}`, one reused row buffer; the stage set and event
+//! through `fmt` every row, a `memchr` for the exponent): the "before" that
+//! the `csv` bench times beside the current writer (`src/export/csv.rs`) in
+//! the same run, on the same rows.
 
 #![allow(dead_code)]
 

@@ -5,14 +5,8 @@
 //! as Rust's `{}` prints an `f64` (never an exponent), so the bytes are those
 //! the `csv` crate wrote before (tested against it on real flights); text
 //! cells are quoted by the same rules (a `,`, `"`, `\r` or `\n` inside).
-//!
-//! A number's text depends on its bits alone, and many cells repeat a cell
-//! of the previous row (the speed of sound in an isothermal layer, zero drag
-//! above the atmosphere, the throttle, the time of a row taken at an event)
-//! or of the same row (the surface speed is the inertial speed on a body that
-//! does not turn): a small table keyed by the bits remembers where the text
-//! of a recent number lies in this row or the previous one and copies those
-//! bytes instead of formatting again. The stage set is remembered the same way.
+//! The stage set changes a few times a flight: its text is kept and written
+//! again until it does.
 
 use ascent_core::flight::{self, Sample, StageSet};
 use std::io::{self, BufWriter, Write};
@@ -21,26 +15,6 @@ use std::io::{self, BufWriter, Write};
 /// telemetry schema, defined once there.
 pub const CSV_HEADER: [&str; flight::COLUMN_COUNT] = flight::COLUMNS;
 
-/// Slots of the number memo (a power of two): room for the two rows' 60-odd
-/// numbers with few collisions; 8 KiB.
-const MEMO_SLOTS: usize = 256;
-
-/// Where the text of a recently written number lies.
-#[derive(Clone, Copy)]
-struct Memo {
-    /// The number's bits.
-    bits: u64,
-    /// The row it was written in (this row or the one before; older rows'
-    /// bytes are gone, so their entries never match).
-    row: u64,
-    /// Its bytes in that row's buffer.
-    start: usize,
-    len: usize,
-}
-
-/// An entry no row matches (rows are numbered from 2).
-const STALE: Memo = Memo { bits: 0, row: 0, start: 0, len: 0 };
-
 /// Writes the telemetry CSV: [`write_header`](Self::write_header) once, then
 /// [`write_row`](Self::write_row) per sample in time order, then
 /// [`finish`](Self::finish). Fields are quoted where the CSV needs it.
@@ -48,21 +22,15 @@ pub struct TelemetryWriter<W: Write> {
     out: BufWriter<W>,
     /// The row being built.
     row: Vec<u8>,
-    /// The previous row's bytes (the memo copies from them).
-    prev: Vec<u8>,
-    /// The number of the row being built (from 2: see [`STALE`]).
-    row_no: u64,
-    /// Recent numbers by a hash of their bits.
-    memo: Box<[Memo; MEMO_SLOTS]>,
-    /// The previous row's stage set and where its text lies in `prev`.
-    stages: Option<(StageSet, usize, usize)>,
+    /// The stage set whose text `stage_text` holds (`None` before the first row).
+    stages: Option<StageSet>,
+    /// Its cell (`1+2`, empty when none burn).
+    stage_text: Vec<u8>,
     /// Scratch for an event label (quoted as one cell).
     label: Vec<u8>,
     digits: zmij::Buffer,
     /// Stage names, for the `event` column's `name:stage` labels.
     stage_names: Vec<String>,
-    /// Number cells copied from the memo instead of formatted.
-    memo_hits: u64,
 }
 
 impl<W: Write> TelemetryWriter<W> {
@@ -71,28 +39,25 @@ impl<W: Write> TelemetryWriter<W> {
         TelemetryWriter {
             out: BufWriter::with_capacity(8 * 1024, out),
             row: Vec::with_capacity(512),
-            prev: Vec::with_capacity(512),
-            row_no: 2,
-            memo: Box::new([STALE; MEMO_SLOTS]),
             stages: None,
+            stage_text: Vec::with_capacity(16),
             label: Vec::with_capacity(64),
             digits: zmij::Buffer::new(),
             stage_names,
-            memo_hits: 0,
         }
     }
 
     /// The header line.
     pub fn write_header(&mut self) -> io::Result<()> {
-        let mut line = Vec::with_capacity(512);
+        self.row.clear();
         for (i, name) in CSV_HEADER.iter().enumerate() {
             if i > 0 {
-                line.push(b',');
+                self.row.push(b',');
             }
-            push_text(&mut line, name.as_bytes());
+            push_text(&mut self.row, name.as_bytes());
         }
-        line.push(b'\n');
-        self.out.write_all(&line)
+        self.row.push(b'\n');
+        self.out.write_all(&self.row)
     }
 
     /// One sample's row, its cells in the order of the core's schema: the
@@ -100,13 +65,17 @@ impl<W: Write> TelemetryWriter<W> {
     /// straight from [`Sample::numbers`] (no [`Field`](ascent_core::flight::Field) array per row).
     pub fn write_row(&mut self, s: &Sample) -> io::Result<()> {
         self.row.clear();
-        self.number(s.t_s);
+        push_number(&mut self.row, &mut self.digits, s.t_s);
         self.row.push(b',');
         push_text(&mut self.row, s.phase.name().as_bytes());
         self.row.push(b',');
-        self.stage_set(&s.stages);
+        if self.stages != Some(s.stages) {
+            self.set_stage_text(&s.stages);
+        }
+        self.row.extend_from_slice(&self.stage_text);
         self.row.push(b',');
         if let Some(e) = s.event {
+            // Rare (a few rows a flight): the label as one cell, quoted as a whole.
             self.label.clear();
             self.label.extend_from_slice(e.name.as_str().as_bytes());
             if let Some(name) = e.stage.and_then(|i| self.stage_names.get(i)) {
@@ -117,15 +86,10 @@ impl<W: Write> TelemetryWriter<W> {
         }
         for x in s.numbers() {
             self.row.push(b',');
-            self.number(x);
+            push_number(&mut self.row, &mut self.digits, x);
         }
         self.row.push(b'\n');
-        let written = self.out.write_all(&self.row);
-        // This row's bytes become the previous row's, whatever the write
-        // did: the memo's entries for this row point into them.
-        std::mem::swap(&mut self.row, &mut self.prev);
-        self.row_no += 1;
-        written
+        self.out.write_all(&self.row)
     }
 
     /// Flush what is buffered and give the output back.
@@ -133,52 +97,19 @@ impl<W: Write> TelemetryWriter<W> {
         self.out.into_inner().map_err(|e| e.into_error())
     }
 
-    /// Number cells so far copied from the memo instead of formatted (the
-    /// bench and the tests read it; the binary does not).
-    #[allow(dead_code)]
-    pub fn memo_hits(&self) -> u64 {
-        self.memo_hits
-    }
-
-    /// A number cell, copied from this row or the previous one when a
-    /// number with the same bits was written there (same bits, same text:
-    /// `0` and `-0` differ, every NaN is an empty cell either way).
-    fn number(&mut self, x: f64) {
-        let bits = x.to_bits();
-        // Fibonacci hashing: the top bits of the product spread every bit.
-        let slot = &mut self.memo[(bits.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 56) as usize % MEMO_SLOTS];
-        let start = self.row.len();
-        if slot.bits == bits && slot.row + 1 >= self.row_no {
-            let range = slot.start..slot.start + slot.len;
-            if slot.row == self.row_no {
-                self.row.extend_from_within(range);
-            } else {
-                self.row.extend_from_slice(&self.prev[range]);
+    /// The stage-set cell for a set that differs from the last row's, as
+    /// its `Display` writes it (`1+2`, 1-based; digits and `+` never need
+    /// quoting). Out of line: the row's loop stays small.
+    #[inline(never)]
+    fn set_stage_text(&mut self, set: &StageSet) {
+        self.stage_text.clear();
+        for (k, i) in set.iter().enumerate() {
+            if k > 0 {
+                self.stage_text.push(b'+');
             }
-            self.memo_hits += 1;
-        } else {
-            push_number(&mut self.row, &mut self.digits, x);
+            push_unsigned(&mut self.stage_text, i as u64 + 1);
         }
-        *slot = Memo { bits, row: self.row_no, start, len: self.row.len() - start };
-    }
-
-    /// The stage-set cell (`1+2`, empty when none burn): the previous row's
-    /// bytes when the set is the same, else its numbers written directly
-    /// (digits and `+` never need quoting).
-    fn stage_set(&mut self, set: &StageSet) {
-        let start = self.row.len();
-        match self.stages {
-            Some((last, at, len)) if last == *set => self.row.extend_from_slice(&self.prev[at..at + len]),
-            _ => {
-                for (k, i) in set.iter().enumerate() {
-                    if k > 0 {
-                        self.row.push(b'+');
-                    }
-                    push_unsigned(&mut self.row, i as u64 + 1);
-                }
-            }
-        }
-        self.stages = Some((*set, start, self.row.len() - start));
+        self.stages = Some(*set);
     }
 }
 
@@ -531,7 +462,7 @@ mod tests {
     }
 
     #[test]
-    fn the_memo_never_copies_a_stale_cell() {
+    fn repeated_and_alternating_cells_never_print_stale_text() {
         let f = file::load_str(file::ZMAP_TOML).unwrap();
         let flight = flight::simulate(&f.vehicle, &f.mission, &Options::default()).unwrap();
         let names: Vec<String> = f.vehicle.stages.iter().map(|s| s.name.clone()).collect();
@@ -571,8 +502,7 @@ mod tests {
             let mut s = template.clone();
             // A column that changes back and forth, one that repeats the
             // previous row, the rest drawn from the pool (so a cell often
-            // equals one in this row or the last, or one two rows back, whose
-            // bytes are gone), and the memo's slots collide.
+            // equals one in this row, the last or one further back).
             s.t_s = if row % 2 == 0 { 1.25 } else { -1.25 };
             for (k, x) in numbers_mut(&mut s).into_iter().enumerate() {
                 *x = match k {
@@ -582,26 +512,22 @@ mod tests {
                     _ => pool[next(pool.len())],
                 };
             }
-            // The stage set changes back and forth too, empty at times.
+            // The stage set (whose text the writer keeps) repeats, changes
+            // back and forth, is empty at times, and reaches past the first
+            // 64-stage word.
             s.stages = StageSet::EMPTY;
             for i in 0..next(4) {
                 s.stages.insert(i * 3);
+            }
+            if next(3) == 0 {
+                s.stages.insert(flight::STAGE_SET_CAPACITY - 1);
             }
             s.event = (row % 7 == 0)
                 .then_some(flight::SampleEvent { name: flight::EventName::Ignition, stage: Some(row % 3) });
             samples.push(s);
         }
-        let mut w = TelemetryWriter::new(Vec::new(), names.clone());
-        w.write_header().unwrap();
-        for s in &samples {
-            w.write_row(s).unwrap();
-        }
-        let hits = w.memo_hits();
-        let csv = w.finish().unwrap();
+        let csv = write_all(Vec::new(), &samples, names.clone()).unwrap();
         assert_eq!(String::from_utf8(csv).unwrap(), String::from_utf8(plain_reference(&samples, &names)).unwrap());
-        // The memo was used, and not for every cell.
-        let cells = samples.len() as u64 * 30;
-        assert!(hits > cells / 10 && hits < cells, "{hits} of {cells}");
     }
 
     #[test]
