@@ -5,9 +5,10 @@
 //! as Rust's `{}` prints an `f64` (never an exponent), so the bytes are those
 //! the `csv` crate wrote before (tested against it on real flights); text
 //! cells are quoted by the same rules (a `,`, `"`, `\r` or `\n` inside).
+//! The stage set changes a few times a flight: its text is kept and written
+//! again until it does.
 
-use ascent_core::flight::{self, Sample};
-use std::fmt::Write as FmtWrite;
+use ascent_core::flight::{self, Sample, StageSet};
 use std::io::{self, BufWriter, Write};
 
 /// Column names of the telemetry CSV, units in the names: the core's
@@ -21,8 +22,12 @@ pub struct TelemetryWriter<W: Write> {
     out: BufWriter<W>,
     /// The row being built.
     row: Vec<u8>,
-    /// Scratch text for the stage set and event cells.
-    buf: String,
+    /// The stage set whose text `stage_text` holds (`None` before the first row).
+    stages: Option<StageSet>,
+    /// Its cell (`1+2`, empty when none burn).
+    stage_text: Vec<u8>,
+    /// Scratch for an event label (quoted as one cell).
+    label: Vec<u8>,
     digits: zmij::Buffer,
     /// Stage names, for the `event` column's `name:stage` labels.
     stage_names: Vec<String>,
@@ -34,7 +39,9 @@ impl<W: Write> TelemetryWriter<W> {
         TelemetryWriter {
             out: BufWriter::with_capacity(8 * 1024, out),
             row: Vec::with_capacity(512),
-            buf: String::with_capacity(32),
+            stages: None,
+            stage_text: Vec::with_capacity(16),
+            label: Vec::with_capacity(64),
             digits: zmij::Buffer::new(),
             stage_names,
         }
@@ -62,18 +69,20 @@ impl<W: Write> TelemetryWriter<W> {
         self.row.push(b',');
         push_text(&mut self.row, s.phase.name().as_bytes());
         self.row.push(b',');
-        self.buf.clear();
-        let _ = FmtWrite::write_fmt(&mut self.buf, format_args!("{}", s.stages));
-        push_text(&mut self.row, self.buf.as_bytes());
+        if self.stages != Some(s.stages) {
+            self.set_stage_text(&s.stages);
+        }
+        self.row.extend_from_slice(&self.stage_text);
         self.row.push(b',');
         if let Some(e) = s.event {
-            self.buf.clear();
-            let _ = FmtWrite::write_fmt(&mut self.buf, format_args!("{}", e.name));
+            // Rare (a few rows a flight): the label as one cell, quoted as a whole.
+            self.label.clear();
+            self.label.extend_from_slice(e.name.as_str().as_bytes());
             if let Some(name) = e.stage.and_then(|i| self.stage_names.get(i)) {
-                self.buf.push(':');
-                self.buf.push_str(name);
+                self.label.push(b':');
+                self.label.extend_from_slice(name.as_bytes());
             }
-            push_text(&mut self.row, self.buf.as_bytes());
+            push_text(&mut self.row, &self.label);
         }
         for x in s.numbers() {
             self.row.push(b',');
@@ -86,6 +95,21 @@ impl<W: Write> TelemetryWriter<W> {
     /// Flush what is buffered and give the output back.
     pub fn finish(self) -> io::Result<W> {
         self.out.into_inner().map_err(|e| e.into_error())
+    }
+
+    /// The stage-set cell for a set that differs from the last row's, as
+    /// its `Display` writes it (`1+2`, 1-based; digits and `+` never need
+    /// quoting). Out of line: the row's loop stays small.
+    #[inline(never)]
+    fn set_stage_text(&mut self, set: &StageSet) {
+        self.stage_text.clear();
+        for (k, i) in set.iter().enumerate() {
+            if k > 0 {
+                self.stage_text.push(b'+');
+            }
+            push_unsigned(&mut self.stage_text, i as u64 + 1);
+        }
+        self.stages = Some(*set);
     }
 }
 
@@ -119,10 +143,15 @@ fn push_number(row: &mut Vec<u8>, digits_buf: &mut zmij::Buffer, x: f64) {
         row.extend_from_slice(if x > 0.0 { b"inf" } else { b"-inf" });
         return;
     }
-    if x.fract() == 0.0 && x.abs() < 1e15 {
-        // Whole numbers (zero thrust, full throttle, round masses): their
-        // digits, as `{}` prints them (`-0` for negative zero).
-        push_integer(row, x);
+    // Whole numbers (zero thrust, full throttle, round masses): their
+    // digits, as `{}` prints them (`-0` for negative zero). Below 10¹⁵ the
+    // conversion truncates exactly, so it gives `x` back only for a whole
+    // number (two SSE2 conversions, where `fract` is a call to `trunc`).
+    if x.abs() < 1e15 && (x as i64) as f64 == x {
+        if x.is_sign_negative() {
+            row.push(b'-');
+        }
+        push_unsigned(row, x.abs() as u64);
         return;
     }
     if may_tie(x) {
@@ -133,21 +162,18 @@ fn push_number(row: &mut Vec<u8>, digits_buf: &mut zmij::Buffer, x: f64) {
         return;
     }
     let text = digits_buf.format_finite(x).as_bytes();
-    if !text.contains(&b'e') {
+    let Some(e) = exponent_at(text) else {
         // the formatter's plain notation (|x| from 1e-5 to below 1e16): the digits and
         // point as `{}` writes them, but for a whole number's `.0`.
         row.extend_from_slice(text.strip_suffix(b".0").unwrap_or(text));
         return;
-    }
-    let (negative, text) = match text.split_first() {
-        Some((b'-', rest)) => (true, rest),
-        _ => (false, text),
     };
-    // it writes d.ddd, ddd.d or d.ddde±x: split off the exponent, collect
-    // the digits and where the decimal point falls among them.
-    let (mantissa, exponent) = match text.iter().position(|&b| b == b'e') {
-        Some(i) => (&text[..i], parse_exponent(&text[i + 1..])),
-        None => (text, 0),
+    // it writes d.ddde±x: split off the exponent, collect the digits and
+    // where the decimal point falls among them.
+    let (mantissa, exponent) = (&text[..e], parse_exponent(&text[e + 1..]));
+    let (negative, mantissa) = match mantissa.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        _ => (false, mantissa),
     };
     let mut digits = [0u8; 24];
     let mut n = 0usize;
@@ -190,13 +216,8 @@ fn push_number(row: &mut Vec<u8>, digits_buf: &mut zmij::Buffer, x: f64) {
     }
 }
 
-/// A whole number below 10¹⁵ in magnitude, as `{}` prints it.
-fn push_integer(row: &mut Vec<u8>, x: f64) {
-    if x.is_sign_negative() {
-        row.push(b'-');
-    }
-    // Exact: |x| < 10¹⁵ < 2⁵³.
-    let mut n = x.abs() as u64;
+/// An unsigned integer's decimal digits.
+fn push_unsigned(row: &mut Vec<u8>, mut n: u64) {
     let mut digits = [0u8; 20];
     let mut i = digits.len();
     loop {
@@ -208,6 +229,15 @@ fn push_integer(row: &mut Vec<u8>, x: f64) {
         }
     }
     row.extend_from_slice(&digits[i..]);
+}
+
+/// Where the `e` of the formatter's scientific notation is, if it used it:
+/// it always writes a sign and one to three digits after the `e`
+/// (`1e+16`, `1.5e-7`, `5e-324`), so only three places need a look (no
+/// scan of the whole text).
+fn exponent_at(text: &[u8]) -> Option<usize> {
+    let n = text.len();
+    (3..=5).map(|k| n.wrapping_sub(k)).find(|&i| text.get(i) == Some(&b'e'))
 }
 
 /// Whether the exact binary value of `x` has a decimal expansion short enough
@@ -226,8 +256,12 @@ fn may_tie(x: f64) -> bool {
         return true;
     }
     let tz = m.trailing_zeros() as i32;
-    let odd_bits = 64 - (m >> tz).leading_zeros() as i32;
     let e_low = e + tz;
+    if e_low < -27 {
+        // 28·log₁₀5 > 19.5 already: most telemetry values end here.
+        return false;
+    }
+    let odd_bits = 64 - (m >> tz).leading_zeros() as i32;
     if e_low >= 0 {
         return x.abs() >= 1e15;
     }
@@ -374,6 +408,126 @@ mod tests {
             let y = (state >> 11) as f64 / (1u64 << 53) as f64 * 10f64.powi((i % 40) - 20);
             assert_eq!(formatted(y), format!("{y}"), "{y:e}");
         }
+    }
+
+    /// The CSV of samples through the csv crate and `format!("{x}")`,
+    /// cell by cell from [`Sample::numbers`] (for samples made up here,
+    /// whose derived columns are not those of a flight).
+    fn plain_reference(samples: &[Sample], names: &[String]) -> Vec<u8> {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(CSV_HEADER).unwrap();
+        let num = |x: f64| if x.is_nan() { String::new() } else { format!("{x}") };
+        for s in samples {
+            let event = s.event.map_or(String::new(), |e| e.label(names));
+            let mut row = vec![num(s.t_s), s.phase.name().to_string(), s.stages.to_string(), event];
+            row.extend(s.numbers().map(num));
+            w.write_record(&row).unwrap();
+        }
+        w.into_inner().unwrap()
+    }
+
+    /// Every number cell of a sample, in the order of [`Sample::numbers`].
+    fn numbers_mut(s: &mut Sample) -> [&mut f64; flight::COLUMN_COUNT - flight::LEADING_COLUMNS] {
+        [
+            &mut s.mass_kg,
+            &mut s.altitude_m,
+            &mut s.downrange_m,
+            &mut s.speed_m_s,
+            &mut s.surface_speed_m_s,
+            &mut s.vertical_speed_m_s,
+            &mut s.flight_path_angle_deg,
+            &mut s.pitch_deg,
+            &mut s.throttle,
+            &mut s.thrust_n,
+            &mut s.drag_n,
+            &mut s.dynamic_pressure_pa,
+            &mut s.acceleration_g,
+            &mut s.apoapsis_altitude_m,
+            &mut s.periapsis_altitude_m,
+            &mut s.dv_ideal_m_s,
+            &mut s.loss_gravity_m_s,
+            &mut s.loss_drag_m_s,
+            &mut s.loss_steering_m_s,
+            &mut s.x_m,
+            &mut s.y_m,
+            &mut s.z_m,
+            &mut s.vx_m_s,
+            &mut s.vy_m_s,
+            &mut s.vz_m_s,
+            &mut s.dv_residual_m_s,
+            &mut s.speed_change_m_s,
+            &mut s.mach,
+            &mut s.speed_of_sound_m_s,
+        ]
+    }
+
+    #[test]
+    fn repeated_and_alternating_cells_never_print_stale_text() {
+        let f = file::load_str(file::ZMAP_TOML).unwrap();
+        let flight = flight::simulate(&f.vehicle, &f.mission, &Options::default()).unwrap();
+        let names: Vec<String> = f.vehicle.stages.iter().map(|s| s.name.clone()).collect();
+        let template = flight.samples[flight.samples.len() / 2].clone();
+        // Values whose bits differ but whose texts are close or equal in
+        // part (0 and -0, two NaNs, 1 and the next double, tiny and huge
+        // magnitudes, a tie the formatter must not round to even).
+        let pool = [
+            0.0,
+            -0.0,
+            f64::NAN,
+            -f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            1.0,
+            1.0 + f64::EPSILON,
+            -1.0,
+            0.1,
+            1e-7,
+            1.5806081361324536e-12,
+            1e21,
+            5e-324,
+            f64::MAX,
+            323.02129341577466,
+            563768.8489999999,
+            9007199254740993.0,
+            123456.789,
+            -2.04119611950866,
+        ];
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = |n: usize| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 33) as usize % n
+        };
+        let mut samples = Vec::new();
+        for row in 0..2000 {
+            let mut s = template.clone();
+            // A column that changes back and forth, one that repeats the
+            // previous row, the rest drawn from the pool (so a cell often
+            // equals one in this row, the last or one further back).
+            s.t_s = if row % 2 == 0 { 1.25 } else { -1.25 };
+            for (k, x) in numbers_mut(&mut s).into_iter().enumerate() {
+                *x = match k {
+                    0 => [0.0, -0.0][row % 2],
+                    1 => 97070.123,
+                    _ if next(4) == 0 => (row as f64 + 0.5) * 1e-3 * k as f64,
+                    _ => pool[next(pool.len())],
+                };
+            }
+            // The stage set (whose text the writer keeps) repeats, changes
+            // back and forth, is empty at times, and reaches past the first
+            // 64-stage word.
+            s.stages = StageSet::EMPTY;
+            for i in 0..next(4) {
+                s.stages.insert(i * 3);
+            }
+            if next(3) == 0 {
+                s.stages.insert(flight::STAGE_SET_CAPACITY - 1);
+            }
+            s.event = (row % 7 == 0)
+                .then_some(flight::SampleEvent { name: flight::EventName::Ignition, stage: Some(row % 3) });
+            samples.push(s);
+        }
+        let csv = write_all(Vec::new(), &samples, names.clone()).unwrap();
+        assert_eq!(String::from_utf8(csv).unwrap(), String::from_utf8(plain_reference(&samples, &names)).unwrap());
     }
 
     #[test]
