@@ -77,7 +77,7 @@ impl Propulsion {
     #[inline]
     pub fn thrust(&self, p: f64, p_sl: f64) -> f64 {
         if p_sl > 0.0 {
-            (self.thrust_vac_n + self.thrust_pressure_n * p / p_sl).max(0.0)
+            (self.thrust_vac_n + self.thrust_pressure_n * (p * (1.0 / p_sl))).max(0.0)
         } else {
             self.thrust_vac_n
         }

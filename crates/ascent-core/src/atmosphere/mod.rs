@@ -159,7 +159,8 @@ impl Atmosphere {
                     // Below the sphere (only inside a trial step, or in the
                     // millimetre before the impact event) the exponential goes
                     // on, smoothly, down to one scale height, then stays.
-                    let f = (-altitude_m.max(-scale_height_m) / scale_height_m).exp();
+                    // (×1/H: the reciprocal is worked out beside the altitude, not after it.)
+                    let f = (-altitude_m.max(-scale_height_m) * (1.0 / scale_height_m)).exp();
                     Air {
                         density_kg_m3: surface_density_kg_m3 * f,
                         pressure_pa: surface_pressure_pa * f,

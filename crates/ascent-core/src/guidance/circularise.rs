@@ -41,14 +41,17 @@ fn null_radial_sine(mu: f64, rn: f64, vr: f64, vh: f64, accel: f64, flow_rate: f
     let mu_over_r = mu * inv_rn;
     let v_circ = mu_over_r.sqrt();
     let dv_go = ((v_circ - vh).powi(2) + vr * vr).sqrt();
-    let t_go = if flow_rate > 0.0 { (1.0 - (-dv_go / ve).exp()) / flow_rate } else { f64::INFINITY };
+    // Divisions by what is known early (the exhaust velocity, the flow rate,
+    // the acceleration) as multiplications by their reciprocals, which are
+    // worked out beside the chain instead of on it.
+    let t_go = if flow_rate > 0.0 { (1.0 - (-dv_go * (1.0 / ve)).exp()) * (1.0 / flow_rate) } else { f64::INFINITY };
     // Held at 5 s or more, smoothly (a kink would cost the integrator accuracy).
     let t_go = (t_go * t_go + 25.0).sqrt();
     let need = (mu_over_r - vh * vh) * inv_rn - vr / t_go;
     if accel > 0.0 {
         // sin 30° = 1/2 exactly.
         let s_max = 0.5;
-        (need / accel).clamp(-s_max, s_max)
+        (need * (1.0 / accel)).clamp(-s_max, s_max)
     } else {
         0.0
     }
