@@ -157,12 +157,12 @@ pub(super) enum Tag {
 
 impl Sequencer<'_> {
     /// Arm the event functions that can end the next segment: push them onto
-    /// `seg` and return their tags, in the same order.
-    pub(super) fn arm(&self, seg: &mut Segment) -> Vec<Tag> {
+    /// `seg` and their tags onto `tags` (emptied first), in the same order.
+    pub(super) fn arm(&self, seg: &mut Segment, tags: &mut Vec<Tag>) {
         let body = self.body;
         let limits = &self.mission.throttle;
         let inside = self.inside_atmosphere();
-        let mut tags = Vec::new();
+        tags.clear();
         let mut push = |seg: &mut Segment, k: EventKind, tag: Tag| {
             seg.push_event(k);
             tags.push(tag);
@@ -284,8 +284,7 @@ impl Sequencer<'_> {
                 }
             }
         }
-        self.arm_vehicle_events(seg, &mut tags);
-        tags
+        self.arm_vehicle_events(seg, tags);
     }
 }
 

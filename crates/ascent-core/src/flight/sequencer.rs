@@ -474,6 +474,10 @@ impl<'a> Sequencer<'a> {
         }
         let sample_dt = self.options.sample_interval_s.unwrap_or(f64::INFINITY);
         let limit = super::segment_limit(self.vehicle, self.mission);
+        // The event list and its tags, reused from segment to segment (no
+        // allocation per segment once they have grown).
+        let mut events = Vec::new();
+        let mut tags = Vec::new();
         for _ in 0..limit {
             if self.telemetry_stopped {
                 return Err(FlightError::TelemetryStopped { t_s: self.t });
@@ -495,7 +499,9 @@ impl<'a> Sequencer<'a> {
                 return Ok(());
             }
             let mut seg = self.base_segment();
-            let tags = self.arm(&mut seg);
+            events.clear();
+            seg.events = std::mem::take(&mut events);
+            self.arm(&mut seg, &mut tags);
             let settings = self.settings();
             let phase = self.phase;
             let burning = self.burning();
@@ -538,9 +544,11 @@ impl<'a> Sequencer<'a> {
                 return Ok(());
             };
             let Some(&tag) = tags.get(index) else {
+                events = std::mem::take(&mut seg.events);
                 continue;
             };
             self.handle(tag, &seg)?;
+            events = std::mem::take(&mut seg.events);
         }
         Err(FlightError::TooManyEvents { t_s: self.t, limit })
     }
