@@ -51,7 +51,7 @@ impl Controller {
         let err = err.max(1e-10);
         // q = err^(−1/k); the predictive factor's (err_{n−1}/err_n²)^(1/k)
         // is err_{n−1}^(1/k)·q².
-        let q = err.powf(-self.exponent);
+        let q = (-self.exponent * err.ln()).exp();
         let mut fac = self.safety * q;
         if self.h_accepted > 0.0 {
             // Gustafsson: the error's trend, err_{n−1}/err_n, predicts the next.

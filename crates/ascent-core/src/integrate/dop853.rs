@@ -15,7 +15,7 @@
 //! interpolant.
 
 use super::control::Controller;
-use super::dense::Interpolant;
+use super::dense::{Interpolant, ROWS};
 use super::dop853_coefficients::{A, C, D, E3, E5, STAGES, STAGES_DENSE};
 use super::dopri5::{initial_step, validate};
 use super::events::{finish_step, EventState, LazyDense, Next};
@@ -76,7 +76,7 @@ pub(super) fn dop853<const N: usize, P: Problem<N>>(
     let mut k = [[0.0; N]; STAGES_DENSE];
     p.rhs(t, &y, &mut k[0]);
     stats.rhs_evaluations += 1;
-    let mut ev = EventState::new(p, t, &y, &k[0], stats);
+    let mut ev = EventState::new(p, t, &y, &k[0], super::event_time_tolerance(s.rtol), stats);
     let mut h = if s.initial_step_s > 0.0 {
         s.initial_step_s.min(s.max_step_s)
     } else {
@@ -88,6 +88,7 @@ pub(super) fn dop853<const N: usize, P: Problem<N>>(
     let mut y1 = [0.0; N];
     let mut steps: u64 = 0;
     let mut redo = 0u32;
+    let mut dense_buffer = Dense { t0: t, h: 0.0, t_stop: t, kind: Interpolant::Dop853, c: [[0.0; N]; ROWS] };
     loop {
         if steps >= s.max_steps {
             return Err(IntegrateError::TooManySteps { t_s: t, max_steps: s.max_steps });
@@ -155,7 +156,7 @@ pub(super) fn dop853<const N: usize, P: Problem<N>>(
                 }
             }
         };
-        let mut dense = LazyDense::new(t, h, t_new, Interpolant::Dop853, &mut complete);
+        let mut dense = LazyDense::new(&mut dense_buffer, (t, h, t_new), Interpolant::Dop853, &mut complete);
         match finish_step(
             p,
             &mut ev,

@@ -2,7 +2,7 @@
 //! the starting-step heuristic (Hairer, Nørsett & Wanner, ODE I, §II.4–6).
 
 use super::control::Controller;
-use super::dense::Interpolant;
+use super::dense::{Interpolant, ROWS};
 use super::events::{finish_step, EventState, LazyDense, Next};
 use super::{all_finite, lin, Dense, IntegrateError, Observer, Problem, Settings, Stats, Stop};
 
@@ -131,7 +131,7 @@ pub(super) fn dopri5<const N: usize, P: Problem<N>>(
     let mut k1 = [0.0; N];
     p.rhs(t, &y, &mut k1);
     stats.rhs_evaluations += 1;
-    let mut ev = EventState::new(p, t, &y, &k1, stats);
+    let mut ev = EventState::new(p, t, &y, &k1, super::event_time_tolerance(s.rtol), stats);
     let mut h = if s.initial_step_s > 0.0 {
         s.initial_step_s.min(s.max_step_s)
     } else {
@@ -144,6 +144,7 @@ pub(super) fn dopri5<const N: usize, P: Problem<N>>(
     let mut steps: u64 = 0;
     let mut control = Controller::new(5.0, 0.2, 5.0);
     let mut redo = 0u32;
+    let mut dense_buffer = Dense { t0: t, h: 0.0, t_stop: t, kind: Interpolant::Dopri5, c: [[0.0; N]; ROWS] };
     loop {
         if steps >= s.max_steps {
             return Err(IntegrateError::TooManySteps { t_s: t, max_steps: s.max_steps });
@@ -197,7 +198,7 @@ pub(super) fn dopri5<const N: usize, P: Problem<N>>(
                     dense.c[4][i] = h * (D1 * ka[i] + D3 * kc[i] + D4 * kd[i] + D5 * ke[i] + D6 * kf[i] + D7 * kg[i]);
                 }
             };
-            let mut dense = LazyDense::new(t, h, t_new, Interpolant::Dopri5, &mut complete);
+            let mut dense = LazyDense::new(&mut dense_buffer, (t, h, t_new), Interpolant::Dopri5, &mut complete);
             let h_next = control.accepted(h, en).min(s.max_step_s);
             // The events are checked once per step: a redone step leaves the
             // accepted values as they were.

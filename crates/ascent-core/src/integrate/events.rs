@@ -4,7 +4,7 @@
 //! by [`crate::roots::anderson_bjorck`].
 
 use super::control::Controller;
-use super::{Dense, Direction, IntegrateError, Observer, Problem, Stats, Stop, EVENT_TIME_TOLERANCE_S};
+use super::{Dense, Direction, IntegrateError, Observer, Problem, Stats, Stop};
 use crate::roots::{self, Bracket, RootError};
 
 /// The event values g_i at the last accepted point, with scratch space for
@@ -14,6 +14,8 @@ pub(super) struct EventState {
     pub(super) g: Vec<f64>,
     /// g_i at the end of the step being checked.
     pub(super) g_new: Vec<f64>,
+    /// Tolerance on the located times, s.
+    pub(super) time_tolerance_s: f64,
 }
 
 impl EventState {
@@ -22,12 +24,13 @@ impl EventState {
         t: f64,
         y: &[f64; N],
         dy: &[f64; N],
+        time_tolerance_s: f64,
         stats: &mut Stats,
     ) -> EventState {
         let n = p.event_count();
         let g: Vec<f64> = (0..n).map(|i| p.event_with_derivative(i, t, y, dy)).collect();
         stats.event_evaluations += n as u64;
-        EventState { g, g_new: vec![0.0; n] }
+        EventState { g, g_new: vec![0.0; n], time_tolerance_s }
     }
 
     /// Number of event functions.
@@ -111,7 +114,7 @@ pub(super) fn far_end<E>(
 /// Locate the crossing of event `index` within the step described by `dense`,
 /// knowing g(a) = ga is on the near side and g(b) = gb strictly on the far side
 /// (`rising`: near is g ≤ 0, far g > 0). Returns a time on the far side within
-/// [`EVENT_TIME_TOLERANCE_S`] of the crossing.
+/// `time_tolerance_s` of the crossing.
 #[allow(clippy::too_many_arguments)]
 fn locate<const N: usize, P: Problem<N>>(
     p: &P,
@@ -122,10 +125,11 @@ fn locate<const N: usize, P: Problem<N>>(
     ga: f64,
     b: f64,
     gb: f64,
+    time_tolerance_s: f64,
     stats: &mut Stats,
 ) -> Result<f64, IntegrateError> {
     let mut y = [0.0; N];
-    let tol = EVENT_TIME_TOLERANCE_S + 4.0 * f64::EPSILON * b.abs().max(a.abs());
+    let tol = time_tolerance_s + 4.0 * f64::EPSILON * b.abs().max(a.abs());
     let g = |t: f64| {
         dense.eval(t, &mut y);
         stats.event_evaluations += 1;
@@ -143,31 +147,35 @@ pub(super) type Completion<'a, const N: usize> = &'a mut dyn FnMut(&mut Dense<N>
 /// three more right-hand-side evaluations per step: they are spent only on
 /// the steps an event is located in or the observer wants, not on every step
 /// of a flight nobody records.
-pub(super) struct LazyDense<'a, const N: usize> {
-    /// The interpolant: its span at once, its coefficients once completed.
-    dense: Dense<N>,
+pub(super) struct LazyDense<'a, 'd, const N: usize> {
+    /// The interpolant: its span at once, its coefficients once completed
+    /// (a buffer that lives for the whole solution, not one per step).
+    dense: &'d mut Dense<N>,
     complete: Option<Completion<'a, N>>,
 }
 
-impl<'a, const N: usize> LazyDense<'a, N> {
-    /// An interpolant over [t0, t0 + h] (ending at `t_stop`) of `kind`,
-    /// whose coefficients `complete` fills in when first needed.
+impl<'a, 'd, const N: usize> LazyDense<'a, 'd, N> {
+    /// The interpolant over [t0, t0 + h] (ending at `t_stop`) of `kind`, in
+    /// `buffer`, whose coefficients `complete` fills in when first needed.
     pub(super) fn new(
-        t0: f64,
-        h: f64,
-        t_stop: f64,
+        buffer: &'d mut Dense<N>,
+        (t0, h, t_stop): (f64, f64, f64),
         kind: super::dense::Interpolant,
         complete: Completion<'a, N>,
     ) -> Self {
-        LazyDense { dense: Dense { t0, h, t_stop, kind, c: [[0.0; N]; super::dense::ROWS] }, complete: Some(complete) }
+        buffer.t0 = t0;
+        buffer.h = h;
+        buffer.t_stop = t_stop;
+        buffer.kind = kind;
+        LazyDense { dense: buffer, complete: Some(complete) }
     }
 
     /// The complete interpolant.
     pub(super) fn get(&mut self, stats: &mut Stats) -> &mut Dense<N> {
         if let Some(complete) = self.complete.take() {
-            complete(&mut self.dense, stats);
+            complete(self.dense, stats);
         }
-        &mut self.dense
+        self.dense
     }
 }
 
@@ -191,7 +199,7 @@ pub(super) fn check_events<const N: usize, P: Problem<N>>(
         let (g_old, g_now) = (ev.g[i], ev.g_new[i]);
         if let Some(rising) = crossing(p.event_direction(i), g_old, g_now) {
             let d = dense.get(stats);
-            let t = locate(p, i, d, rising, t0, g_old, t1, g_now, stats)?;
+            let t = locate(p, i, d, rising, t0, g_old, t1, g_now, ev.time_tolerance_s, stats)?;
             if best.is_none_or(|(_, tb)| t < tb) {
                 best = Some((i, t));
             }

@@ -42,8 +42,20 @@ use thiserror::Error;
 #[deprecated(note = "the integrator handles any number of events; size event lists from the problem instead")]
 pub const MAX_EVENTS: usize = 16;
 
-/// Absolute tolerance on located event times, s (plus a few ulps of t).
+/// Absolute tolerance on located event times, s (plus a few ulps of t), at
+/// relative tolerances of 1e-9 and looser; tighter solutions locate their
+/// events to [`event_time_tolerance`].
 pub const EVENT_TIME_TOLERANCE_S: f64 = 1e-10;
+
+/// The tolerance on located event times of an adaptive solution at relative
+/// tolerance `rtol`, s: [`EVENT_TIME_TOLERANCE_S`] down to rtol 1e-9, then
+/// 0.1 s × rtol. A state switch (a burnout) located δt late is an error of
+/// Δa·δt in the velocity; at a fixed 1e-10 s that was the floor of the
+/// tightest flights (a few 1e-9 m at the top of the atmosphere, where rtol
+/// 1e-14 asks for less: BENCHMARKS.md, work-precision).
+pub fn event_time_tolerance(rtol: f64) -> f64 {
+    EVENT_TIME_TOLERANCE_S.min(0.1 * rtol)
+}
 
 /// Which zero crossings of an event function count.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -58,7 +58,7 @@ pub(super) fn rk4<const N: usize, P: Problem<N>>(
     let mut k1 = [0.0; N];
     p.rhs(t, &y, &mut k1);
     stats.rhs_evaluations += 1;
-    let mut ev = EventState::new(p, t, &y, &k1, stats);
+    let mut ev = EventState::new(p, t, &y, &k1, EVENT_TIME_TOLERANCE_S, stats);
     let mut f1 = [0.0; N];
     let mut weights = [0.0; N];
     let mut steps = 0u64;
