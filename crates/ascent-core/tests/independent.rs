@@ -295,3 +295,81 @@ fn flat_json_parser_reads_what_the_script_prints() {
     assert_eq!(m["e"], Value::Num(-1e-12));
     assert!(parse_flat_json("[1]").is_err());
 }
+
+/// The scipy flight at `rtol`: its atmosphere-exit time and position, and
+/// its right-hand-side evaluations.
+fn scipy_exit(script: &std::path::Path, data: &std::path::Path, rtol: f64) -> (f64, [f64; 3], f64) {
+    let out = Command::new("python3")
+        .arg(script)
+        .arg(data)
+        .args(["--method", "DOP853", "--rtol", &format!("{rtol:e}")])
+        .output()
+        .expect("run python3");
+    assert!(out.status.success(), "{} failed: {}", script.display(), String::from_utf8_lossy(&out.stderr));
+    let py = Reference(parse_flat_json(&String::from_utf8_lossy(&out.stdout)).expect("parse the script's JSON"));
+    let r = [py.num("atmosphere_exit_x_m"), py.num("atmosphere_exit_y_m"), py.num("atmosphere_exit_z_m")];
+    (py.num("atmosphere_exit_t_s"), r, py.num("nfev"))
+}
+
+/// Issue 11: at the same final error, a flight needs at most the
+/// right-hand-side evaluations of a DOP853 reference, at every tolerance from
+/// 1e-6 to 1e-12. Each tool's error is its distance from its own tight run
+/// at the top of the atmosphere (the two models differ by about 1e-8 m,
+/// more than the tightest errors compared); ascent's figure is its cheapest
+/// run at least as accurate, over both methods and a grid of tolerances
+/// (tools/wp_reference.py prints the table).
+#[test]
+fn evaluations_at_equal_error_are_at_most_scipys_dop853() {
+    if !scipy_available() {
+        if std::env::var("CI").is_ok_and(|v| !matches!(v.trim(), "" | "0" | "false")) {
+            panic!("CI is set but python3 with scipy and numpy is not importable: the check cannot run");
+        }
+        eprintln!("skipped: python3 with scipy not found");
+        return;
+    }
+    use ascent_core::integrate::Method;
+    let root = repo_root();
+    let data = root.join("tests/data/reference-flight.toml");
+    let script = root.join("tools/reference_flight.py");
+    let f = file::load_str(&std::fs::read_to_string(&data).expect("read the vehicle file")).expect("load");
+    let (t_exit, scipy_ref, _) = scipy_exit(&script, &data, 1e-13);
+    // The same flight cut at scipy's exit instant, no samples after the
+    // first (so DOP853 builds its interpolant only where an event needs it,
+    // as solve_ivp does).
+    let fly = |method: Method, rtol: f64| {
+        let options = Options { method, rtol, max_time_s: t_exit, sample_interval_s: Some(1e5), ..Default::default() };
+        let fl = flight::simulate(&f.vehicle, &f.mission, &options).expect("fly");
+        (fl.end_position_m, fl.solver.rhs_evaluations as f64)
+    };
+    let (ascent_ref, _) = fly(Method::DormandPrince853, 1e-14);
+    let mut runs = Vec::new();
+    for method in [Method::DormandPrince45, Method::DormandPrince853] {
+        for k in 20..55 {
+            let (r, n) = fly(method, 10f64.powf(-k as f64 / 4.0));
+            runs.push((n, norm(&[r[0] - ascent_ref[0], r[1] - ascent_ref[1], r[2] - ascent_ref[2]]), method, k));
+        }
+    }
+    for k in 6..=12 {
+        let rtol = 10f64.powi(-k);
+        let (_, r, n) = scipy_exit(&script, &data, rtol);
+        let err = norm(&[r[0] - scipy_ref[0], r[1] - scipy_ref[1], r[2] - scipy_ref[2]]);
+        let best = runs
+            .iter()
+            .filter(|run| run.1 <= err)
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .unwrap_or_else(|| panic!("scipy rtol {rtol:e}: no ascent run as accurate as {err:.2e} m"));
+        eprintln!(
+            "scipy rtol {rtol:e}: {n} evaluations, error {err:.2e} m; ascent {:?} rtol 1e{:.2}: {} evaluations, {:.2e} m",
+            best.2,
+            -(best.3 as f64) / 4.0,
+            best.0,
+            best.1
+        );
+        assert!(
+            best.0 <= n,
+            "scipy rtol {rtol:e}: ascent needs {} evaluations for {:.2e} m, scipy {n} for {err:.2e} m",
+            best.0,
+            best.1
+        );
+    }
+}
