@@ -405,7 +405,8 @@ pub fn solve(start: &Start, ins: &Insertion, tl: &Timeline, t_guess_s: f64) -> O
         let vr = start.v.dot(&up);
         let vn = start.v.dot(&n);
         let dv = ((ins.speed_m_s - start.v.dot(&hdir)).powi(2) + vr * vr + vn * vn).sqrt();
-        tl.time_for_dv(dv).clamp(1e-3, t_max)
+        // (A timeline of less than a millisecond is all the guess can be.)
+        tl.time_for_dv(dv).max(1e-3).min(t_max)
     };
     let g = |t: f64, nodes: &mut Vec<(f64, f64)>| evaluate(start, ins, tl, t, nodes).map(|l| (l.hgain - dh, l));
     let command = |l: &Linear| Command { t0_s: start.t_s, a: l.a, b: l.b, e: l.e, f: l.f, normal: start.normal };
@@ -525,5 +526,13 @@ mod tests {
         assert!(sol.shortfall_m_s > 350.0 && sol.shortfall_m_s < 450.0, "{}", sol.shortfall_m_s);
         // No burns: no solution (the caller keeps its last one).
         assert!(solve(&start, &ins, &Timeline::new(&[], f64::INFINITY), 0.0).is_none());
+        // A burn shorter than the guess's 1 ms floor (a stage engaged with
+        // 2 g of propellant left; found by flying random vehicles, where the
+        // floor above the end panicked): all of it, and the rest reported.
+        let crumb = Timeline::new(&[Piece { propellant_kg: 0.002, ..piece }], f64::INFINITY);
+        assert!(crumb.total_s > 0.0 && crumb.total_s < 1e-3);
+        let sol = solve(&start, &ins, &crumb, 0.0).expect("a solution");
+        assert!(!sol.reachable);
+        assert_relative_eq!(sol.t_go_s, crumb.total_s);
     }
 }
