@@ -600,6 +600,19 @@ impl Problem<STATE_LEN> for Segment<'_> {
         }
     }
 
+    /// The altitude events' slope: the vertical speed r·v/|r| as r·v/R, the
+    /// same within the altitude's fraction of R (no square root per event
+    /// and step), so a dip toward the ground and back inside one step is
+    /// looked into.
+    fn event_slope(&self, index: usize, _t: f64, y: &State, _dy: &State) -> Option<f64> {
+        match self.events.get(index) {
+            Some(EventKind::AltitudeUp(_) | EventKind::AltitudeDown(_)) => {
+                Some(position(y).dot(&velocity(y)) / self.radius_m)
+            }
+            _ => None,
+        }
+    }
+
     fn event_direction(&self, index: usize) -> Direction {
         self.events.get(index).map_or(Direction::Either, |e| e.direction())
     }

@@ -37,7 +37,8 @@ use ascent_core::file;
 use ascent_core::flight::{self, Flight, FlightError, Outcome};
 use ascent_core::integrate::{IntegrateError, Method};
 use ascent_core::mission::{
-    Cutoff, Guidance, KickTrigger, LaunchSite, Mission, Options, TableAxis, Target, ThrottleLimits,
+    ClosedLoop, Cutoff, Guidance, KickTrigger, LaunchDirection, LaunchSite, Mission, Options, TableAxis, Target,
+    Targeting, ThrottleLimits, Upper,
 };
 use ascent_core::vehicle::{Aero, Engine, Stage, Vehicle};
 use proptest::prelude::*;
@@ -278,6 +279,7 @@ fn mission() -> impl Strategy<Value = Mission> {
         (prop::option::of(0.5f64..=10.0), prop::option::weighted(0.25, log_range(500.0, 1e5))),
         prop::bool::ANY,
         prop_oneof![Just(Cutoff::Keplerian), Just(Cutoff::FlatField)],
+        targeting(),
     )
         .prop_map(
             |(
@@ -288,8 +290,13 @@ fn mission() -> impl Strategy<Value = Mission> {
                 limits,
                 drag,
                 cutoff,
+                (upper, inclination_fraction, southerly),
             )| {
                 let apoapsis = altitude_m + above;
+                // A reachable inclination: within [|φ|, π − |φ|] of the site's latitude φ.
+                let lat = latitude_rad.abs();
+                let inclination_rad = inclination_fraction.map(|u| lat + u * (PI - 2.0 * lat));
+                let direction = if southerly { LaunchDirection::Southerly } else { LaunchDirection::Northerly };
                 Mission {
                     body,
                     launch: LaunchSite { latitude_rad, altitude_m, azimuth_rad },
@@ -298,10 +305,22 @@ fn mission() -> impl Strategy<Value = Mission> {
                     throttle: ThrottleLimits { max_acceleration_g: limits.0, max_dynamic_pressure_pa: limits.1 },
                     drag,
                     cutoff,
-                    targeting: Default::default(),
+                    targeting: Targeting { inclination_rad, direction, upper },
                 }
             },
         )
+}
+
+/// The vacuum phase's guidance (the seed's sequence three times in four,
+/// else the closed loop, at the atmosphere's top or an altitude, with or
+/// without the coast), a target inclination as a fraction of the reachable
+/// band (half the cases), and the launch direction.
+fn targeting() -> impl Strategy<Value = (Upper, Option<f64>, bool)> {
+    let closed = (prop::option::of(log_range(100.0, 3e5)), prop_oneof![Just(1.0), 0.2f64..=20.0], prop::bool::ANY)
+        .prop_map(|(engage_altitude_m, cycle_s, coast)| {
+            Upper::ClosedLoop(ClosedLoop { engage_altitude_m, cycle_s, coast })
+        });
+    (prop_oneof![3 => Just(Upper::Seed), 1 => closed], prop::option::of(0.0f64..=1.0), prop::bool::ANY)
 }
 
 /// Whether `guidance` commands a pitch below the vertical at lift-off from a
@@ -420,9 +439,16 @@ fn fly(c: &Case, tally: &mut Tally) -> Result<Flight, TestCaseError> {
         (false, true) => tally.note("case:pad above 0 m, pitched at lift-off"),
         (false, false) => {}
     }
+    let closed = matches!(c.mission.targeting.upper, Upper::ClosedLoop(_));
+    if closed {
+        tally.note("case:closed loop");
+    }
     match flight::simulate(&c.vehicle, &c.mission, &c.options) {
         Ok(f) => {
             tally.note(outcome_label(f.outcome));
+            if closed && f.guidance.is_some() {
+                tally.note("case:closed loop engaged");
+            }
             Ok(f)
         }
         Err(FlightError::Integrate(e @ IntegrateError::Unstable { .. }))

@@ -303,6 +303,76 @@ fn regress_segment_starting_below_ground_never_impacts() {
 }
 
 #[test]
+fn regress_a_dip_below_the_ground_inside_one_step_is_an_impact_there() {
+    // Fixed (was: the ground event is checked at the ends of each step, and a
+    // heavy first stage pitched 33° from a 2.9 km pad sank to the ground and
+    // below it and climbed back (its thrust-to-weight rising as it burns)
+    // inside one step at rtol 1e-4: both ends above the ground, no crossing
+    // seen. The burnout located inside that step then left the state 54 m
+    // underground, reported as an impact at -54 m and t = 67.7 s. Now the
+    // altitude events give their slope (the vertical speed), a step whose
+    // slopes turn from falling to rising near the ground is searched on its
+    // interpolant, and the impact is located where it happens: t = 63.3 s.)
+    // Found by the property tests with ASCENT_PROP_SEED=4 once they drew
+    // closed-loop targeting too (this case flies the seed's sequence).
+    let stage = |name: &str, dry_mass_kg: f64, propellant_kg: f64, mass_flow_kg_s: f64, sl: f64, vac: f64| Stage {
+        name: name.into(),
+        dry_mass_kg,
+        propellant_kg,
+        engines: vec![Engine { count: 1, mass_flow_kg_s, exhaust_velocity_sl_m_s: sl, exhaust_velocity_vac_m_s: vac }],
+        burns_with_next: false,
+        ignitions: None,
+    };
+    let v = Vehicle::new(
+        "dipper",
+        vec![
+            stage(
+                "s1",
+                10.0,
+                571_731.974_511_201_7,
+                8_447.488_812_608_737,
+                1_546.204_944_853_663_6,
+                1_719.556_275_237_756_6,
+            ),
+            stage("s2", 115_523.800_197_586, 10.0, 11_735.463_332_886_784, 500.0, 500.0),
+            stage("s3", 10.0, 482_798.311_170_046_45, 9_469.464_249_471_47, 500.0, 500.0),
+        ],
+        0.0,
+        Aero::constant(0.0, 0.0),
+    )
+    .unwrap();
+    let mut body = Body::kerbin();
+    body.atmosphere = Atmosphere::Vacuum;
+    let m = Mission {
+        body,
+        launch: LaunchSite {
+            latitude_rad: -0.098_055_516_358_710_9,
+            altitude_m: 2_856.031_905_955_099,
+            azimuth_rad: 0.0,
+        },
+        target: Target::circular(71_171_434.525_932_13),
+        guidance: Guidance::PitchTable {
+            axis: TableAxis::Altitude,
+            points: vec![(14_356.039_356_060_54, 0.574_031_172_947_847)],
+        },
+        throttle: ThrottleLimits::default(),
+        drag: false,
+        cutoff: Cutoff::Keplerian,
+        targeting: Default::default(),
+    };
+    let options =
+        Options { rtol: 1e-4, max_time_s: 315.565_951_925_901_2, sample_interval_s: None, ..Options::default() };
+    let f = flight::simulate(&v, &m, &options).unwrap();
+    assert_eq!(f.outcome, Outcome::Impact);
+    assert!(f.end_altitude_m.abs() < 1.0, "impact at {} m", f.end_altitude_m);
+    assert!(f.end_t_s < 64.0, "impact at t = {} s (the burnout is at 67.7 s)", f.end_t_s);
+    // The same flight at a tolerance tight enough to step through the dip.
+    let tight = flight::simulate(&v, &m, &Options { rtol: 1e-9, ..options }).unwrap();
+    assert_eq!(tight.outcome, Outcome::Impact);
+    assert!((tight.end_t_s - f.end_t_s).abs() < 0.5, "{} s against {} s at rtol 1e-9", f.end_t_s, tight.end_t_s);
+}
+
+#[test]
 fn regress_dv_residual_jumps_where_a_radial_flight_stops() {
     // Fixed (was: in dynamics.rs Segment::rhs() (line 475) the loss integrands use
     // v̂ = v/|v| (the net acceleration's direction below MIN_SPEED_M_S), so on a radial path
@@ -603,4 +673,67 @@ fn open_bug_throttle_limiter_chatter() {
     };
     let f = flight::simulate(&vehicle, &mission, &options);
     assert!(f.is_ok(), "{f:?}");
+}
+
+#[test]
+#[ignore = "fails until fixed: a sample 5.2 m below the ground at t = 58 s before the impact"]
+fn regress_a_sample_below_the_ground_before_a_late_impact() {
+    // Open (found by the property tests with ASCENT_PROP_SEED=11
+    // ASCENT_PROP_SCALE=40, outcome-consistent; on the code before the
+    // hidden-crossing search the same case went 27 m under, now 5.2 m): one
+    // stage on the rotating Earth, from a pad at 0 m, pitched 77° at lift-off
+    // with a thrust-to-weight ratio just above 1 at rtol 2.2e-8, so it
+    // skims the ground. The allowance is 1 m + 10·rtol·R = 2.4 m. Not yet
+    // diagnosed: a step whose end slopes both climb can still hide a dip
+    // (up, down, up inside it), which the slope test does not see.
+    let v = Vehicle::new(
+        "skimmer",
+        vec![Stage {
+            name: "s1".into(),
+            dry_mass_kg: 10.000000000000002,
+            propellant_kg: 37_965.592_622_442_4,
+            engines: vec![
+                Engine {
+                    count: 1,
+                    mass_flow_kg_s: 111.429_679_153_607_96,
+                    exhaust_velocity_sl_m_s: 2_573.270_385_958_463_5,
+                    exhaust_velocity_vac_m_s: 2_744.798_267_313_416_5,
+                },
+                Engine {
+                    count: 1,
+                    mass_flow_kg_s: 34.453_623_279_305_03,
+                    exhaust_velocity_sl_m_s: 500.0,
+                    exhaust_velocity_vac_m_s: 500.0,
+                },
+            ],
+            burns_with_next: false,
+            ignitions: None,
+        }],
+        0.0,
+        Aero::constant(0.0, 0.0),
+    )
+    .unwrap();
+    let m = Mission {
+        body: Body::earth(),
+        launch: LaunchSite {
+            latitude_rad: -0.253_520_294_732_812,
+            altitude_m: 0.0,
+            azimuth_rad: 10.372_220_113_384_055,
+        },
+        target: Target::circular(1.0),
+        guidance: Guidance::PitchTable { axis: TableAxis::Altitude, points: vec![(0.0, 1.343_120_862_354_418_9)] },
+        throttle: ThrottleLimits::default(),
+        drag: false,
+        cutoff: Cutoff::Keplerian,
+        targeting: Default::default(),
+    };
+    let options = Options {
+        rtol: 2.193_805_968_775_263e-8,
+        max_time_s: 93.157_854_887_428_95,
+        sample_interval_s: Some(0.5),
+        ..Options::default()
+    };
+    let f = flight::simulate(&v, &m, &options).unwrap();
+    let allowed = 1.0 + 10.0 * options.rtol * m.body.radius_m;
+    assert!(lowest_altitude(&f) >= -allowed, "{} m below the ground", -lowest_altitude(&f));
 }

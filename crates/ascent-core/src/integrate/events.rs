@@ -14,6 +14,10 @@ pub(super) struct EventState {
     pub(super) g: Vec<f64>,
     /// g_i at the end of the step being checked.
     pub(super) g_new: Vec<f64>,
+    /// dg_i/dt at the last accepted point and at the end of the step (NaN
+    /// where the problem does not know it).
+    pub(super) slope: Vec<f64>,
+    pub(super) slope_new: Vec<f64>,
     /// Tolerance on the located times, s.
     pub(super) time_tolerance_s: f64,
 }
@@ -29,8 +33,9 @@ impl EventState {
     ) -> EventState {
         let n = p.event_count();
         let g: Vec<f64> = (0..n).map(|i| p.event_with_derivative(i, t, y, dy)).collect();
+        let slope: Vec<f64> = (0..n).map(|i| p.event_slope(i, t, y, dy).unwrap_or(f64::NAN)).collect();
         stats.event_evaluations += n as u64;
-        EventState { g, g_new: vec![0.0; n], time_tolerance_s }
+        EventState { g, g_new: vec![0.0; n], slope, slope_new: vec![f64::NAN; n], time_tolerance_s }
     }
 
     /// Number of event functions.
@@ -50,12 +55,16 @@ impl EventState {
         for (i, gn) in self.g_new.iter_mut().enumerate() {
             *gn = p.event_with_derivative(i, t, y, dy);
         }
+        for (i, sn) in self.slope_new.iter_mut().enumerate() {
+            *sn = p.event_slope(i, t, y, dy).unwrap_or(f64::NAN);
+        }
         stats.event_evaluations += self.g_new.len() as u64;
     }
 
     /// Make the values in `g_new` the accepted ones.
     pub(super) fn advance(&mut self) {
         std::mem::swap(&mut self.g, &mut self.g_new);
+        std::mem::swap(&mut self.slope, &mut self.slope_new);
     }
 }
 
@@ -197,15 +206,130 @@ pub(super) fn check_events<const N: usize, P: Problem<N>>(
     ev.evaluate_new(p, t1, y1, f1, stats);
     for i in 0..ev.n() {
         let (g_old, g_now) = (ev.g[i], ev.g_new[i]);
-        if let Some(rising) = crossing(p.event_direction(i), g_old, g_now) {
+        let direction = p.event_direction(i);
+        let found = if let Some(rising) = crossing(direction, g_old, g_now) {
+            Some((rising, t1, g_now))
+        } else {
+            hidden_crossing(p, i, direction, (g_old, g_now), (ev.slope[i], ev.slope_new[i]), dense, stats)
+        };
+        if let Some((rising, b, gb)) = found {
             let d = dense.get(stats);
-            let t = locate(p, i, d, rising, t0, g_old, t1, g_now, ev.time_tolerance_s, stats)?;
+            let t = locate(p, i, d, rising, t0, g_old, b, gb, ev.time_tolerance_s, stats)?;
             if best.is_none_or(|(_, tb)| t < tb) {
                 best = Some((i, t));
             }
         }
     }
     Ok(best)
+}
+
+/// Largest number of event evaluations spent looking for a crossing hidden
+/// inside one step.
+const HIDDEN_MAX_ITERATIONS: u32 = 24;
+
+/// A crossing of event `index` between two step ends that are both on its
+/// near side: when the slopes at the ends say the function turned inside
+/// the step toward the far side and back (falling: g ≥ 0 at both ends, g'
+/// from < 0 to > 0; rising the mirror image), search the turn on the
+/// interpolant. Returns (rising, a time on the far side, g there), the
+/// bracket's far end for [`locate`] from the step's start. Found by random
+/// vehicles: a heavy, pitched stage sinking 54 m below the ground and
+/// climbing back within one step at rtol 1e-4, the impact never seen.
+fn hidden_crossing<const N: usize, P: Problem<N>>(
+    p: &P,
+    index: usize,
+    direction: Direction,
+    g: (f64, f64),
+    slopes: (f64, f64),
+    dense: &mut LazyDense<N>,
+    stats: &mut Stats,
+) -> Option<(bool, f64, f64)> {
+    let (a, b) = (dense.dense.t_start(), dense.dense.t_end());
+    let sigma = turn_toward_far_side(direction, g, slopes, b - a)?;
+    let d = dense.get(stats);
+    let mut y = [0.0; N];
+    let mut value = |t: f64, stats: &mut Stats| {
+        d.eval(t, &mut y);
+        stats.event_evaluations += 1;
+        p.event(index, t, &y)
+    };
+    // From rest (slope 0 at the start: every lift-off), one look just after
+    // the start: moving away from the far side there, a single turn cannot
+    // bring it back across, and the search is spared.
+    if slopes.0 == 0.0 && sigma * value(a + 1e-3 * (b - a), stats) >= sigma * g.0 {
+        return None;
+    }
+    far_side_of_turn(sigma, a, b, value, stats).map(|(t, gt)| (sigma < 0.0, t, gt))
+}
+
+/// Whether a step of length `h` whose ends are both on the near side of an
+/// event (`g` at its ends, `slopes` dg/dt there, NaN if unknown) turns
+/// toward the far side inside: Some(σ), σ = +1 for a dip (falling: g ≥ 0 at
+/// both ends, g' from ≤ 0 to > 0), −1 for a hump (rising). Only a turn that
+/// could reach the far side at the rates seen at the ends counts: the
+/// nearer end within (|g'₀| + |g'₁|)·h of zero (the circularisation burn's
+/// vertical speed turning 80 km up does not).
+pub(super) fn turn_toward_far_side(
+    direction: Direction,
+    (g0, g1): (f64, f64),
+    (s0, s1): (f64, f64),
+    h: f64,
+) -> Option<f64> {
+    let falls = matches!(direction, Direction::Falling | Direction::Either);
+    let rises = matches!(direction, Direction::Rising | Direction::Either);
+    // (A zero slope at the start counts: a vehicle lifting off from rest
+    // at the ground's height that sinks before it climbs.)
+    let dip = falls && g0 >= 0.0 && g1 >= 0.0 && s0 <= 0.0 && s1 > 0.0;
+    let hump = rises && g0 <= 0.0 && g1 <= 0.0 && s0 >= 0.0 && s1 < 0.0;
+    if !(dip || hump) || g0.abs().min(g1.abs()) > (s0.abs() + s1.abs()) * h {
+        return None;
+    }
+    Some(if dip { 1.0 } else { -1.0 })
+}
+
+/// Golden-section search over [a, b] for the extremum of g toward the far
+/// side (minimising σ·g), stopping at the first value on it: Some((t, g(t)))
+/// with σ·g(t) < 0, or None once the turn is bracketed to a thousandth of
+/// the step (near a turn the function is flat: what is left is a graze).
+pub(super) fn far_side_of_turn(
+    sigma: f64,
+    mut a: f64,
+    mut b: f64,
+    mut value: impl FnMut(f64, &mut Stats) -> f64,
+    stats: &mut Stats,
+) -> Option<(f64, f64)> {
+    const INV_PHI: f64 = 0.618_033_988_749_894_9;
+    let width = b - a;
+    let mut c = b - INV_PHI * (b - a);
+    let mut e = a + INV_PHI * (b - a);
+    let (mut fc, mut fe) = (sigma * value(c, stats), sigma * value(e, stats));
+    for _ in 0..HIDDEN_MAX_ITERATIONS {
+        for (t, f) in [(c, fc), (e, fe)] {
+            if f < 0.0 {
+                return Some((t, sigma * f));
+            }
+            if !f.is_finite() {
+                return None;
+            }
+        }
+        if b - a < 1e-3 * width {
+            break;
+        }
+        if fc < fe {
+            b = e;
+            e = c;
+            fe = fc;
+            c = b - INV_PHI * (b - a);
+            fc = sigma * value(c, stats);
+        } else {
+            a = c;
+            c = e;
+            fc = fe;
+            e = a + INV_PHI * (b - a);
+            fe = sigma * value(e, stats);
+        }
+    }
+    None
 }
 
 /// After an accepted step whose events `hit` were checked by
@@ -270,11 +394,22 @@ pub(super) fn finish_step<const N: usize, P: Problem<N>>(
     let hit = check_events(p, ev, dense, (y1, f1), stats)?;
     if let Some((index, te)) = hit {
         let short = te - t;
-        if *redo < MAX_KINK_REDOS && p.event_is_kink(index) && short < 0.9 * h && short > 1e-9 * h.max(1e-9) {
+        let redo_step = short * 1.000_001 + 4.0 * f64::EPSILON * t.abs().max(1.0);
+        // A kink within a few ulps of the step's start cannot be stepped to
+        // (the redone step would underflow: found by the property tests, a
+        // q-limit at rtol 1e-13 located 9e-15 s past t): the step is taken
+        // and stops at it, straddling it by less than the step could.
+        let resolvable = redo_step > 16.0 * f64::EPSILON * t.abs().max(1.0);
+        if *redo < MAX_KINK_REDOS
+            && p.event_is_kink(index)
+            && short < 0.9 * h
+            && short > 1e-9 * h.max(1e-9)
+            && resolvable
+        {
             control.redone();
             *redo += 1;
             stats.rejected_steps += 1;
-            return Ok(Next::Redo(short * 1.000_001 + 4.0 * f64::EPSILON * t.abs().max(1.0)));
+            return Ok(Next::Redo(redo_step));
         }
     }
     *redo = 0;

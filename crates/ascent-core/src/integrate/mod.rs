@@ -89,6 +89,17 @@ pub trait Problem<const N: usize> {
     fn event_with_derivative(&self, index: usize, t: f64, y: &[f64; N], _dy: &[f64; N]) -> f64 {
         self.event(index, t, y)
     }
+    /// The rate of change dg/dt of event `index` at (t, y) where f(t, y) =
+    /// `dy`, or a positive multiple close to it (its sign decides, its size
+    /// only screens out turns far from zero), if the problem knows it
+    /// (`None`: unknown, the default). With it,
+    /// a step whose ends are both on the near side of an event but whose
+    /// slopes say the function turned inside it (a dip toward the ground
+    /// and back between two step ends) is searched for a crossing hidden
+    /// between them.
+    fn event_slope(&self, _index: usize, _t: f64, _y: &[f64; N], _dy: &[f64; N]) -> Option<f64> {
+        None
+    }
     /// Which crossings of event `index` stop the solution.
     fn event_direction(&self, _index: usize) -> Direction {
         Direction::Either
@@ -398,6 +409,50 @@ mod tests {
             let mut y = [0.0; 4];
             dense.eval(self.t_want, &mut y);
             self.held = Some(y);
+        }
+    }
+
+    /// y'' = 1.6 from y = 1, y' = −2: y dips to −0.25 at t = 1.25 and is back
+    /// at 1 at t = 2.5. The event y = 0 (falling, slope y').
+    struct Dip {
+        slope: bool,
+    }
+
+    impl Problem<2> for Dip {
+        fn rhs(&self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+            dy[0] = y[1];
+            dy[1] = 1.6;
+        }
+        fn event_count(&self) -> usize {
+            1
+        }
+        fn event(&self, _i: usize, _t: f64, y: &[f64; 2]) -> f64 {
+            y[0]
+        }
+        fn event_direction(&self, _i: usize) -> Direction {
+            Direction::Falling
+        }
+        fn event_slope(&self, _i: usize, _t: f64, y: &[f64; 2], _dy: &[f64; 2]) -> Option<f64> {
+            self.slope.then_some(y[1])
+        }
+    }
+
+    #[test]
+    fn a_crossing_hidden_inside_one_step_is_found_from_the_slopes() {
+        for method in [Method::DormandPrince45, Method::DormandPrince853, Method::Rk4 { step_s: 2.5 }] {
+            // A quadratic is integrated exactly: the first step is the whole
+            // 2.5 s, both of its ends at y = 1.
+            let s =
+                Settings { method, rtol: 1e-9, atol: [1e-9; 2], max_step_s: 2.5, initial_step_s: 2.5, max_steps: 1000 };
+            let y0 = [1.0, -2.0];
+            let first_root = (2.0 - 0.8f64.sqrt()) / 1.6;
+            let mut st = Stats::default();
+            let stop = solve(&Dip { slope: true }, 0.0, &y0, 10.0, &s, &mut st, &mut |_| {}).unwrap();
+            assert_eq!(stop.event, Some(0), "{method:?}");
+            assert!((stop.t - first_root).abs() < 1e-9, "{method:?}: {} vs {first_root}", stop.t);
+            // Without the slope the dip goes unseen (what the slope is for).
+            let blind = solve(&Dip { slope: false }, 0.0, &y0, 10.0, &s, &mut Stats::default(), &mut |_| {}).unwrap();
+            assert_eq!(blind.event, None, "{method:?}");
         }
     }
 

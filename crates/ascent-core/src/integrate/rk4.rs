@@ -2,7 +2,7 @@
 //! event location by re-stepping (the root finder on τ ↦ g(RK4 step of length τ)).
 
 use super::dense::{Interpolant, ROWS};
-use super::events::{crossing, far_end, find, EventState};
+use super::events::{crossing, far_end, far_side_of_turn, find, turn_toward_far_side, EventState};
 use super::{all_finite, lin, Dense, IntegrateError, Observer, Problem, Settings, Stats, Stop, EVENT_TIME_TOLERANCE_S};
 use crate::roots::Bracket;
 
@@ -93,8 +93,24 @@ pub(super) fn rk4<const N: usize, P: Problem<N>>(
         ev.evaluate_new(p, t_new, &y1, &f1, stats);
         let mut hit: Option<(usize, f64, bool)> = None;
         for i in 0..ev.n() {
-            if let Some(rising) = crossing(p.event_direction(i), ev.g[i], ev.g_new[i]) {
-                let tau = rk4_locate(p, i, rising, t, &y, &k1, h, &weights, stats)?;
+            let direction = p.event_direction(i);
+            let found = match crossing(direction, ev.g[i], ev.g_new[i]) {
+                Some(rising) => Some((rising, h)),
+                // Both ends on the near side but the slopes turning toward
+                // the far side (a dip to the ground and back): search the RK4
+                // solution itself, sub-step by sub-step, for a far-side point.
+                None => turn_toward_far_side(direction, (ev.g[i], ev.g_new[i]), (ev.slope[i], ev.slope_new[i]), h)
+                    .and_then(|sigma| {
+                        let value = |tau: f64, stats: &mut Stats| {
+                            let (ye, _) = rk4_step(p, t, &y, &k1, tau, &weights, stats);
+                            stats.event_evaluations += 1;
+                            p.event(i, t + tau, &ye)
+                        };
+                        far_side_of_turn(sigma, 0.0, h, value, stats).map(|(tau, _)| (sigma < 0.0, tau))
+                    }),
+            };
+            if let Some((rising, within)) = found {
+                let tau = rk4_locate(p, i, rising, t, &y, &k1, within, &weights, stats)?;
                 if hit.is_none_or(|(_, best, _)| tau < best) {
                     hit = Some((i, tau, rising));
                 }
