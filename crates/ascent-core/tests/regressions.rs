@@ -737,3 +737,73 @@ fn regress_a_sample_below_the_ground_before_a_late_impact() {
     let allowed = 1.0 + 10.0 * options.rtol * m.body.radius_m;
     assert!(lowest_altitude(&f) >= -allowed, "{} m below the ground", -lowest_altitude(&f));
 }
+
+#[test]
+fn regress_a_kink_a_few_ulps_past_the_step_start_is_not_redone_into_an_underflow() {
+    // Fixed (was: a q-limited powered apex at rtol 1e-13 chattered at the
+    // dynamic-pressure limit, each kink located a little further on, until
+    // one lay 9e-15 s past the step's start: the step redone to end just past
+    // it was shorter than 8 ulps of t and the flight failed with "step size
+    // underflow at t = 69.81 s". A kink that close is now taken inside the
+    // step. Found by the property tests (dv-residual-converges, seed 8).)
+    let stage = |name: &str, dry_mass_kg: f64, propellant_kg: f64, engines: Vec<Engine>| Stage {
+        name: name.into(),
+        dry_mass_kg,
+        propellant_kg,
+        engines,
+        burns_with_next: false,
+        ignitions: None,
+    };
+    let engine = |count: u32, mass_flow_kg_s: f64, vac: f64| Engine {
+        count,
+        mass_flow_kg_s,
+        exhaust_velocity_sl_m_s: 500.0,
+        exhaust_velocity_vac_m_s: vac,
+    };
+    let v = Vehicle::new(
+        "chatter",
+        vec![
+            stage("s1", 10.0, 144_800.293_521_229_3, vec![engine(7, 413.667_333_220_782_6, 1_058.572_853_837_876_2)]),
+            stage(
+                "s2",
+                10.0,
+                10.0,
+                vec![
+                    engine(1, 67.568_660_118_828_8, 4_283.017_310_768_742),
+                    engine(1, 419.263_305_372_395_7, 553.600_150_472_177_1),
+                ],
+            ),
+            stage(
+                "s3",
+                9_008.244_761_554_854,
+                44_150.156_618_734_436,
+                vec![engine(1, 936.672_328_647_624_5, 556.550_910_016_397_9)],
+            ),
+        ],
+        0.0,
+        Aero::constant(0.0, 0.0),
+    )
+    .unwrap();
+    let m = Mission {
+        body: Body::kerbin().without_rotation(),
+        launch: LaunchSite {
+            latitude_rad: -24.909_543f64.to_radians(),
+            altitude_m: 2_460.772_917_826_812_3,
+            azimuth_rad: 109.809_14f64.to_radians(),
+        },
+        target: Target::circular(7_490.838_784_544_507),
+        guidance: Guidance::GravityTurn {
+            trigger: ascent_core::mission::KickTrigger::Speed(269.695_460_317_257_1),
+            kick_angle_rad: 0.5f64.to_radians(),
+        },
+        throttle: ThrottleLimits { max_acceleration_g: None, max_dynamic_pressure_pa: Some(10_110.201_805_545_004) },
+        drag: false,
+        cutoff: Cutoff::FlatField,
+        targeting: Default::default(),
+    };
+    for rtol in [1e-11, 1e-12, 1e-13] {
+        let f = flight::simulate(&v, &m, &Options { rtol, ..Options::default() })
+            .unwrap_or_else(|e| panic!("rtol {rtol:e}: {e}"));
+        assert_eq!(f.outcome, Outcome::Impact, "rtol {rtol:e}");
+    }
+}
