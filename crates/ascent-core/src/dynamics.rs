@@ -600,6 +600,27 @@ impl Problem<STATE_LEN> for Segment<'_> {
         }
     }
 
+    /// The events one pass over the state: position, velocity and |r| once
+    /// for every altitude and apoapsis event (the others as
+    /// [`Problem::event_with_derivative`] gives them); the same values.
+    fn events_at(&self, t: f64, y: &State, dy: &State, g: &mut [f64], slopes: &mut [f64]) {
+        let (r, v) = (position(y), velocity(y));
+        let rn = r.norm();
+        let rv = r.dot(&v);
+        for (i, (gi, si)) in g.iter_mut().zip(slopes.iter_mut()).enumerate() {
+            let (value, slope) = match self.events.get(i) {
+                Some(&(EventKind::AltitudeUp(h) | EventKind::AltitudeDown(h))) => {
+                    (rn - self.radius_m - h, rv / self.radius_m)
+                }
+                Some(EventKind::Apoapsis) => (rv, f64::NAN),
+                Some(_) => (self.event_with_derivative(i, t, y, dy), f64::NAN),
+                None => (1.0, f64::NAN),
+            };
+            *gi = value;
+            *si = slope;
+        }
+    }
+
     /// The altitude events' slope: the vertical speed r·v/|r| as r·v/R, the
     /// same within the altitude's fraction of R (no square root per event
     /// and step), so a dip toward the ground and back inside one step is
@@ -652,7 +673,15 @@ mod tests {
             seg.cd_area_m2 = 0.8;
             seg.on_pad = on_pad;
             seg.mass_floor_kg = 1_000.0;
-            seg.events = vec![EventKind::EccentricityMinimum, EventKind::MaxQ, EventKind::Apoapsis];
+            seg.events = vec![
+                EventKind::EccentricityMinimum,
+                EventKind::MaxQ,
+                EventKind::Apoapsis,
+                EventKind::AltitudeDown(-0.001),
+                EventKind::AltitudeUp(70_000.0),
+                EventKind::PeriapsisReaches { radius_m: body.radius_m + 80_000.0 },
+                EventKind::Time(100.0),
+            ];
             for k in 0..200 {
                 let f = k as f64;
                 let alt = 500.0 * f;
@@ -663,10 +692,16 @@ mod tests {
                 let mut dy = [0.0; STATE_LEN];
                 let t = 2.0 * f;
                 seg.rhs(t, &y, &mut dy);
-                for i in 0..seg.events.len() {
+                let n = seg.events.len();
+                let (mut all, mut slopes) = (vec![0.0; n], vec![0.0; n]);
+                seg.events_at(t, &y, &dy, &mut all, &mut slopes);
+                for i in 0..n {
                     let plain = seg.event(i, t, &y);
                     let with = seg.event_with_derivative(i, t, &y, &dy);
                     assert_eq!(plain.to_bits(), with.to_bits(), "event {i} at {alt} m: {plain} vs {with}");
+                    assert_eq!(plain.to_bits(), all[i].to_bits(), "events_at {i} at {alt} m: {plain} vs {}", all[i]);
+                    let slope = seg.event_slope(i, t, &y, &dy).unwrap_or(f64::NAN);
+                    assert_eq!(slope.to_bits(), slopes[i].to_bits(), "slope {i} at {alt} m");
                 }
             }
         }

@@ -32,8 +32,8 @@ impl EventState {
         stats: &mut Stats,
     ) -> EventState {
         let n = p.event_count();
-        let g: Vec<f64> = (0..n).map(|i| p.event_with_derivative(i, t, y, dy)).collect();
-        let slope: Vec<f64> = (0..n).map(|i| p.event_slope(i, t, y, dy).unwrap_or(f64::NAN)).collect();
+        let (mut g, mut slope) = (vec![0.0; n], vec![f64::NAN; n]);
+        p.events_at(t, y, dy, &mut g, &mut slope);
         stats.event_evaluations += n as u64;
         EventState { g, g_new: vec![0.0; n], slope, slope_new: vec![f64::NAN; n], time_tolerance_s }
     }
@@ -52,12 +52,7 @@ impl EventState {
         dy: &[f64; N],
         stats: &mut Stats,
     ) {
-        for (i, gn) in self.g_new.iter_mut().enumerate() {
-            *gn = p.event_with_derivative(i, t, y, dy);
-        }
-        for (i, sn) in self.slope_new.iter_mut().enumerate() {
-            *sn = p.event_slope(i, t, y, dy).unwrap_or(f64::NAN);
-        }
+        p.events_at(t, y, dy, &mut self.g_new, &mut self.slope_new);
         stats.event_evaluations += self.g_new.len() as u64;
     }
 

@@ -100,6 +100,18 @@ pub trait Problem<const N: usize> {
     fn event_slope(&self, _index: usize, _t: f64, _y: &[f64; N], _dy: &[f64; N]) -> Option<f64> {
         None
     }
+    /// Every event function and its slope at (t, y) where f(t, y) = `dy`,
+    /// into `g` and `slopes` (NaN where unknown), as
+    /// [`Problem::event_with_derivative`] and [`Problem::event_slope`] give
+    /// them one by one (the default). A problem may work out what its events
+    /// share (the position's norm, say) once instead of once per event; the
+    /// values must be the same.
+    fn events_at(&self, t: f64, y: &[f64; N], dy: &[f64; N], g: &mut [f64], slopes: &mut [f64]) {
+        for (i, (gi, si)) in g.iter_mut().zip(slopes.iter_mut()).enumerate() {
+            *gi = self.event_with_derivative(i, t, y, dy);
+            *si = self.event_slope(i, t, y, dy).unwrap_or(f64::NAN);
+        }
+    }
     /// Which crossings of event `index` stop the solution.
     fn event_direction(&self, _index: usize) -> Direction {
         Direction::Either
