@@ -4,7 +4,6 @@
 
 use crate::cli::bad;
 use crate::export;
-use crate::output;
 use crate::simulate;
 use crate::tune::TuneArgs;
 use crate::units;
@@ -68,18 +67,7 @@ pub fn run(args: &PayloadArgs) -> Result<()> {
     }
     let vehicle = &loaded.file.vehicle;
     // Refused before any work when it cannot be written or is the input.
-    let out = match &sim.output {
-        Some(path) => Some(output::create(path, sim.mission.vehicle.as_deref())?),
-        None => None,
-    };
-    let plot = match &sim.plot {
-        Some(path) => {
-            Some(simulate::plot::open(path, sim.output.as_deref(), sim.mission.vehicle.as_deref(), &loaded, &mission)?)
-        }
-        None => None,
-    };
-    let plot_to_stdout = sim.plot.as_ref().is_some_and(|p| p.as_os_str() == "-");
-    let to_stdout = out.as_ref().is_some_and(|o| o.path().as_os_str() == "-") || plot_to_stdout;
+    let simulate::Outputs { file: out, plot, to_stdout } = sim.open_outputs(&loaded, &mission)?;
     let search = match payload::payload(vehicle, &mission, &options) {
         Ok(s) => s,
         Err(PayloadError::Tune(TuneError::Flight(FlightError::Mission(e)))) => {
@@ -122,10 +110,5 @@ pub fn run(args: &PayloadArgs) -> Result<()> {
         o.write_all(text.as_bytes()).with_context(|| format!("cannot write {shown}"))?;
         o.commit()?;
     }
-    if to_stdout {
-        output::write_stderr(summary.as_bytes());
-        Ok(())
-    } else {
-        output::write_stdout(summary.as_bytes())
-    }
+    simulate::print_summary(&summary, to_stdout)
 }

@@ -185,21 +185,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         return bad(format!("option {e}"));
     }
     let vehicle = &loaded.file.vehicle;
-    // Open the output before the flight: a path that cannot be written (or
-    // is the vehicle file) is refused before any work, and nothing is left
-    // there if the flight fails.
-    let output = match &args.output {
-        Some(path) => Some(output::create(path, args.mission.vehicle.as_deref())?),
-        None => None,
-    };
-    let csv_to_stdout = output.as_ref().is_some_and(|o| o.path().as_os_str() == "-");
-    let mut plot = match &args.plot {
-        Some(path) => {
-            Some(plot::open(path, args.output.as_deref(), args.mission.vehicle.as_deref(), &loaded, &mission)?)
-        }
-        None => None,
-    };
-    let plot_to_stdout = args.plot.as_ref().is_some_and(|p| p.as_os_str() == "-");
+    let Outputs { file: output, mut plot, to_stdout } = args.open_outputs(&loaded, &mission)?;
     let shown = output.as_ref().map(|o| o.path().display().to_string()).unwrap_or_default();
     let cannot_write = |e: std::io::Error| anyhow::Error::new(e).context(format!("cannot write {shown}"));
     // Samples are made at the interval whether or not a CSV is written (the
@@ -241,7 +227,42 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         p.finish(&flight)?;
     }
     let text = summary(args, &loaded, &mission, &flight, highlights, args.output.is_some(), None)?;
-    if csv_to_stdout || plot_to_stdout {
+    print_summary(&text, to_stdout)
+}
+
+/// The outputs of a flying command (`simulate`, `tune`, `payload`): `-o`
+/// and `--plot`, opened by [`SimulateArgs::open_outputs`].
+pub struct Outputs {
+    /// `-o FILE`.
+    pub file: Option<output::Output>,
+    /// `--plot FILE.svg`.
+    pub plot: Option<plot::Plot>,
+    /// Whether either goes to stdout (the summary then goes to stderr).
+    pub to_stdout: bool,
+}
+
+impl SimulateArgs {
+    /// Open `-o` and `--plot` before any work: a path that cannot be
+    /// written (or is the vehicle file, or the other output) is refused
+    /// first, and nothing is left there if the work fails.
+    pub fn open_outputs(&self, loaded: &Loaded, mission: &Mission) -> Result<Outputs> {
+        let input = self.mission.vehicle.as_deref();
+        let file = match &self.output {
+            Some(path) => Some(output::create(path, input)?),
+            None => None,
+        };
+        let plot = match &self.plot {
+            Some(path) => Some(plot::open(path, self.output.as_deref(), input, loaded, mission)?),
+            None => None,
+        };
+        let dash = |p: &Option<PathBuf>| p.as_ref().is_some_and(|p| p.as_os_str() == "-");
+        Ok(Outputs { file, plot, to_stdout: dash(&self.output) || dash(&self.plot) })
+    }
+}
+
+/// The summary on stdout, or on stderr when an output took stdout.
+pub fn print_summary(text: &str, to_stdout: bool) -> Result<()> {
+    if to_stdout {
         output::write_stderr(text.as_bytes());
         Ok(())
     } else {

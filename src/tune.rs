@@ -4,7 +4,6 @@
 
 use crate::cli::{bad, bad_flag};
 use crate::export::{text, vehicle_file};
-use crate::output;
 use crate::simulate::{self, SimulateArgs};
 use crate::units;
 use anyhow::{Context, Result};
@@ -85,19 +84,8 @@ pub fn run(args: &TuneArgs) -> Result<()> {
     }
     let vehicle = &loaded.file.vehicle;
     // Refused before any work when it cannot be written or is the input.
-    let out = match &sim.output {
-        Some(path) => Some(output::create(path, sim.mission.vehicle.as_deref())?),
-        None => None,
-    };
-    // `--plot`: the tuned flight's page, refused (like `-o`) before any work.
-    let mut plot = match &sim.plot {
-        Some(path) => {
-            Some(simulate::plot::open(path, sim.output.as_deref(), sim.mission.vehicle.as_deref(), &loaded, &mission)?)
-        }
-        None => None,
-    };
-    let plot_to_stdout = sim.plot.as_ref().is_some_and(|p| p.as_os_str() == "-");
-    let to_stdout = out.as_ref().is_some_and(|o| o.path().as_os_str() == "-") || plot_to_stdout;
+    // `-o` and `--plot` (the tuned flight's page), refused before any work.
+    let simulate::Outputs { file: out, mut plot, to_stdout } = sim.open_outputs(&loaded, &mission)?;
     let tuning = match tune::tune(vehicle, &mission, &options) {
         Ok(t) => t,
         Err(TuneError::Flight(FlightError::Mission(e))) => return bad(format!("{}: mission: {e}", loaded.source)),
@@ -134,10 +122,5 @@ pub fn run(args: &TuneArgs) -> Result<()> {
         o.write_all(text.as_bytes()).with_context(|| format!("cannot write {shown}"))?;
         o.commit()?;
     }
-    if to_stdout {
-        output::write_stderr(summary.as_bytes());
-        Ok(())
-    } else {
-        output::write_stdout(summary.as_bytes())
-    }
+    simulate::print_summary(&summary, to_stdout)
 }
