@@ -74,9 +74,7 @@ fn the_file_keys_select_the_closed_loop_and_the_plane() {
     // A bad mode: exit 2 with the file, field and value.
     let bad = text.replace("mode = \"closed-loop\"", "mode = \"peg\"");
     std::fs::write(&path, &bad).expect("writes");
-    let out = ascent().args(["simulate", "--json", path.to_str().unwrap()]).output().expect("runs");
-    assert_eq!(out.status.code(), Some(2));
-    let e: Value = serde_json::from_slice(&out.stdout).expect("a JSON error");
+    let e = crate::json_refusal(ascent().args(["simulate", "--json", path.to_str().unwrap()]));
     assert_eq!(e["field"], "mission.upper.mode");
     assert_eq!(e["value"], "peg");
     let _ = std::fs::remove_dir_all(&dir);

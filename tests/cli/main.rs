@@ -26,3 +26,11 @@ pub fn ascent() -> Command {
 pub fn repo(path: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
 }
+
+/// Run `cmd`, which must refuse with exit code 2, and return the JSON error
+/// object it printed on stdout (`--json`).
+pub fn json_refusal(cmd: &mut Command) -> serde_json::Value {
+    let out = cmd.output().expect("runs");
+    assert_eq!(out.status.code(), Some(2), "stderr: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("one JSON error object on stdout")
+}

@@ -125,9 +125,7 @@ fn fails_with(toml: &str, parts: &[&str], field: &str, line: u64) {
     for part in parts {
         assert!(stderr.contains(part), "{part:?} not in {stderr}");
     }
-    let out = ascent().args(["montecarlo", "--json", "--dispersions", p, "-n", "3", "--seed", "1"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let j = crate::json_refusal(ascent().args(["montecarlo", "--json", "--dispersions", p, "-n", "3", "--seed", "1"]));
     assert_eq!(j["file"], p);
     assert_eq!(j["field"], field);
     assert_eq!(j["line"], line);

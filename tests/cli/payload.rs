@@ -119,16 +119,13 @@ fn bad_input_exits_2_naming_file_field_and_value() {
     for (args, want) in cases {
         ascent().args(*args).assert().code(2).stderr(predicate::str::contains(*want));
     }
-    let out = ascent().current_dir(repo("")).args(["payload", "--json", "tests/bad/bad-cutoff.toml"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let e: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let e =
+        crate::json_refusal(ascent().current_dir(repo("")).args(["payload", "--json", "tests/bad/bad-cutoff.toml"]));
     assert_eq!(e["kind"], "input");
     assert_eq!(e["file"], "tests/bad/bad-cutoff.toml");
     assert_eq!(e["field"], "mission.cutoff");
     assert!(e["value"].is_string());
-    let out = ascent().args(["payload", "--json", "--max-tunes", "1"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let e: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let e = crate::json_refusal(ascent().args(["payload", "--json", "--max-tunes", "1"]));
     assert_eq!(e["field"], "--max-tunes");
     assert_eq!(e["value"], "1");
 }

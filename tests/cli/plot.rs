@@ -153,9 +153,7 @@ fn the_plot_output_is_refused_where_the_csv_is() {
         .stdout(predicate::str::is_empty())
         .stderr(predicate::str::contains("the CSV already goes to stdout"));
     // With --json the refusal is one JSON object naming the flag.
-    let out = ascent().current_dir(dir.path()).args(["simulate", "--json", "--plot", "d"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let e: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let e = crate::json_refusal(ascent().current_dir(dir.path()).args(["simulate", "--json", "--plot", "d"]));
     assert_eq!((e["kind"].as_str(), e["field"].as_str()), (Some("input"), Some("--plot")), "{e}");
     // Nothing was written by any refused run.
     let mut names: Vec<String> =

@@ -558,9 +558,7 @@ fn json_errors_name_the_field_and_value_the_user_wrote() {
     let bad = dir.path().join("big.toml");
     let text = fs::read_to_string(zmap()).unwrap().replace("diameter_m = 5.14", "diameter_m = -3.0");
     fs::write(&bad, text).unwrap();
-    let out = ascent().arg("simulate").arg("--json").arg(&bad).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let e: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let e = crate::json_refusal(ascent().arg("simulate").arg("--json").arg(&bad));
     assert_eq!(e["field"], "aero.diameter_m", "{e}");
     assert_eq!(e["value"], "-3.0", "{e}"); // as written
     assert!(e["line"].as_u64().is_some() && e["column"].as_u64().is_some(), "{e}");

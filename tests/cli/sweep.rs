@@ -93,9 +93,7 @@ fn an_unknown_field_is_bad_input_listing_the_fields() {
                 .and(predicate::str::contains("payload.mass_kg"))
                 .and(predicate::str::contains("stage.NAME with NAME one of boosters, core, upper, kick")),
         );
-    let out = ascent().args(["sweep", "--json", "--vary", "stage.nope.dry_mass_kg=1:2:3"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let j = crate::json_refusal(ascent().args(["sweep", "--json", "--vary", "stage.nope.dry_mass_kg=1:2:3"]));
     assert_eq!(j["kind"], "input");
     assert_eq!(j["field"], "--vary");
     assert_eq!(j["value"], "stage.nope.dry_mass_kg=1:2:3");

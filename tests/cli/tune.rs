@@ -136,16 +136,12 @@ fn bad_input_exits_2_naming_file_field_and_value() {
         ascent().args(*args).assert().code(2).stderr(predicate::str::contains(*want));
     }
     // A bad vehicle file: its message, exit 2, as JSON with file, field and value.
-    let out = ascent().current_dir(repo("")).args(["tune", "--json", "tests/bad/bad-cutoff.toml"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let e: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let e = crate::json_refusal(ascent().current_dir(repo("")).args(["tune", "--json", "tests/bad/bad-cutoff.toml"]));
     assert_eq!(e["kind"], "input");
     assert_eq!(e["file"], "tests/bad/bad-cutoff.toml");
     assert_eq!(e["field"], "mission.cutoff");
     assert!(e["value"].is_string());
-    let out = ascent().args(["tune", "--json", "--tolerance", "-1km"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let e: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let e = crate::json_refusal(ascent().args(["tune", "--json", "--tolerance", "-1km"]));
     assert_eq!(e["field"], "--tolerance");
     assert_eq!(e["value"], "-1000");
 }
