@@ -3,17 +3,16 @@
 //! library target) on the samples of real Z-MAP flights.
 //!
 //! `cargo bench --bench csv` — time per batch of rows into a reused
-//! in-memory buffer (criterion also prints rows/s), for the current writer,
-//! the one before its last pass (`csv_before.rs`) and the csv-crate writer
-//! (`csv_baseline.rs`), on the drag-on flight (the figure of record) and
-//! on the default flight; divide by the row counts it prints.
+//! in-memory buffer (criterion also prints rows/s), for the current writer
+//! and the csv-crate writer it replaced (`csv_baseline.rs`, the reference
+//! of every pass in BENCHMARKS.md), on the drag-on flight (the figure of
+//! record) and on the default flight; divide by the row counts it prints.
 
 #[allow(dead_code, unused_imports)]
 #[path = "../src/export/csv.rs"]
 mod csv_writer;
 
 mod csv_baseline;
-mod csv_before;
 
 use ascent_core::file;
 use ascent_core::flight::{simulate, Sample};
@@ -37,35 +36,28 @@ macro_rules! bench_writer {
     };
 }
 
-/// The three writers on one flight's samples, after checking that they
-/// write the same bytes.
+/// Both writers on one flight's samples, after checking that they write the
+/// same bytes.
 fn flight_rows(
     group: &mut BenchmarkGroup<'_, criterion::measurement::WallTime>,
     flight: &str,
     samples: &[Sample],
     names: &[String],
-    with_csv_crate: bool,
 ) {
     let mut a = csv_writer::TelemetryWriter::new(Vec::new(), names.to_vec());
     let mut b = csv_baseline::TelemetryWriter::new(Vec::new(), names.to_vec());
-    let mut c = csv_before::TelemetryWriter::new(Vec::new(), names.to_vec());
     for s in samples {
         a.write_row(s).expect("writes to memory");
         b.write_row(s).expect("writes to memory");
-        c.write_row(s).expect("writes to memory");
     }
     let a = a.finish().expect("flushes");
     assert_eq!(a, b.finish().expect("flushes"));
-    assert_eq!(a, c.finish().expect("flushes"));
     eprintln!("{flight}: {} rows per batch", samples.len());
     group.throughput(Throughput::Elements(samples.len() as u64));
     let names = names.to_vec();
     let out = &mut Vec::with_capacity(1 << 20);
     bench_writer!(group, format!("rows of {flight}"), csv_writer, samples, names, out);
-    bench_writer!(group, format!("rows of {flight}, writer before"), csv_before, samples, names, out);
-    if with_csv_crate {
-        bench_writer!(group, format!("rows of {flight}, writer before (csv crate)"), csv_baseline, samples, names, out);
-    }
+    bench_writer!(group, format!("rows of {flight}, writer before (csv crate)"), csv_baseline, samples, names, out);
 }
 
 fn rows(c: &mut Criterion) {
@@ -75,9 +67,9 @@ fn rows(c: &mut Criterion) {
     let mut mission = z.mission.clone();
     mission.drag = true;
     let f = simulate(&z.vehicle, &mission, &Options::default()).expect("the flight runs");
-    flight_rows(&mut group, "a Z-MAP flight (drag on, 1 Hz)", &f.samples, &names, true);
+    flight_rows(&mut group, "a Z-MAP flight (drag on, 1 Hz)", &f.samples, &names);
     let f = simulate(&z.vehicle, &z.mission, &Options::default()).expect("the flight runs");
-    flight_rows(&mut group, "the default Z-MAP flight (1 Hz)", &f.samples, &names, false);
+    flight_rows(&mut group, "the default Z-MAP flight (1 Hz)", &f.samples, &names);
     group.finish();
 }
 
