@@ -14,8 +14,9 @@ pub(super) struct EventState {
     pub(super) g: Vec<f64>,
     /// g_i at the end of the step being checked.
     pub(super) g_new: Vec<f64>,
-    /// dg_i/dt at the last accepted point and at the end of the step (NaN
-    /// where the problem does not know it).
+    /// The slopes of g_i ([`Problem::event_slope`]) at the last accepted
+    /// point and at the end of the step (NaN where the problem does not
+    /// know them).
     pub(super) slope: Vec<f64>,
     pub(super) slope_new: Vec<f64>,
     /// Tolerance on the located times, s.
