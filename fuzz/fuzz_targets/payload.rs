@@ -1,0 +1,37 @@
+//! Any bytes: if they are UTF-8 and load as a vehicle file, a bounded
+//! `ascent payload` search of it (3 tunes of 8 flights, each at most 2e4 s)
+//! must return (a search or a `PayloadError`), never panic, and both must
+//! format.
+#![no_main]
+
+use ascent_core::file;
+use ascent_core::mission::Options;
+use ascent_core::studies::payload::{payload, PayloadOptions};
+use ascent_core::studies::tune::{TuneOptions, MIN_FLIGHTS};
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let Ok(f) = file::load_str(text) else {
+        return;
+    };
+    let options = PayloadOptions {
+        max_tunes: 3,
+        tune: TuneOptions {
+            max_flights: MIN_FLIGHTS,
+            solver: Options { max_time_s: 2e4, ..Options::default() },
+            ..TuneOptions::default()
+        },
+        ..PayloadOptions::default()
+    };
+    match payload(&f.vehicle, &f.mission, &options) {
+        Ok(p) => {
+            let _ = format!("{p:?}");
+        }
+        Err(e) => {
+            let _ = e.to_string();
+        }
+    }
+});

@@ -1,0 +1,31 @@
+//! Any bytes: if they are UTF-8 and load as a vehicle file, a bounded
+//! `ascent tune` of it (16 flights of at most 2e4 s each) must return (a
+//! tuning or a `TuneError`), never panic, and both must format.
+#![no_main]
+
+use ascent_core::file;
+use ascent_core::mission::Options;
+use ascent_core::studies::tune::{tune, TuneOptions};
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let Ok(f) = file::load_str(text) else {
+        return;
+    };
+    let options = TuneOptions {
+        max_flights: 16,
+        solver: Options { max_time_s: 2e4, ..Options::default() },
+        ..TuneOptions::default()
+    };
+    match tune(&f.vehicle, &f.mission, &options) {
+        Ok(t) => {
+            let _ = format!("{t:?}");
+        }
+        Err(e) => {
+            let _ = e.to_string();
+        }
+    }
+});
