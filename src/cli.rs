@@ -1,6 +1,8 @@
-//! What both commands share: loading the vehicle file, the mission flags, and
-//! the "bad input" error that exits with code 2.
+//! What the commands share: reading input files (the vehicle file, the
+//! dispersions file) safely, the mission flags, and the "bad input" error
+//! that exits with code 2.
 
+use crate::output;
 use crate::units;
 use anyhow::Result;
 use ascent_core::body::PRESETS;
@@ -135,32 +137,11 @@ pub struct Loaded {
 }
 
 /// Read and validate the vehicle file (or the embedded default; `-` is
-/// standard input). Only a regular file is read, and at most
-/// [`MAX_VEHICLE_BYTES`] of it: a directory, device or FIFO is refused before
-/// anything is read from it.
+/// standard input), with [`read_input`].
 pub fn load(path: Option<&Path>) -> Result<Loaded> {
     let (text, source) = match path {
         None => (file::ZMAP_TOML.to_string(), "embedded zmap.toml".to_string()),
-        Some(p) => {
-            let (bytes, shown) = if p.as_os_str() == "-" {
-                let mut bytes = Vec::new();
-                let stdin = std::io::stdin().lock();
-                if let Err(e) = stdin.take(MAX_VEHICLE_BYTES + 1).read_to_end(&mut bytes) {
-                    return bad_file("stdin", format!("stdin: cannot read: {e}"));
-                }
-                (bytes, "stdin".to_string())
-            } else {
-                let shown = p.display().to_string();
-                (read_regular(p, &shown)?, shown)
-            };
-            if bytes.len() as u64 > MAX_VEHICLE_BYTES {
-                return bad_file(&shown, too_big(&shown));
-            }
-            match String::from_utf8(bytes) {
-                Ok(t) => (t, shown),
-                Err(_) => return bad_file(&shown, format!("{shown}: not UTF-8 text")),
-            }
-        }
+        Some(p) => read_input(p, &VEHICLE_FILE)?,
     };
     match file::load_str(&text) {
         Ok(f) => Ok(Loaded { file: f, source, text }),
@@ -176,18 +157,87 @@ pub fn load(path: Option<&Path>) -> Result<Loaded> {
     }
 }
 
+/// A kind of input file: what it is called and the most it may hold.
+pub struct InputKind {
+    /// `vehicle file`.
+    pub what: &'static str,
+    /// The flag that names it (`--dispersions`), or `None` for the vehicle argument.
+    pub flag: Option<&'static str>,
+    /// The most it may hold, bytes (a multiple of 1 MiB).
+    pub max_bytes: u64,
+}
+
+/// The vehicle file.
+pub const VEHICLE_FILE: InputKind = InputKind { what: "vehicle file", flag: None, max_bytes: MAX_VEHICLE_BYTES };
+
+/// The text of an input file (`-`: standard input) and the name to show for
+/// it. Only a regular file is read, and at most `kind.max_bytes` of it: a
+/// directory, device or FIFO is refused before anything is read from it
+/// (opened non-blocking and checked again once open, so a FIFO swapped in
+/// meanwhile cannot hang the run). The file is claimed as an input
+/// ([`output::claim_input`]): no output of the run may be it. Standard
+/// input is read once: a second input `-` is refused.
+pub fn read_input(p: &Path, kind: &InputKind) -> Result<(String, String)> {
+    let (bytes, shown) = if p.as_os_str() == "-" {
+        if let Some(first) = output::stdin_input() {
+            let flag = kind.flag.unwrap_or("VEHICLE");
+            return bad_flag(
+                flag,
+                "-",
+                format!(
+                    "{flag} -: standard input is already read as the {first}; give the {} as a file",
+                    kind.what
+                ),
+            );
+        }
+        let mut bytes = Vec::new();
+        let stdin = std::io::stdin().lock();
+        if let Err(e) = stdin.take(kind.max_bytes + 1).read_to_end(&mut bytes) {
+            return bad_file("stdin", format!("stdin: cannot read: {e}"));
+        }
+        output::claim_input(kind.what, "stdin", None);
+        (bytes, "stdin".to_string())
+    } else {
+        let shown = p.display().to_string();
+        (read_regular(p, &shown, kind)?, shown)
+    };
+    if bytes.len() as u64 > kind.max_bytes {
+        return bad_file(&shown, too_big(&shown, kind));
+    }
+    match String::from_utf8(bytes) {
+        Ok(t) => Ok((t, shown)),
+        Err(_) => bad_file(&shown, format!("{shown}: not UTF-8 text")),
+    }
+}
+
+/// Refuse, before anything is read, more than one of `inputs` (each its
+/// flag, or `VEHICLE` for the vehicle argument, and path) being `-`:
+/// standard input can be read only once.
+pub fn one_stdin(inputs: &[(&str, Option<&Path>)]) -> Result<()> {
+    let dashes: Vec<&str> =
+        inputs.iter().filter(|(_, p)| p.is_some_and(|p| p.as_os_str() == "-")).map(|(f, _)| *f).collect();
+    if let [first, second, ..] = dashes[..] {
+        return bad_flag(
+            second,
+            "-",
+            format!("{second} - and {first} -: standard input can be read only once; give one of them as a file"),
+        );
+    }
+    Ok(())
+}
+
 fn bad_file<T>(file: &str, message: String) -> Result<T> {
     Err(BadInput { message, file: Some(file.to_string()), ..BadInput::default() }.into())
 }
 
-fn too_big(shown: &str) -> String {
-    format!("{shown}: larger than {} MiB, the most a vehicle file may hold", MAX_VEHICLE_BYTES >> 20)
+fn too_big(shown: &str, kind: &InputKind) -> String {
+    format!("{shown}: larger than {} MiB, the most a {} may hold", kind.max_bytes >> 20, kind.what)
 }
 
 /// The bytes of a regular file, at most one more than the cap.
-fn read_regular(p: &Path, shown: &str) -> Result<Vec<u8>> {
+fn read_regular(p: &Path, shown: &str, kind: &InputKind) -> Result<Vec<u8>> {
     let not_regular = |m: &std::fs::Metadata| {
-        format!("{shown}: not a regular file ({}); give a vehicle file, or - for standard input", file_kind(m))
+        format!("{shown}: not a regular file ({}); give a {}, or - for standard input", file_kind(m), kind.what)
     };
     let meta = match std::fs::metadata(p) {
         Ok(m) => m,
@@ -196,8 +246,8 @@ fn read_regular(p: &Path, shown: &str) -> Result<Vec<u8>> {
     if !meta.is_file() {
         return bad_file(shown, not_regular(&meta));
     }
-    if meta.len() > MAX_VEHICLE_BYTES {
-        return bad_file(shown, too_big(shown));
+    if meta.len() > kind.max_bytes {
+        return bad_file(shown, too_big(shown, kind));
     }
     // Non-blocking, so that a FIFO swapped in since the check cannot hang the
     // open; the type is checked again on the opened file.
@@ -212,13 +262,14 @@ fn read_regular(p: &Path, shown: &str) -> Result<Vec<u8>> {
         Ok(f) => f,
         Err(e) => return bad_file(shown, format!("{shown}: cannot read: {e}")),
     };
-    match f.metadata() {
-        Ok(m) if m.is_file() => {}
+    let opened = match f.metadata() {
+        Ok(m) if m.is_file() => m,
         Ok(m) => return bad_file(shown, not_regular(&m)),
         Err(e) => return bad_file(shown, format!("{shown}: cannot read: {e}")),
-    }
+    };
+    output::claim_input(kind.what, shown, Some(&opened));
     let mut bytes = Vec::new();
-    if let Err(e) = f.take(MAX_VEHICLE_BYTES + 1).read_to_end(&mut bytes) {
+    if let Err(e) = f.take(kind.max_bytes + 1).read_to_end(&mut bytes) {
         return bad_file(shown, format!("{shown}: cannot read: {e}"));
     }
     Ok(bytes)

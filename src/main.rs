@@ -2,7 +2,8 @@
 //!
 //! A thin binary: it parses arguments, reads files, calls `ascent-core` and
 //! hands the results to a writer in `export`. Exit codes: 0 done, 2 bad input
-//! or usage, 1 anything else. With `--json`, an error is one JSON object on
+//! or usage, 141 stdout's reader went away (a broken pipe, quietly), 1
+//! anything else (a write error on stdout too, a closed stdout included). With `--json`, an error is one JSON object on
 //! stdout (see `export::json::ErrorObject`).
 
 mod budget;
@@ -62,6 +63,8 @@ fn command() -> clap::Command {
 }
 
 fn main() -> ExitCode {
+    // Before anything can open a file or take a signal (see `output`).
+    output::init();
     let cli = match command().try_get_matches().and_then(|m| Cli::from_arg_matches(&m)) {
         Ok(c) => c,
         Err(e) => return clap_error(&e),
@@ -97,6 +100,9 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // `ascent … | head`: the reader has what it wanted. Quietly, with the
+        // status of a run ended by SIGPIPE.
+        Err(e) if output::is_broken_pipe(&e) => ExitCode::from(BROKEN_PIPE),
         Err(e) => {
             let (code, obj) = match e.downcast_ref::<cli::BadInput>() {
                 Some(b) => (
@@ -119,6 +125,10 @@ fn main() -> ExitCode {
     }
 }
 
+/// The exit status of a run whose stdout pipe was closed by its reader
+/// (128 + SIGPIPE, what a shell shows for a program killed by SIGPIPE).
+const BROKEN_PIPE: u8 = 141;
+
 /// Help, version and usage errors from clap. Help and version go to stdout
 /// and must arrive (a full disk is an error, a closed pipe is not); a usage
 /// error exits 2, as one JSON object on stdout when `--json` was given.
@@ -127,6 +137,7 @@ fn clap_error(e: &clap::Error) -> ExitCode {
         let text = e.render().to_string();
         return match output::write_stdout(text.as_bytes()) {
             Ok(()) => ExitCode::SUCCESS,
+            Err(err) if output::is_broken_pipe(&err) => ExitCode::from(BROKEN_PIPE),
             Err(err) => {
                 output::write_stderr(format!("error: {}\n", chain(&err)).as_bytes());
                 ExitCode::from(1)

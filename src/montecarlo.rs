@@ -4,14 +4,14 @@
 //! standard deviation and percentiles of the final orbit and propellant
 //! margin, outcome counts) in flat memory.
 
-use crate::cli::{bad_flag, BadInput};
+use crate::cli::BadInput;
 use crate::export::campaign::CampaignSummary;
 use crate::output;
 use crate::sweep::{fly, plot, CampaignArgs};
 use anyhow::{Context, Result};
 use ascent_core::studies::batch::{load_dispersions, MonteCarlo, MAX_FLIGHTS};
 use clap::Args;
-use std::io::{Read, Write};
+use std::io::Write;
 use std::path::PathBuf;
 
 /// The most a dispersions file may hold, bytes.
@@ -47,44 +47,17 @@ pub struct MonteCarloArgs {
     pub summary_json: Option<PathBuf>,
 }
 
-fn bad_file<T>(file: &str, message: String) -> Result<T> {
-    Err(BadInput { message, file: Some(file.to_string()), ..BadInput::default() }.into())
-}
-
-/// The dispersions file's text: a regular file of at most [`MAX_DISPERSIONS_BYTES`].
-fn read(path: &std::path::Path) -> Result<String> {
-    let shown = path.display().to_string();
-    let meta = match std::fs::metadata(path) {
-        Ok(m) => m,
-        Err(e) => return bad_file(&shown, format!("{shown}: cannot read: {e}")),
-    };
-    if !meta.is_file() {
-        return bad_file(&shown, format!("{shown}: not a regular file"));
-    }
-    let f = match std::fs::File::open(path) {
-        Ok(f) => f,
-        Err(e) => return bad_file(&shown, format!("{shown}: cannot read: {e}")),
-    };
-    let mut bytes = Vec::new();
-    if let Err(e) = f.take(MAX_DISPERSIONS_BYTES + 1).read_to_end(&mut bytes) {
-        return bad_file(&shown, format!("{shown}: cannot read: {e}"));
-    }
-    if bytes.len() as u64 > MAX_DISPERSIONS_BYTES {
-        return bad_file(&shown, format!("{shown}: larger than 1 MiB, the most a dispersions file may hold"));
-    }
-    match String::from_utf8(bytes) {
-        Ok(t) => Ok(t),
-        Err(_) => bad_file(&shown, format!("{shown}: not UTF-8 text")),
-    }
-}
+/// The dispersions file, read as the vehicle file is (`-`: standard input).
+const DISPERSIONS_FILE: crate::cli::InputKind =
+    crate::cli::InputKind { what: "dispersions file", flag: Some("--dispersions"), max_bytes: MAX_DISPERSIONS_BYTES };
 
 /// Run `ascent montecarlo`.
 pub fn run(args: &MonteCarloArgs) -> Result<()> {
     let c = &args.campaign;
+    crate::cli::one_stdin(&[("VEHICLE", c.mission.vehicle.as_deref()), ("--dispersions", Some(&args.dispersions))])?;
     let loaded = c.mission.load()?;
     let mission = c.mission.mission(&loaded)?;
-    let shown = args.dispersions.display().to_string();
-    let text = read(&args.dispersions)?;
+    let (text, shown) = crate::cli::read_input(&args.dispersions, &DISPERSIONS_FILE)?;
     let dispersions = load_dispersions(&text, &loaded.file.vehicle, &mission).map_err(|e| BadInput {
         message: format!("{shown}: {e}"),
         file: Some(shown.clone()),
@@ -95,19 +68,11 @@ pub fn run(args: &MonteCarloArgs) -> Result<()> {
     })?;
     let mc = MonteCarlo::new(dispersions, args.seed, args.flights)
         .map_err(|e| BadInput { message: e.to_string(), ..BadInput::default() })?;
-    if let (Some(j), Some(p)) = (&args.summary_json, &c.plot) {
-        if (j.as_os_str() == "-" && p.as_os_str() == "-") || output::same_file(j, p) {
-            let shown = p.display().to_string();
-            return bad_flag(
-                "--plot",
-                &shown,
-                format!("--plot {shown}: is also the JSON summary's output (--summary-json)"),
-            );
-        }
-    }
-    // The JSON summary's output is opened before any flight, as the CSV's.
+    // Every output claimed (checked against the inputs and each other)
+    // before any is created; the JSON summary's opened before any flight.
+    crate::sweep::claim_outputs(c, false)?;
     let json_out = match &args.summary_json {
-        Some(p) => Some(output::create(p, c.mission.vehicle.as_deref())?),
+        Some(p) => Some(output::create_for(p, output::SUMMARY_JSON)?),
         None => None,
     };
     let mut summary = CampaignSummary::default();

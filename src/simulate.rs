@@ -185,7 +185,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         return bad(format!("option {e}"));
     }
     let vehicle = &loaded.file.vehicle;
-    let Outputs { file: output, mut plot, to_stdout } = args.open_outputs(&loaded, &mission)?;
+    let Outputs { file: output, mut plot, to_stdout } = args.open_outputs(&loaded, &mission, output::CSV)?;
     let shown = output.as_ref().map(|o| o.path().display().to_string()).unwrap_or_default();
     let cannot_write = |e: std::io::Error| anyhow::Error::new(e).context(format!("cannot write {shown}"));
     // Samples are made at the interval whether or not a CSV is written (the
@@ -242,17 +242,24 @@ pub struct Outputs {
 }
 
 impl SimulateArgs {
-    /// Open `-o` and `--plot` before any work: a path that cannot be
-    /// written (or is the vehicle file, or the other output) is refused
-    /// first, and nothing is left there if the work fails.
-    pub fn open_outputs(&self, loaded: &Loaded, mission: &Mission) -> Result<Outputs> {
-        let input = self.mission.vehicle.as_deref();
+    /// Open `-o` (whose contents are `role`'s: the CSV, or `tune`'s tuned
+    /// vehicle file) and `--plot` before any work. Both are claimed first
+    /// ([`output::claim`]): a path that is an input or the other output, or
+    /// cannot be written, is refused before anything is created, and nothing
+    /// is left there if the work fails.
+    pub fn open_outputs(&self, loaded: &Loaded, mission: &Mission, role: output::Role) -> Result<Outputs> {
+        if let Some(path) = &self.output {
+            output::claim(path, role)?;
+        }
+        if let Some(path) = &self.plot {
+            plot::claim(path)?;
+        }
         let file = match &self.output {
-            Some(path) => Some(output::create(path, input)?),
+            Some(path) => Some(output::create_for(path, role)?),
             None => None,
         };
         let plot = match &self.plot {
-            Some(path) => Some(plot::open(path, self.output.as_deref(), input, loaded, mission)?),
+            Some(path) => Some(plot::open(path, loaded, mission)?),
             None => None,
         };
         let dash = |p: &Option<PathBuf>| p.as_ref().is_some_and(|p| p.as_os_str() == "-");
@@ -289,27 +296,20 @@ pub mod plot {
         page: crate::export::plot::flight::FlightPlot,
     }
 
-    /// Check and open the plot's output.
-    pub fn open(
-        path: &Path,
-        csv: Option<&Path>,
-        input: Option<&Path>,
-        loaded: &Loaded,
-        mission: &Mission,
-    ) -> Result<Plot> {
-        let shown = path.display().to_string();
+    /// Claim the plot's output ([`output::claim`]; refused without the
+    /// `plot` feature).
+    pub fn claim(path: &Path) -> Result<()> {
         if !cfg!(feature = "plot") {
+            let shown = path.display().to_string();
             return bad_flag("--plot", &shown, "--plot: this ascent was built without its `plot` feature");
         }
-        if let Some(csv) = csv {
-            if csv.as_os_str() == "-" && path.as_os_str() == "-" {
-                return bad_flag("--plot", &shown, "--plot -: the CSV already goes to stdout (-o -)");
-            }
-            if output::same_file(path, csv) {
-                return bad_flag("--plot", &shown, format!("--plot {shown}: is also the CSV output (-o)"));
-            }
-        }
-        let out = output::create_for(path, input, "--plot", "--plot")?;
+        output::claim(path, output::PLOT)
+    }
+
+    /// Claim ([`claim`]) and open the plot's output.
+    pub fn open(path: &Path, loaded: &Loaded, mission: &Mission) -> Result<Plot> {
+        claim(path)?;
+        let out = output::create_for(path, output::PLOT)?;
         #[cfg(feature = "plot")]
         let page = {
             let vehicle = &loaded.file.vehicle;

@@ -114,21 +114,17 @@ pub fn fly(
         return Err(BadInput { message: format!("option {e}"), ..BadInput::default() }.into());
     }
     let range = args.range(variants.len());
-    let path = match (&args.output, default_stdout) {
-        (Some(p), _) => Some(p.clone()),
-        (None, true) => Some(PathBuf::from("-")),
-        (None, false) => None,
-    };
+    let path = claim_outputs(args, default_stdout)?;
     // Opened before any flight: a path that cannot be written is refused first.
     let out = match &path {
-        Some(p) => Some(output::create(p, args.mission.vehicle.as_deref())?),
+        Some(p) => Some(output::create_for(p, output::CSV)?),
         None => None,
     };
     let shown = path.as_ref().map(|p| p.display().to_string()).unwrap_or_default();
     let cannot_write = |e: std::io::Error| anyhow::Error::new(e).context(format!("cannot write {shown}"));
     // The plot's output too, refused like the CSV's.
     let mut page = match &args.plot {
-        Some(p) => Some(plot::open(p, path.as_deref(), args, loaded, mission, variants, range.clone(), campaign)?),
+        Some(p) => Some(plot::open(p, args, loaded, mission, variants, range.clone(), campaign)?),
         None => None,
     };
     let mut writer = out.map(CampaignWriter::new);
@@ -168,6 +164,32 @@ pub fn fly(
         p.finish()?;
     }
     Ok(range)
+}
+
+/// Claim the CSV's output (`-o`, or stdout when `default_stdout`) and the
+/// page's ([`output::claim`]) before any output is created: one that is an
+/// input or the other is refused. The CSV's path is returned.
+pub fn claim_outputs(args: &CampaignArgs, default_stdout: bool) -> Result<Option<PathBuf>> {
+    let path = match (&args.output, default_stdout) {
+        (Some(p), _) => Some(p.clone()),
+        (None, true) => Some(PathBuf::from("-")),
+        (None, false) => None,
+    };
+    if let Some(p) = &args.plot {
+        if !cfg!(feature = "plot") {
+            return bad_flag("--plot", p.display(), "--plot: this ascent was built without its `plot` feature");
+        }
+        if p.as_os_str() == "-" && args.output.is_none() && default_stdout {
+            return bad_flag("--plot", "-", "--plot -: the CSV already goes to stdout (sweep writes it there without -o)");
+        }
+    }
+    if let Some(p) = &path {
+        output::claim(p, output::CSV)?;
+    }
+    if let Some(p) = &args.plot {
+        output::claim(p, output::PLOT)?;
+    }
+    Ok(path)
 }
 
 /// Options of `ascent sweep`.
@@ -268,12 +290,10 @@ pub mod plot {
         MonteCarlo,
     }
 
-    /// Check and open the page's output: not the CSV's file, not stdout when
-    /// the CSV goes there (`csv` is `-` then), not the vehicle file.
-    #[allow(clippy::too_many_arguments)]
+    /// Open the page's output, claimed by [`super::claim_outputs`]: not the
+    /// CSV's file, not stdout when the CSV goes there, not an input.
     pub fn open(
         path: &Path,
-        csv: Option<&Path>,
         args: &CampaignArgs,
         loaded: &Loaded,
         mission: &Mission,
@@ -285,16 +305,8 @@ pub mod plot {
         if !cfg!(feature = "plot") {
             return bad_flag("--plot", &shown, "--plot: this ascent was built without its `plot` feature");
         }
-        if let Some(csv) = csv {
-            if csv.as_os_str() == "-" && path.as_os_str() == "-" {
-                let why = if args.output.is_some() { "(-o -)" } else { "(sweep writes it there without -o)" };
-                return bad_flag("--plot", &shown, format!("--plot -: the CSV already goes to stdout {why}"));
-            }
-            if output::same_file(path, csv) {
-                return bad_flag("--plot", &shown, format!("--plot {shown}: is also the CSV output (-o)"));
-            }
-        }
-        let out = output::create_for(path, args.mission.vehicle.as_deref(), "--plot", "--plot")?;
+        // Claimed with the CSV's output (`claim_outputs`).
+        let out = output::create_for(path, output::PLOT)?;
         #[cfg(feature = "plot")]
         {
             let (setup, swept) = setup(args, loaded, mission, variants, range, campaign);

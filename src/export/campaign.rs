@@ -105,7 +105,7 @@ impl<W: Write> CampaignWriter<W> {
 
     /// Flush and hand back the output.
     pub fn finish(self) -> io::Result<W> {
-        self.out.into_inner().map_err(|e| io::Error::other(e.to_string()))
+        self.out.into_inner().map_err(|e| e.into_error())
     }
 }
 

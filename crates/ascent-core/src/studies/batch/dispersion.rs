@@ -164,7 +164,7 @@ pub fn load_dispersions(text: &str, vehicle: &Vehicle, mission: &Mission) -> Res
                 Some(d.field.span()),
                 Some(here("field")),
                 Some(path.clone()),
-                format!("dispersion[{i}]: field = \"{e}\""),
+                format!("dispersion[{i}]: field = \"{}\": {}; fields: {}", e.path, e.reason, e.known),
             )
         })?;
         if out.iter().any(|o| o.field.as_str() == path) {
