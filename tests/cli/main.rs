@@ -6,6 +6,7 @@ mod errors;
 mod events;
 mod guidance;
 mod montecarlo;
+mod outputs;
 mod payload;
 mod plot;
 mod plot_off;

@@ -135,7 +135,7 @@ fn fails_with(toml: &str, parts: &[&str], field: &str, line: u64) {
 fn bad_dispersions_name_file_line_field_and_value() {
     fails_with(
         "[[dispersion]]\nfield = \"payload.mass\"\nkind = \"normal\"\nsigma = 1.0\n",
-        &["line 2, column 9", "dispersion[0]: field = \"payload.mass: unknown field"],
+        &["line 2, column 9", "dispersion[0]: field = \"payload.mass\": unknown field"],
         "dispersion[0].field",
         2,
     );

@@ -209,8 +209,12 @@ fn messages_name_the_users_path_not_a_temporary_file() {
         .args(["simulate", "-o"])
         .arg(&target)
         .assert()
-        .code(1)
-        .stderr(predicate::str::contains(format!("cannot create {}", target.display())))
+        .code(2)
+        .stderr(predicate::str::contains(format!(
+            "-o {}: no such directory {}",
+            target.display(),
+            dir.path().join("missing-dir").display()
+        )))
         .stderr(predicate::str::contains(".ascent-").not());
     ascent()
         .args(["simulate", "-o"])
@@ -319,7 +323,9 @@ fn a_closed_stderr_pipe_does_not_panic() {
     // `ascent simulate -o - 2>&1 | head -1`
     let script = "\"$0\" simulate -o - 2>&1 | head -1; exit ${PIPESTATUS[0]}";
     let out = Command::new("bash").arg("-c").arg(script).arg(bin()).output().unwrap();
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    // Ended by the broken pipe (141), quietly: no message reached the pipe.
+    assert_eq!(out.status.code(), Some(141), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 1);
     assert!(String::from_utf8_lossy(&out.stdout).starts_with(HEADER));
 
     // stderr a pipe whose reader is gone before anything is written.
@@ -547,9 +553,21 @@ fn json_errors_are_one_object_on_stdout() {
     assert_eq!(e["field"], "--output");
 
     let missing = dir.path().join("no/such/dir/out.csv");
-    let e = run(&["simulate".as_ref(), "--json".as_ref(), "-o".as_ref(), missing.as_os_str()], 1);
+    let e = run(&["simulate".as_ref(), "--json".as_ref(), "-o".as_ref(), missing.as_os_str()], 2);
+    assert_eq!((e["kind"].as_str(), e["field"].as_str()), (Some("input"), Some("--output")));
+    assert!(e["message"].as_str().unwrap().starts_with(&format!("-o {}: no such directory", missing.display())));
+    // A failure to create the file is exit 1.
+    let ro = dir.path().join("ro");
+    fs::create_dir(&ro).unwrap();
+    fs::set_permissions(&ro, fs::Permissions::from_mode(0o555)).unwrap();
+    let mut cmd = Command::new(bin());
+    cmd.args(["simulate", "--json", "-o"]).arg(ro.join("out.csv"));
+    let out = unprivileged(cmd, dir.path()).output().unwrap();
+    fs::set_permissions(&ro, fs::Permissions::from_mode(0o755)).unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let e: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(e["kind"], "failure");
-    assert!(e["message"].as_str().unwrap().starts_with(&format!("cannot create {}", missing.display())));
+    assert!(e["message"].as_str().unwrap().starts_with(&format!("cannot create {}", ro.join("out.csv").display())));
 }
 
 #[test]

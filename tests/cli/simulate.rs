@@ -133,7 +133,7 @@ fn flags_change_the_flight() {
 }
 
 #[test]
-fn a_closed_pipe_is_not_an_error() {
+fn a_closed_pipe_ends_the_run_quietly() {
     use std::io::Read;
     use std::process::{Command, Stdio};
     let mut child = Command::new(assert_cmd::cargo::cargo_bin("ascent"))
@@ -149,7 +149,9 @@ fn a_closed_pipe_is_not_an_error() {
     let mut err = String::new();
     child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
     let status = child.wait().unwrap();
-    assert!(status.success(), "status {status:?}, stderr {err}");
+    // The status of a run ended by SIGPIPE, and nothing said.
+    assert_eq!(status.code(), Some(141), "status {status:?}, stderr {err}");
+    assert!(err.is_empty(), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
 
