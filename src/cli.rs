@@ -184,10 +184,7 @@ pub fn read_input(p: &Path, kind: &InputKind) -> Result<(String, String)> {
             return bad_flag(
                 flag,
                 "-",
-                format!(
-                    "{flag} -: standard input is already read as the {first}; give the {} as a file",
-                    kind.what
-                ),
+                format!("{flag} -: standard input is already read as the {first}; give the {} as a file", kind.what),
             );
         }
         let mut bytes = Vec::new();

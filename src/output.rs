@@ -731,15 +731,15 @@ mod sys {
     pub fn process_is_gone(pid: u32) -> bool {
         let Ok(pid) = libc::pid_t::try_from(pid) else { return false };
         // SAFETY: signal 0 only checks that the process exists.
-        pid > 0
-            && unsafe { libc::kill(pid, 0) } == -1
-            && io::Error::last_os_error().raw_os_error() == Some(libc::ESRCH)
+        pid > 0 && unsafe { libc::kill(pid, 0) } == -1 && io::Error::last_os_error().raw_os_error() == Some(libc::ESRCH)
     }
 
     /// A regular file of this user that no process holds locked.
     pub fn unlocked_and_mine(path: &Path) -> bool {
-        let Ok(f) =
-            OpenOptions::new().read(true).custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK | libc::O_CLOEXEC).open(path)
+        let Ok(f) = OpenOptions::new()
+            .read(true)
+            .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK | libc::O_CLOEXEC)
+            .open(path)
         else {
             return false;
         };
@@ -816,7 +816,8 @@ mod tests {
     fn only_our_exact_temporary_names_are_recognised() {
         assert_eq!(temp_pid(&temp_name(4242, 7)), Some(4242));
         assert_eq!(temp_pid(".ascent-12-0.tmp"), Some(12));
-        for other in [".ascent-12.tmp", ".ascent-12-0.tmp.bak", "x.ascent-12-0.tmp", ".ascent--0.tmp", ".ascent-1a-0.tmp"]
+        for other in
+            [".ascent-12.tmp", ".ascent-12-0.tmp.bak", "x.ascent-12-0.tmp", ".ascent--0.tmp", ".ascent-1a-0.tmp"]
         {
             assert_eq!(temp_pid(other), None, "{other}");
         }

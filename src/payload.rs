@@ -67,7 +67,8 @@ pub fn run(args: &PayloadArgs) -> Result<()> {
     }
     let vehicle = &loaded.file.vehicle;
     // Refused before any work when it cannot be written or is the input.
-    let simulate::Outputs { file: out, plot, to_stdout } = sim.open_outputs(&loaded, &mission, crate::output::TUNED_VEHICLE)?;
+    let simulate::Outputs { file: out, plot, to_stdout } =
+        sim.open_outputs(&loaded, &mission, crate::output::TUNED_VEHICLE)?;
     let search = match payload::payload(vehicle, &mission, &options) {
         Ok(s) => s,
         Err(PayloadError::Tune(TuneError::Flight(FlightError::Mission(e)))) => {

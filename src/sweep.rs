@@ -180,7 +180,11 @@ pub fn claim_outputs(args: &CampaignArgs, default_stdout: bool) -> Result<Option
             return bad_flag("--plot", p.display(), "--plot: this ascent was built without its `plot` feature");
         }
         if p.as_os_str() == "-" && args.output.is_none() && default_stdout {
-            return bad_flag("--plot", "-", "--plot -: the CSV already goes to stdout (sweep writes it there without -o)");
+            return bad_flag(
+                "--plot",
+                "-",
+                "--plot -: the CSV already goes to stdout (sweep writes it there without -o)",
+            );
         }
     }
     if let Some(p) = &path {
@@ -314,7 +318,7 @@ pub mod plot {
         }
         #[cfg(not(feature = "plot"))]
         {
-            let _ = (loaded, mission, variants, range, campaign);
+            let _ = (args, loaded, mission, variants, range, campaign);
             Ok(Plot { out })
         }
     }

@@ -85,7 +85,8 @@ pub fn run(args: &TuneArgs) -> Result<()> {
     let vehicle = &loaded.file.vehicle;
     // Refused before any work when it cannot be written or is the input.
     // `-o` and `--plot` (the tuned flight's page), refused before any work.
-    let simulate::Outputs { file: out, mut plot, to_stdout } = sim.open_outputs(&loaded, &mission, crate::output::TUNED_VEHICLE)?;
+    let simulate::Outputs { file: out, mut plot, to_stdout } =
+        sim.open_outputs(&loaded, &mission, crate::output::TUNED_VEHICLE)?;
     let tuning = match tune::tune(vehicle, &mission, &options) {
         Ok(t) => t,
         Err(TuneError::Flight(FlightError::Mission(e))) => return bad(format!("{}: mission: {e}", loaded.source)),

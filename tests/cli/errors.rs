@@ -71,7 +71,12 @@ fn bad_flags_exit_2_with_a_message() {
 fn an_unwritable_output_fails_without_litter() {
     let dir = tempfile::tempdir().unwrap();
     let target = dir.path().join("missing-dir").join("out.csv");
-    ascent().args(["simulate", "-o"]).arg(&target).assert().code(2).stderr(predicate::str::contains("no such directory"));
+    ascent()
+        .args(["simulate", "-o"])
+        .arg(&target)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("no such directory"));
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
 

@@ -101,15 +101,24 @@ fn no_output_is_an_input_or_another_output_by_any_spelling() {
     refused(d, &mc(&["--plot", "p.svg", "--summary-json", "./p.svg"]), "is also the page output (--plot)");
     refused(d, &mc(&["-o", "-", "--summary-json", "-"]), "--summary-json -: the CSV already goes to stdout (-o -)");
     // Campaigns and flights alike.
-    refused(d, &["sweep", "v.toml", "--vary", "payload.mass_kg=1:2:2", "-o", "sub/../v.toml"], "this is the vehicle file");
+    refused(
+        d,
+        &["sweep", "v.toml", "--vary", "payload.mass_kg=1:2:2", "-o", "sub/../v.toml"],
+        "this is the vehicle file",
+    );
     // tune's and payload's -o is the tuned vehicle file, not a CSV.
     for command in ["tune", "payload"] {
-        let out = ascent().current_dir(d).args([command, "v.toml", "-o", "t.toml", "--plot", "t.toml"]).output().unwrap();
+        let out =
+            ascent().current_dir(d).args([command, "v.toml", "-o", "t.toml", "--plot", "t.toml"]).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{command}: {err}");
         assert!(err.contains("--plot t.toml: is also the tuned vehicle file output (-o)"), "{command}: {err}");
         assert!(!err.contains("CSV"), "{command}: {err}");
-        refused(d, &[command, "v.toml", "-o", "-", "--plot", "-"], "the tuned vehicle file already goes to stdout (-o -)");
+        refused(
+            d,
+            &[command, "v.toml", "-o", "-", "--plot", "-"],
+            "the tuned vehicle file already goes to stdout (-o -)",
+        );
         refused(d, &[command, "v.toml", "-o", "./v.toml"], "-o ./v.toml: this is the vehicle file v.toml");
     }
     // The vehicle file given on stdin is still the vehicle file.
@@ -139,8 +148,14 @@ fn a_missing_output_directory_is_bad_input() {
         (&["simulate", "-o", "nodir/x.csv"], "-o nodir/x.csv: no such directory nodir"),
         (&["simulate", "--plot", "nodir/x.svg"], "--plot nodir/x.svg: no such directory nodir"),
         (&["tune", "-o", "nodir/t.toml"], "-o nodir/t.toml: no such directory nodir"),
-        (&["sweep", "--vary", "payload.mass_kg=1:2:2", "-o", "nodir/a/b.csv"], "-o nodir/a/b.csv: no such directory nodir/a"),
-        (&[&MC[..], &["--seed", "1", "--summary-json", "nodir/s.json"]].concat(), "--summary-json nodir/s.json: no such directory nodir"),
+        (
+            &["sweep", "--vary", "payload.mass_kg=1:2:2", "-o", "nodir/a/b.csv"],
+            "-o nodir/a/b.csv: no such directory nodir/a",
+        ),
+        (
+            &[&MC[..], &["--seed", "1", "--summary-json", "nodir/s.json"]].concat(),
+            "--summary-json nodir/s.json: no such directory nodir",
+        ),
     ];
     for (args, says) in cases {
         refused(d, args, says);
@@ -206,7 +221,8 @@ fn dispersions_are_read_like_the_vehicle_file_and_from_stdin() {
 fn an_unknown_dispersed_field_is_quoted_whole() {
     let dir = campaign_dir();
     let d = dir.path();
-    fs::write(d.join("bad.toml"), "[[dispersion]]\nfield = \"payload.bogus_kg\"\nkind = \"normal\"\nsigma = 1.0\n").unwrap();
+    fs::write(d.join("bad.toml"), "[[dispersion]]\nfield = \"payload.bogus_kg\"\nkind = \"normal\"\nsigma = 1.0\n")
+        .unwrap();
     refused(
         d,
         &["montecarlo", "--dispersions", "bad.toml", "-n", "3", "--seed", "1"],
@@ -448,7 +464,8 @@ fn a_closed_stdout_is_a_write_error_with_exit_1() {
     let dir = campaign_dir();
     for args in EVERY_COMMAND {
         let script = "\"$0\" \"$@\" >&-";
-        let out = Command::new("bash").current_dir(dir.path()).arg("-c").arg(script).arg(bin()).args(args).output().unwrap();
+        let out =
+            Command::new("bash").current_dir(dir.path()).arg("-c").arg(script).arg(bin()).args(args).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
         assert_eq!(err.lines().count(), 1, "{args:?}: one line: {err}");
@@ -540,7 +557,8 @@ fn temporary_files_of_killed_runs_are_removed_by_the_next_run() {
     assert_eq!(left.len(), 1, "SIGKILL leaves its temporary file");
     // Names that are not exactly ours, or whose PID runs (this test's), stay.
     let me = std::process::id();
-    let keep = [format!(".ascent-{me}-0.tmp"), ".ascent-x-1.tmp".into(), format!("{}.keep", left[0]), "other.tmp".into()];
+    let keep =
+        [format!(".ascent-{me}-0.tmp"), ".ascent-x-1.tmp".into(), format!("{}.keep", left[0]), "other.tmp".into()];
     for k in &keep {
         fs::write(d.join(k), "keep").unwrap();
     }
