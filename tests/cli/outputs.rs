@@ -79,6 +79,7 @@ fn no_output_is_an_input_or_another_output_by_any_spelling() {
     let d = dir.path();
     fs::create_dir(d.join("sub")).unwrap();
     std::os::unix::fs::symlink("d.toml", d.join("dlink.toml")).unwrap();
+    std::os::unix::fs::symlink("v.toml", d.join("vlink.toml")).unwrap();
     fs::hard_link(d.join("d.toml"), d.join("dhard.toml")).unwrap();
     let before = names(d);
     let dispersions = fs::read(d.join("d.toml")).unwrap();
@@ -101,6 +102,12 @@ fn no_output_is_an_input_or_another_output_by_any_spelling() {
     refused(d, &mc(&["--plot", "p.svg", "--summary-json", "./p.svg"]), "is also the page output (--plot)");
     refused(d, &mc(&["-o", "-", "--summary-json", "-"]), "--summary-json -: the CSV already goes to stdout (-o -)");
     // Campaigns and flights alike.
+    refused(
+        d,
+        &["simulate", "-o", "x.csv", "--plot", "sub/../x.csv"],
+        "--plot sub/../x.csv: is also the CSV output (-o)",
+    );
+    refused(d, &["simulate", "v.toml", "--plot", "vlink.toml"], "--plot vlink.toml: this is the vehicle file v.toml");
     refused(
         d,
         &["sweep", "v.toml", "--vary", "payload.mass_kg=1:2:2", "-o", "sub/../v.toml"],
@@ -592,4 +599,34 @@ fn a_file_size_limit_fails_cleanly_instead_of_killing_the_run() {
     assert!(err.contains(&format!("cannot write {}", out.display())) && err.contains("File too large"), "{err}");
     assert_eq!(fs::read_to_string(&out).unwrap(), "old\n");
     assert_eq!(names(dir.path()), ["out.csv"]);
+}
+
+#[test]
+fn a_staged_output_waits_for_another_writers_lock() {
+    use std::os::fd::AsRawFd;
+    let dir = tempfile::tempdir().unwrap();
+    let (out, other) = (dir.path().join("out.csv"), dir.path().join("other.csv"));
+    fs::write(&out, old_content()).unwrap();
+    fs::hard_link(&out, &other).unwrap();
+    // Another writer holds the file.
+    let held = fs::File::open(&out).unwrap();
+    // SAFETY: flock on an open descriptor.
+    assert_eq!(unsafe { libc::flock(held.as_raw_fd(), libc::LOCK_EX) }, 0);
+    let mut child = Command::new(bin())
+        .current_dir(dir.path())
+        .args(["simulate", "-o", "out.csv"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // The flight takes well under a second; the copy-in waits for the lock.
+    std::thread::sleep(Duration::from_secs(3));
+    assert!(child.try_wait().unwrap().is_none(), "the run waits for the lock");
+    assert_eq!(fs::read(&other).unwrap(), old_content(), "nothing written meanwhile");
+    drop(held);
+    assert!(child.wait().unwrap().success());
+    let csv = fs::read_to_string(&other).unwrap();
+    assert!(csv.starts_with("t_s,phase,") && csv.ends_with('\n'));
+    assert_eq!(fs::read_to_string(&out).unwrap(), csv);
+    assert_eq!(names(dir.path()), ["other.csv", "out.csv"]);
 }
