@@ -54,8 +54,9 @@
 //! **Streams.** A write to stdout that fails is an error: a broken pipe
 //! ([`is_broken_pipe`]) makes `main` end the run quietly with status 141
 //! (128 + SIGPIPE, as a program killed by SIGPIPE); any other error, such
-//! as a stdout closed when the program started (`>&-`, noticed before the
-//! runtime points fd 1 at `/dev/null`), is one line on stderr and exit 1.
+//! as a stdout closed when the program started (`>&-`; noticed on Linux
+//! before the Rust runtime points fd 1 at `/dev/null`, so that no file
+//! opened later can become fd 1), is one line on stderr and exit 1.
 //! A closed or failing stderr has nowhere to report to and is ignored.
 //!
 //! Every message names the user's path, never the temporary file.
