@@ -412,11 +412,18 @@ fn forget_temp(tmp: &Path, remove: bool) {
     pending.retain(|p| p != tmp);
 }
 
+/// Point closed standard descriptors (fds 0, 1, 2) at `/dev/null`, noting
+/// which were closed, so that no file opened later becomes one of them. The
+/// binary runs it before `main`; [`init`] runs it again (idempotent).
+pub extern "C" fn standard_fds() {
+    sys::standard_fds();
+}
+
 /// Set up the process: note a stdout closed at start, install the cleanup
 /// of temporary files for SIGINT, SIGTERM and SIGHUP (those not ignored at
 /// start), and ignore SIGXFSZ (see the module's docs). First thing in `main`.
 pub fn init() {
-    sys::standard_fds();
+    standard_fds();
     if sys::CLOSED_AT_START.load(Ordering::Relaxed) & 2 != 0 {
         STDOUT_CLOSED.store(true, Ordering::Relaxed);
     }
@@ -624,11 +631,9 @@ mod sys {
         }
     }
 
-    // Before the runtime's own check (which reopens a closed fd 1 silently).
-    #[cfg(any(target_os = "linux", target_os = "android", target_os = "freebsd"))]
-    #[used]
-    #[link_section = ".init_array"]
-    static STANDARD_FDS: extern "C" fn() = standard_fds;
+    // The binary (src/main.rs) runs `standard_fds` from `.init_array`, before
+    // the runtime's own check (which reopens a closed fd 1 silently): a
+    // `#[used]` static in this library could be dropped by the linker.
 
     /// Whether `sig` was ignored (SIG_IGN) when the program started.
     pub fn ignored(sig: i32) -> bool {

@@ -1,0 +1,256 @@
+//! `ascent`'s command line as a library: the binary (`src/main.rs`) is
+//! [`main`]; the fuzz target `cli_args` parses and resolves arbitrary
+//! argument lists through [`resolve_args`] without touching a file.
+//!
+//! A thin layer: it parses arguments, reads files, calls `ascent-core` and
+//! hands the results to a writer in `export`. Exit codes: 0 done, 2 bad input
+//! or usage, 141 stdout's reader went away (a broken pipe, quietly), 1
+//! anything else (a write error on stdout too, a closed stdout included).
+//! With `--json`, an error is one JSON object on stdout (see
+//! `export::json::ErrorObject`).
+
+mod budget;
+mod cli;
+mod export;
+mod montecarlo;
+mod output;
+mod payload;
+mod simulate;
+mod sweep;
+mod tune;
+mod units;
+
+#[doc(hidden)]
+pub use output::standard_fds;
+
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
+use export::json::ErrorObject;
+use std::process::ExitCode;
+
+/// Rocket-ascent simulator: fly a staged launch vehicle from the pad of a
+/// spherical, optionally rotating planet to orbit, and budget its Δv.
+#[derive(Debug, Parser)]
+#[command(name = "ascent", version, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Fly the vehicle to orbit: telemetry CSV, final orbit, events and the Δv budget.
+    Simulate(simulate::SimulateArgs),
+    /// Before any flight: the Δv the vehicle has, what the target needs, margin, payload, staging.
+    Budget(budget::BudgetArgs),
+    /// Fly a grid of variants (--vary FIELD=START:STOP:N …) in parallel: one CSV row per flight.
+    Sweep(sweep::SweepArgs),
+    /// Fly N dispersed variants (--dispersions FILE -n N --seed S): per-flight CSV and a summary.
+    Montecarlo(montecarlo::MonteCarloArgs),
+    /// Tune the open-loop atmospheric phase for the target: the tuned flight, the tuning, `-o tuned.toml`.
+    Tune(tune::TuneArgs),
+    /// The largest payload the tuned ascent still puts into the target orbit, beside the budget's estimate.
+    Payload(payload::PayloadArgs),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// Print the manual page (roff), e.g. `ascent man | man -l -`.
+    Man,
+}
+
+/// The command line: the derived one, with `tune`'s `-o` described as the
+/// tuned vehicle file it writes (the flag is `simulate`'s, flattened).
+pub fn command() -> clap::Command {
+    Cli::command()
+        .mut_subcommand("tune", |c| c.mut_arg("output", |a| a.help(tune::OUTPUT_HELP).value_name("FILE")))
+        .mut_subcommand("payload", |c| c.mut_arg("output", |a| a.help(payload::OUTPUT_HELP).value_name("FILE")))
+}
+
+/// Parse an argument list (without the program's name) as the command line
+/// does, then resolve what needs no file: the mission flags against the
+/// embedded default vehicle (a vehicle path named on the line is not read),
+/// the mission's rules and the solver options. Nothing is read, written or
+/// flown. `Err` is the message the user would see (clap's, or the resolved
+/// layer's). For the fuzz target `cli_args`, which feeds it any bytes.
+pub fn resolve_args<I, T>(args: I) -> Result<(), String>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let argv = std::iter::once(std::ffi::OsString::from("ascent")).chain(args.into_iter().map(Into::into));
+    let cli = command()
+        .try_get_matches_from(argv)
+        .and_then(|m| Cli::from_arg_matches(&m))
+        .map_err(|e| e.render().to_string())?;
+    let embedded = cli::load(None).map_err(|e| chain(&e))?;
+    let resolved = |mission: &cli::MissionArgs, sim: Option<&simulate::SimulateArgs>| -> anyhow::Result<()> {
+        let mut m = mission.mission(&embedded)?;
+        if let Some(sim) = sim {
+            sim.apply(&mut m)?;
+            sim.options(true).validate().map_err(|e| anyhow::anyhow!("option {e}"))?;
+        }
+        m.validate().map_err(|e| anyhow::anyhow!("mission: {e}"))?;
+        Ok(())
+    };
+    let result = match &cli.command {
+        Command::Simulate(a) => resolved(&a.mission, Some(a)),
+        Command::Budget(a) => resolved(&a.mission, None),
+        Command::Sweep(a) => resolved(&a.campaign.mission, None),
+        Command::Montecarlo(a) => resolved(&a.campaign.mission, None),
+        Command::Tune(a) => resolved(&a.sim.mission, Some(&a.sim)),
+        Command::Payload(a) => resolved(&a.tune.sim.mission, Some(&a.tune.sim)),
+        Command::Completions { .. } | Command::Man => Ok(()),
+    };
+    result.map_err(|e| chain(&e))
+}
+
+/// The program: parse the process's arguments, run the command, map its
+/// result to the exit code.
+pub fn main() -> ExitCode {
+    // Before anything can open a file or take a signal (see `output`).
+    output::init();
+    let cli = match command().try_get_matches().and_then(|m| Cli::from_arg_matches(&m)) {
+        Ok(c) => c,
+        Err(e) => return clap_error(&e),
+    };
+    let json = match &cli.command {
+        Command::Simulate(a) => a.mission.json,
+        Command::Budget(a) => a.mission.json,
+        Command::Sweep(a) => a.campaign.mission.json,
+        Command::Montecarlo(a) => a.campaign.mission.json,
+        Command::Tune(a) => a.sim.mission.json,
+        Command::Payload(a) => a.tune.sim.mission.json,
+        _ => false,
+    };
+    let result = match &cli.command {
+        Command::Simulate(a) => simulate::run(a),
+        Command::Budget(a) => budget::run(a),
+        Command::Sweep(a) => sweep::run(a),
+        Command::Montecarlo(a) => montecarlo::run(a),
+        Command::Tune(a) => tune::run(a),
+        Command::Payload(a) => payload::run(a),
+        Command::Completions { shell } => {
+            let mut buf = Vec::new();
+            clap_complete::generate(*shell, &mut command(), "ascent", &mut buf);
+            output::write_stdout(&buf)
+        }
+        Command::Man => {
+            let mut buf = Vec::new();
+            match clap_mangen::Man::new(command()).render(&mut buf) {
+                Ok(()) => output::write_stdout(&buf),
+                Err(e) => Err(anyhow::Error::from(e).context("cannot render the manual page")),
+            }
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        // `ascent … | head`: the reader has what it wanted. Quietly, with the
+        // status of a run ended by SIGPIPE.
+        Err(e) if output::is_broken_pipe(&e) => ExitCode::from(BROKEN_PIPE),
+        Err(e) => {
+            let (code, obj) = match e.downcast_ref::<cli::BadInput>() {
+                Some(b) => (
+                    2,
+                    ErrorObject {
+                        kind: "input",
+                        file: b.file.clone(),
+                        line: b.line,
+                        column: b.column,
+                        field: b.field.clone(),
+                        value: b.value.clone(),
+                        message: b.message.clone(),
+                    },
+                ),
+                None => (1, ErrorObject { kind: "failure", message: chain(&e), ..ErrorObject::default() }),
+            };
+            report(json, &obj);
+            ExitCode::from(code)
+        }
+    }
+}
+
+/// The exit status of a run whose stdout pipe was closed by its reader
+/// (128 + SIGPIPE, what a shell shows for a program killed by SIGPIPE).
+const BROKEN_PIPE: u8 = 141;
+
+/// Help, version and usage errors from clap. Help and version go to stdout
+/// and must arrive (a full disk is an error, a closed pipe is not); a usage
+/// error exits 2, as one JSON object on stdout when `--json` was given.
+fn clap_error(e: &clap::Error) -> ExitCode {
+    if !e.use_stderr() {
+        let text = e.render().to_string();
+        return match output::write_stdout(text.as_bytes()) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(err) if output::is_broken_pipe(&err) => ExitCode::from(BROKEN_PIPE),
+            Err(err) => {
+                output::write_stderr(format!("error: {}\n", chain(&err)).as_bytes());
+                ExitCode::from(1)
+            }
+        };
+    }
+    let json = std::env::args_os().skip(1).any(|a| a == "--json");
+    if json {
+        let text = e.render().to_string();
+        let first = text.lines().next().unwrap_or("").trim_start_matches("error: ").to_string();
+        let context = |k| match e.get(k) {
+            Some(clap::error::ContextValue::String(v)) => Some(v.clone()),
+            _ => None,
+        };
+        report(
+            true,
+            &ErrorObject {
+                kind: "usage",
+                // `--dv <SPEED>` → `--dv`
+                field: context(clap::error::ContextKind::InvalidArg)
+                    .map(|a| a.split_whitespace().next().unwrap_or_default().to_string()),
+                value: context(clap::error::ContextKind::InvalidValue),
+                message: first,
+                ..ErrorObject::default()
+            },
+        );
+    } else {
+        let _ = e.print();
+    }
+    ExitCode::from(2)
+}
+
+/// Print an error: `error: message` on stderr, or the JSON object on stdout.
+fn report(json: bool, obj: &ErrorObject) {
+    if json && output::write_stdout(export::json::error(obj).as_bytes()).is_ok() {
+        return;
+    }
+    output::write_stderr(format!("error: {}\n", obj.message).as_bytes());
+}
+
+/// An error and its causes, `a: b: c`, leaving out a cause whose text the
+/// message before it already contains (`integration failed: X` caused by `X`).
+fn chain(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if out.contains(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::chain;
+
+    #[test]
+    fn a_cause_already_in_the_message_is_not_repeated() {
+        let inner = anyhow::anyhow!("non-finite at t = 0 s");
+        let e = inner.context("integration failed: non-finite at t = 0 s").context("simulation failed");
+        assert_eq!(chain(&e), "simulation failed: integration failed: non-finite at t = 0 s");
+        let e = anyhow::anyhow!("disk full").context("cannot write out.csv");
+        assert_eq!(chain(&e), "cannot write out.csv: disk full");
+    }
+}
