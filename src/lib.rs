@@ -84,9 +84,13 @@ where
         .try_get_matches_from(argv)
         .and_then(|m| Cli::from_arg_matches(&m))
         .map_err(|e| e.render().to_string())?;
-    let embedded = cli::load(None).map_err(|e| chain(&e))?;
+    // Loaded once per process: a fuzzer calls this millions of times.
+    static EMBEDDED: std::sync::OnceLock<Option<cli::Loaded>> = std::sync::OnceLock::new();
+    let Some(embedded) = EMBEDDED.get_or_init(|| cli::load(None).ok()) else {
+        return Err("the embedded vehicle file does not load".into());
+    };
     let resolved = |mission: &cli::MissionArgs, sim: Option<&simulate::SimulateArgs>| -> anyhow::Result<()> {
-        let mut m = mission.mission(&embedded)?;
+        let mut m = mission.mission(embedded)?;
         if let Some(sim) = sim {
             sim.apply(&mut m)?;
             sim.options(true).validate().map_err(|e| anyhow::anyhow!("option {e}"))?;
