@@ -230,3 +230,70 @@ fn a_bad_batch_is_an_error_not_a_row() {
     let mut first = |_: &batch::CampaignRow<'_>| ControlFlow::Break(());
     assert_eq!(batch::run(&z.vehicle, &z.mission, &Options::default(), &g, 0..2, 2, &mut first).unwrap(), 1);
 }
+
+/// A grid over τ that counts the flights it is asked to build.
+struct Counted {
+    grid: Grid,
+    built: std::sync::atomic::AtomicU64,
+}
+
+impl batch::Variants for Counted {
+    fn fields(&self) -> &[batch::FieldPath] {
+        self.grid.fields()
+    }
+    fn len(&self) -> u64 {
+        self.grid.len()
+    }
+    fn values(&self, index: u64, nominal: &[f64], out: &mut [f64]) -> Result<(), String> {
+        self.built.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        self.grid.values(index, nominal, out)
+    }
+}
+
+#[test]
+fn a_consumer_that_stops_stops_the_flights_within_a_chunk_per_thread() {
+    // Issue 23: `ascent sweep … | head -1` flew a whole wave (1024 flights
+    // per thread) before the consumer saw its first row, and so flew them
+    // after the pipe was gone.
+    let z = zmap();
+    let tau = path(&z, "mission.guidance.tau_s");
+    let n = 20_000;
+    for threads in [1, 2, 3] {
+        let v = Counted {
+            grid: Grid::new(vec![tau.clone()], vec![Axis { start: 150.0, stop: 190.0, n }]).unwrap(),
+            built: Default::default(),
+        };
+        let mut seen = Vec::new();
+        let mut first_three = |row: &batch::CampaignRow<'_>| {
+            seen.push(row.index);
+            if seen.len() == 3 {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        };
+        let handed = batch::run(&z.vehicle, &z.mission, &Options::default(), &v, 0..n, threads, &mut first_three);
+        assert_eq!(handed.unwrap(), 3);
+        assert_eq!(seen, [0, 1, 2], "in index order");
+        let flown = v.built.load(std::sync::atomic::Ordering::Relaxed);
+        // The chunks taken before the break, and at most one more per thread.
+        assert!(flown <= (2 * threads * batch::CHUNK) as u64, "{threads} threads: {flown} flights flown");
+    }
+}
+
+#[test]
+fn a_grid_whose_count_overflows_says_so() {
+    let z = zmap();
+    let fields = vec![path(&z, "mission.guidance.tau_s"), path(&z, "payload.mass_kg"), path(&z, "aero.drag_coefficient")];
+    // 2^22 × 2^22 × 2^22 = 2^66 flights: more than a u64 holds.
+    let axis = Axis { start: 1.0, stop: 2.0, n: 1 << 22 };
+    let e = Grid::new(fields.clone(), vec![axis; 3]).unwrap_err();
+    assert_eq!(e, batch::BatchError::CountOverflow);
+    let text = e.to_string();
+    assert!(text.contains("more than 18446744073709551615 flights") && text.contains("overflows"), "{text}");
+    // 10^18 fits, and is refused as what it is.
+    let big = Axis { start: 1.0, stop: 2.0, n: 1_000_000 };
+    let e = Grid::new(fields, vec![big; 3]).unwrap_err();
+    assert_eq!(e, batch::BatchError::TooManyFlights { count: 1_000_000_000_000_000_000 });
+    assert!(e.to_string().starts_with("1000000000000000000 flights"), "{e}");
+}

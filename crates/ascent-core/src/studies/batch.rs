@@ -9,9 +9,11 @@
 //! - Flight `i`'s inputs depend only on `i` (a grid point, or draws keyed by
 //!   (seed, i)), so the rows are the same whatever the thread count.
 //! - Flights run in waves of a fixed number of slots; worker threads take
-//!   chunks of a wave, and the wave is handed to the consumer in index order
-//!   before the next starts. Memory is that of one wave, whatever the number
-//!   of flights.
+//!   chunks of a wave, and the calling thread hands each chunk's rows to the
+//!   consumer in index order as soon as the chunks before it are done; the
+//!   next wave starts when this one is handed. Memory is that of one wave,
+//!   whatever the number of flights. A consumer that stops the batch stops
+//!   it within a chunk per thread.
 //! - A variant that breaks a vehicle or mission rule is a row with outcome
 //!   `invalid` and the rule's message, not an error of the batch.
 //!
@@ -36,7 +38,8 @@ use crate::flight::{self, Discard, Flight, FlightError, Outcome};
 use crate::mission::{Guidance, Mission, MissionError, Options};
 use crate::vehicle::Vehicle;
 use std::ops::{ControlFlow, Range};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Mutex};
 use thiserror::Error;
 
 /// The most flights one batch may describe (grid size or `-n`).
@@ -65,9 +68,14 @@ pub enum BatchError {
     /// More flights than [`MAX_FLIGHTS`].
     #[error("{count} flights: at most {MAX_FLIGHTS} are accepted")]
     TooManyFlights {
-        /// How many were asked for (saturated at `u64::MAX`).
+        /// How many were asked for (a count that overflows is
+        /// [`BatchError::CountOverflow`] instead).
         count: u64,
     },
+    /// A grid whose flight count (the product of its axes' counts) does not
+    /// fit in a `u64`: more than `u64::MAX` flights, far over [`MAX_FLIGHTS`].
+    #[error("the grid has more than {} flights (the product of the counts overflows): at most {MAX_FLIGHTS} are accepted", u64::MAX)]
+    CountOverflow,
     /// A shard or index range outside the batch.
     #[error("{0}")]
     Range(String),
@@ -239,7 +247,7 @@ impl Grid {
         if fields.len() != axes.len() || fields.is_empty() {
             return Err(BatchError::Range("a grid needs one axis per field, and at least one".into()));
         }
-        let mut len = 1u64;
+        let mut len = Some(1u64);
         for (f, a) in fields.iter().zip(&axes) {
             let axis_err = |reason: &str| BatchError::Axis { field: f.to_string(), reason: reason.into() };
             if !a.start.is_finite() || !a.stop.is_finite() {
@@ -248,8 +256,9 @@ impl Grid {
             if a.n == 0 {
                 return Err(axis_err("N must be at least 1"));
             }
-            len = len.saturating_mul(a.n);
+            len = len.and_then(|l| l.checked_mul(a.n));
         }
+        let Some(len) = len else { return Err(BatchError::CountOverflow) };
         if len > MAX_FLIGHTS {
             return Err(BatchError::TooManyFlights { count: len });
         }
@@ -334,6 +343,11 @@ struct Slot {
     numbers: Option<FlightNumbers>,
 }
 
+/// Hand flight `index`'s row in `slot` to `consume`.
+fn hand(index: u64, slot: &Slot, consume: &mut dyn FnMut(&CampaignRow<'_>) -> ControlFlow<()>) -> ControlFlow<()> {
+    consume(&CampaignRow { index, inputs: &slot.inputs, outcome: &slot.outcome, numbers: slot.numbers })
+}
+
 /// A worker's own vehicle and mission, rewritten before each flight.
 struct Work {
     vehicle: Vehicle,
@@ -416,7 +430,10 @@ struct Job<'a> {
 /// Fly flights `range` of `variants` over `vehicle` and `mission` on
 /// `threads` threads (at least one), handing each row to `consume` in index
 /// order. Telemetry is off whatever `options` says. `consume` may stop the
-/// batch ([`ControlFlow::Break`]); the number of rows handed is returned.
+/// batch ([`ControlFlow::Break`], e.g. when its output is gone): rows are
+/// handed as they are flown, and after a break no worker starts another
+/// chunk, so at most [`CHUNK`] more flights per thread are flown, never the
+/// rest of the batch. The number of rows handed is returned.
 ///
 /// ```
 /// use ascent_core::{file, studies::batch};
@@ -467,33 +484,63 @@ pub fn run(
         let count = ((range.end - start) as usize).min(slots.len());
         let active = &mut slots[..count];
         if threads == 1 || count <= CHUNK {
+            // Each row is handed as soon as it is flown: a consumer that
+            // stops (a closed pipe) stops the next flight.
             for (i, slot) in active.iter_mut().enumerate() {
                 works[0].fly(&job, start + i as u64, slot);
+                handed += 1;
+                if hand(start + i as u64, slot, consume).is_break() {
+                    return Ok(handed);
+                }
             }
         } else {
+            // Workers take chunks and send each back when flown; this thread
+            // hands the rows on in index order as their chunks arrive. Once
+            // the consumer stops, no worker takes another chunk: at most one
+            // chunk per worker is flown after it.
+            let stop = AtomicBool::new(false);
             let chunks = Mutex::new(active.chunks_mut(CHUNK).enumerate());
+            let n_chunks = count.div_ceil(CHUNK);
+            let (tx, rx) = mpsc::channel::<(usize, &mut [Slot])>();
+            let mut stopped = false;
             std::thread::scope(|scope| {
                 for w in works.iter_mut() {
-                    let (chunks, job) = (&chunks, &job);
-                    scope.spawn(move || loop {
-                        let next = chunks.lock().unwrap_or_else(|e| e.into_inner()).next();
-                        let Some((c, chunk)) = next else { break };
-                        for (i, slot) in chunk.iter_mut().enumerate() {
-                            w.fly(job, start + (c * CHUNK + i) as u64, slot);
+                    let (chunks, job, stop, tx) = (&chunks, &job, &stop, tx.clone());
+                    scope.spawn(move || {
+                        while !stop.load(Ordering::Relaxed) {
+                            let next = chunks.lock().unwrap_or_else(|e| e.into_inner()).next();
+                            let Some((c, chunk)) = next else { break };
+                            for (i, slot) in chunk.iter_mut().enumerate() {
+                                w.fly(job, start + (c * CHUNK + i) as u64, slot);
+                            }
+                            if tx.send((c, chunk)).is_err() {
+                                break;
+                            }
                         }
                     });
                 }
+                drop(tx);
+                let mut arrived: Vec<Option<&mut [Slot]>> = (0..n_chunks).map(|_| None).collect();
+                let mut next = 0;
+                'chunks: while next < n_chunks {
+                    // Every worker gone (a panic, re-raised by the scope): stop waiting.
+                    let Ok((c, chunk)) = rx.recv() else { break };
+                    arrived[c] = Some(chunk);
+                    while let Some(chunk) = arrived.get_mut(next).and_then(Option::take) {
+                        for (i, slot) in chunk.iter().enumerate() {
+                            handed += 1;
+                            if hand(start + (next * CHUNK + i) as u64, slot, consume).is_break() {
+                                stopped = true;
+                                stop.store(true, Ordering::Relaxed);
+                                break 'chunks;
+                            }
+                        }
+                        next += 1;
+                    }
+                }
+                drop(rx);
             });
-        }
-        for (i, slot) in slots[..count].iter().enumerate() {
-            let row = CampaignRow {
-                index: start + i as u64,
-                inputs: &slot.inputs,
-                outcome: &slot.outcome,
-                numbers: slot.numbers,
-            };
-            handed += 1;
-            if consume(&row).is_break() {
+            if stopped {
                 return Ok(handed);
             }
         }
