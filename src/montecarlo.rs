@@ -7,7 +7,7 @@
 use crate::cli::{bad_flag, BadInput};
 use crate::export::campaign::CampaignSummary;
 use crate::output;
-use crate::sweep::{fly, plot, CampaignArgs};
+use crate::sweep::{dry_run, fly, plot, CampaignArgs};
 use anyhow::{Context, Result};
 use ascent_core::studies::batch::{load_dispersions, MonteCarlo, MAX_FLIGHTS};
 use clap::Args;
@@ -95,6 +95,9 @@ pub fn run(args: &MonteCarloArgs) -> Result<()> {
     })?;
     let mc = MonteCarlo::new(dispersions, args.seed, args.flights)
         .map_err(|e| BadInput { message: e.to_string(), ..BadInput::default() })?;
+    if c.work.dry_run {
+        return dry_run(c, &loaded, &mission, &mc, plot::Campaign::MonteCarlo);
+    }
     if let (Some(j), Some(p)) = (&args.summary_json, &c.plot) {
         if (j.as_os_str() == "-" && p.as_os_str() == "-") || output::same_file(j, p) {
             let shown = p.display().to_string();

@@ -66,6 +66,12 @@ pub fn run(args: &PayloadArgs) -> Result<()> {
         return crate::tune::search_option_error(&e);
     }
     let vehicle = &loaded.file.vehicle;
+    let flights = (options.max_tunes as u64).saturating_mul(options.tune.max_flights as u64);
+    let cap = "--max-tunes × --max-flights";
+    crate::tune::estimate_search("payload", &t.work, vehicle, &mission, &options.tune.solver, flights, cap);
+    if t.work.dry_run {
+        return Ok(());
+    }
     // Refused before any work when it cannot be written or is the input.
     let simulate::Outputs { file: out, plot, to_stdout } = sim.open_outputs(&loaded, &mission)?;
     let search = match payload::payload(vehicle, &mission, &options) {
@@ -75,6 +81,10 @@ pub fn run(args: &PayloadArgs) -> Result<()> {
         }
         Err(PayloadError::Tune(TuneError::Flight(FlightError::Vehicle(e)))) => {
             return bad(format!("{}: {e}", loaded.source))
+        }
+        Err(PayloadError::Tune(e @ TuneError::StepLimit { .. })) => {
+            return Err(crate::tune::step_limit_error("the payload search", sim, &e)
+                .unwrap_or_else(|| anyhow::Error::new(e).context("payload search failed")))
         }
         Err(e) => return Err(anyhow::Error::new(e).context("payload search failed")),
     };

@@ -4,15 +4,55 @@
 //! flags (`-o`, `--shard`, `--threads`, tolerances) and the run loop.
 
 use crate::cli::{bad_flag, BadInput, Loaded, MissionArgs};
-use crate::export::campaign::{CampaignWriter, Progress};
+use crate::export::campaign::{CampaignWriter, Progress, WorkEstimate};
 use crate::output;
 use crate::units;
 use anyhow::{Context, Result};
 use ascent_core::mission::{Mission, Options};
 use ascent_core::studies::batch::{self, Axis, CampaignRow, FieldPath, Grid, Variants};
 use clap::Args;
+use std::cell::Cell;
 use std::ops::{ControlFlow, Range};
 use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// `--dry-run` and `--quiet`: the work estimate of `sweep`, `montecarlo`,
+/// `tune` and `payload`.
+#[derive(Debug, Clone, Copy, Args)]
+pub struct WorkArgs {
+    /// Only estimate the work: fly the first flights, print the flight count
+    /// and the estimated CPU and wall time on stderr, and exit 0 without
+    /// writing any output.
+    #[arg(long)]
+    pub dry_run: bool,
+
+    /// Do not print the work estimate that precedes a run estimated to take
+    /// more than a minute (--dry-run prints it regardless).
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+impl WorkArgs {
+    /// Print `estimate` on stderr: always under --dry-run, else when the run
+    /// is estimated to take more than [`WorkEstimate::NOTICE_S`] and not --quiet.
+    pub fn report(&self, estimate: &WorkEstimate) {
+        if self.dry_run || (!self.quiet && estimate.worth_a_notice()) {
+            output::write_stderr(estimate.text().as_bytes());
+        }
+    }
+}
+
+/// Flights timed (one thread) before a campaign, for its estimate.
+pub const PROBE_FLIGHTS: u64 = 64;
+
+/// Wall time after which the timing stops early (slow flights), s.
+pub const PROBE_TIME: Duration = Duration::from_millis(500);
+
+/// The threads that actually run at once: `threads`, at most the machine's cores.
+pub fn effective_threads(threads: usize) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    threads.clamp(1, cores.max(1))
+}
 
 /// A shard: the K-th (0-based) of N slices of the flights.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -75,6 +115,9 @@ pub struct CampaignArgs {
     /// CSV gets, in flat memory; a shard draws the flights it flew.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+
+    #[command(flatten)]
+    pub work: WorkArgs,
 }
 
 impl CampaignArgs {
@@ -92,7 +135,7 @@ impl CampaignArgs {
         }
     }
 
-    fn threads(&self) -> usize {
+    pub(crate) fn threads(&self) -> usize {
         self.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
     }
 }
@@ -141,21 +184,35 @@ pub fn fly(
     }
     let mut progress = Progress::new(range.end - range.start);
     let mut write_error = None;
-    let result =
-        batch::run(&loaded.file.vehicle, mission, &options, variants, range.clone(), args.threads(), &mut |row| {
-            observe(row);
-            if let Some(p) = page.as_mut() {
-                p.observe(row);
+    let failed = Cell::new(false);
+    let mut handle = |row: &CampaignRow<'_>| {
+        observe(row);
+        if let Some(p) = page.as_mut() {
+            p.observe(row);
+        }
+        progress.tick();
+        if let Some(w) = writer.as_mut() {
+            if let Err(e) = w.write_row(row) {
+                // A closed pipe or a full disk: no more flights.
+                write_error = Some(e);
+                failed.set(true);
+                return ControlFlow::Break(());
             }
-            progress.tick();
-            if let Some(w) = writer.as_mut() {
-                if let Err(e) = w.write_row(row) {
-                    write_error = Some(e);
-                    return ControlFlow::Break(());
-                }
-            }
-            ControlFlow::Continue(())
-        });
+        }
+        ControlFlow::Continue(())
+    };
+    // The first flights are timed for the estimate, and handed on as any other.
+    let mut result = probe(loaded, mission, &options, variants, range.clone(), &mut handle);
+    if let Ok((timed, secs)) = result {
+        let rest = range.start + timed..range.end;
+        if !failed.get() && !rest.is_empty() {
+            let estimate =
+                WorkEstimate::campaign(command(campaign), range.end - range.start, timed, secs, args.threads());
+            args.work.report(&estimate);
+            result = batch::run(&loaded.file.vehicle, mission, &options, variants, rest, args.threads(), &mut handle)
+                .map(|n| (timed + n, secs));
+        }
+    }
     progress.finish();
     if let Some(e) = write_error {
         return Err(cannot_write(e));
@@ -168,6 +225,58 @@ pub fn fly(
         p.finish()?;
     }
     Ok(range)
+}
+
+/// The command a campaign page or estimate names.
+fn command(campaign: plot::Campaign) -> &'static str {
+    match campaign {
+        plot::Campaign::Sweep => "sweep",
+        plot::Campaign::MonteCarlo => "montecarlo",
+    }
+}
+
+/// Fly the first flights of `range` on one thread, handing each row to
+/// `handle`, until [`PROBE_FLIGHTS`] are flown or [`PROBE_TIME`] has passed
+/// (or `handle` stops): the flights handed and the seconds they took.
+fn probe(
+    loaded: &Loaded,
+    mission: &Mission,
+    options: &Options,
+    variants: &dyn Variants,
+    range: Range<u64>,
+    handle: &mut dyn FnMut(&CampaignRow<'_>) -> ControlFlow<()>,
+) -> Result<(u64, f64), batch::BatchError> {
+    let end = range.start + (range.end - range.start).min(PROBE_FLIGHTS);
+    let started = Instant::now();
+    let mut timed = |row: &CampaignRow<'_>| {
+        handle(row)?;
+        if started.elapsed() >= PROBE_TIME {
+            return ControlFlow::Break(());
+        }
+        ControlFlow::Continue(())
+    };
+    let n = batch::run(&loaded.file.vehicle, mission, options, variants, range.start..end, 1, &mut timed)?;
+    Ok((n, started.elapsed().as_secs_f64()))
+}
+
+/// `--dry-run` of `sweep` and `montecarlo`: time the first flights of this
+/// shard, print the estimate, write nothing.
+pub fn dry_run(
+    args: &CampaignArgs,
+    loaded: &Loaded,
+    mission: &Mission,
+    variants: &dyn Variants,
+    campaign: plot::Campaign,
+) -> Result<()> {
+    let options = args.options();
+    if let Err(e) = options.validate() {
+        return Err(BadInput { message: format!("option {e}"), ..BadInput::default() }.into());
+    }
+    let range = args.range(variants.len());
+    let (timed, secs) = probe(loaded, mission, &options, variants, range.clone(), &mut |_| ControlFlow::Continue(()))
+        .map_err(|e| BadInput { message: e.to_string(), ..BadInput::default() })?;
+    args.work.report(&WorkEstimate::campaign(command(campaign), range.end - range.start, timed, secs, args.threads()));
+    Ok(())
 }
 
 /// Options of `ascent sweep`.
@@ -230,8 +339,15 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         fields.push(f);
         axes.push(a);
     }
-    let grid =
-        Grid::new(fields, axes).map_err(|e| BadInput { message: format!("--vary: {e}"), ..BadInput::default() })?;
+    let grid = Grid::new(fields, axes).map_err(|e| BadInput {
+        message: format!("--vary: {e}"),
+        field: Some("--vary".into()),
+        value: Some(args.vary.join(" ")),
+        ..BadInput::default()
+    })?;
+    if c.work.dry_run {
+        return dry_run(c, &loaded, &mission, &grid, plot::Campaign::Sweep);
+    }
     fly(c, &loaded, &mission, &grid, true, plot::Campaign::Sweep, &mut |_| {}).context("sweep failed").map(|_| ())
 }
 
@@ -319,10 +435,7 @@ pub mod plot {
     ) -> (crate::export::plot::campaign::CampaignSetup, bool) {
         let fields = variants.fields();
         let swept = campaign == Campaign::Sweep && (1..=2).contains(&fields.len());
-        let command = match campaign {
-            Campaign::Sweep => "sweep",
-            Campaign::MonteCarlo => "montecarlo",
-        };
+        let command = super::command(campaign);
         let total = variants.len();
         // The count is on the page's second line; a shard says which flights it drew.
         let flights = match args.shard {

@@ -2,17 +2,22 @@
 //! print the tuned flight as `simulate` does plus the tuning, and write the
 //! tuned vehicle file with `-o`.
 
-use crate::cli::{bad, bad_flag};
+use crate::cli::{bad, bad_flag, BadInput};
+use crate::export::campaign::WorkEstimate;
 use crate::export::{text, vehicle_file};
 use crate::simulate::{self, SimulateArgs};
+use crate::sweep::{WorkArgs, PROBE_TIME};
 use crate::units;
 use anyhow::{Context, Result};
-use ascent_core::flight::{self, FlightError, Sample};
-use ascent_core::mission::MissionError;
+use ascent_core::flight::{self, Discard, FlightError, Outcome, Sample};
+use ascent_core::integrate::Method;
+use ascent_core::mission::{Mission, MissionError, Options};
 use ascent_core::studies::tune::{self, TuneError, TuneOptions};
+use ascent_core::vehicle::Vehicle;
 use clap::Args;
 use std::io::Write;
 use std::ops::ControlFlow;
+use std::time::Instant;
 
 /// Options of `ascent tune`: the mission flags of `simulate` (its `-o` is
 /// the tuned vehicle file here) and the search's own.
@@ -38,6 +43,9 @@ pub struct TuneArgs {
     /// (a judgement: --max-accel throttles instead).
     #[arg(long, value_parser = units::parse_g, value_name = "G", allow_hyphen_values = true)]
     pub reject_accel: Option<f64>,
+
+    #[command(flatten)]
+    pub work: WorkArgs,
 }
 
 /// Help of `-o` for `ascent tune` (the flag is `simulate`'s, whose help speaks of telemetry).
@@ -58,6 +66,85 @@ pub(crate) fn search_option_error(e: &MissionError) -> Result<()> {
     };
     let value = e.value().map(ascent_core::file::fmt_num).unwrap_or_default();
     bad_flag(flag, &value, format!("{flag} {value}: {}", e.reason()))
+}
+
+/// The time one flight of `mission` takes with `solver`, s. The flight is
+/// flown over a flight-time horizon that grows fourfold (from 1 s, or 1000
+/// fixed steps) until it ends on its own or takes a quarter of
+/// [`PROBE_TIME`]; a flight cut short is extrapolated over the length of the
+/// same flight flown with the default (adaptive) solver, which is quick.
+/// So the timing itself takes about [`PROBE_TIME`] at most, whatever the step.
+pub(crate) fn time_one_flight(vehicle: &Vehicle, mission: &Mission, solver: &Options) -> f64 {
+    let quick = Options { max_time_s: solver.max_time_s, sample_interval_s: None, ..Options::default() };
+    let length = flight::simulate_with(vehicle, mission, &quick, &mut Discard).map_or(solver.max_time_s, |f| f.end_t_s);
+    let mut horizon = match solver.method {
+        Method::Rk4 { step_s } => 1000.0 * step_s,
+        _ => 1.0,
+    };
+    loop {
+        let cut = horizon < solver.max_time_s && horizon < length;
+        let opts = Options { max_time_s: horizon.min(solver.max_time_s), sample_interval_s: None, ..*solver };
+        let started = Instant::now();
+        let result = flight::simulate_with(vehicle, mission, &opts, &mut Discard);
+        let secs = started.elapsed().as_secs_f64();
+        match result {
+            // Stopped by the horizon: long enough to extrapolate, or fly further.
+            Ok(f) if cut && f.outcome == Outcome::TimeLimit => {
+                if secs >= PROBE_TIME.as_secs_f64() / 4.0 && f.end_t_s > 0.0 {
+                    return secs * length / f.end_t_s;
+                }
+                horizon *= 4.0;
+            }
+            // Ended on its own (or failed): what a whole flight costs.
+            _ => return secs,
+        }
+    }
+}
+
+/// The estimate of a search of at most `flights` flights (`cap` names the
+/// flags that set it), from one flight timed; printed as `work` says.
+pub(crate) fn estimate_search(
+    command: &'static str,
+    work: &WorkArgs,
+    vehicle: &Vehicle,
+    mission: &Mission,
+    solver: &Options,
+    flights: u64,
+    cap: &str,
+) {
+    if work.quiet && !work.dry_run {
+        return;
+    }
+    let per_flight_s = time_one_flight(vehicle, mission, solver);
+    let estimate = WorkEstimate { command, flights, cap: Some(cap.to_string()), timed: 1, per_flight_s, threads: 1 };
+    work.report(&estimate);
+}
+
+/// A search (`tune`, or `payload`'s tunes) stopped because its flights kept
+/// stopping at the integrator's step limit: with the fixed-step RK4, the
+/// user's `--step` is the cause (exit 2, naming it); otherwise exit 1.
+pub(crate) fn step_limit_error(what: &str, sim: &SimulateArgs, e: &TuneError) -> Option<anyhow::Error> {
+    let TuneError::StepLimit { flights, run, max_steps, t_s } = *e else { return None };
+    let stopped = format!(
+        "{what} stopped after {flights} flights: {run} flights in a row hit the integrator's limit of \
+         {max_steps} steps (the last by t = {t_s:.3} s of flight)"
+    );
+    Some(match sim.options(false).method {
+        Method::Rk4 { step_s } => {
+            let value = format!("{}s", ascent_core::file::fmt_num(step_s));
+            BadInput {
+                message: format!(
+                    "{stopped}: --step {value} is too small for these flights; use a larger --step \
+                     (the default is 0.1s) or an adaptive integrator (--integrator dopri5)"
+                ),
+                field: Some("--step".into()),
+                value: Some(value),
+                ..BadInput::default()
+            }
+            .into()
+        }
+        _ => anyhow::anyhow!("{stopped}: the adaptive integrator cannot finish these flights (try a looser --rtol)"),
+    })
 }
 
 /// Run `ascent tune`.
@@ -83,6 +170,18 @@ pub fn run(args: &TuneArgs) -> Result<()> {
         return search_option_error(&e);
     }
     let vehicle = &loaded.file.vehicle;
+    estimate_search(
+        "tune",
+        &args.work,
+        vehicle,
+        &mission,
+        &options.solver,
+        options.max_flights as u64,
+        "--max-flights",
+    );
+    if args.work.dry_run {
+        return Ok(());
+    }
     // Refused before any work when it cannot be written or is the input.
     // `-o` and `--plot` (the tuned flight's page), refused before any work.
     let simulate::Outputs { file: out, mut plot, to_stdout } = sim.open_outputs(&loaded, &mission)?;
@@ -90,7 +189,11 @@ pub fn run(args: &TuneArgs) -> Result<()> {
         Ok(t) => t,
         Err(TuneError::Flight(FlightError::Mission(e))) => return bad(format!("{}: mission: {e}", loaded.source)),
         Err(TuneError::Flight(FlightError::Vehicle(e))) => return bad(format!("{}: {e}", loaded.source)),
-        Err(e) => return Err(anyhow::Error::new(e).context("tuning failed")),
+        Err(e) => {
+            return Err(
+                step_limit_error("tuning", sim, &e).unwrap_or_else(|| anyhow::Error::new(e).context("tuning failed"))
+            )
+        }
     };
     // The tuned flight again, as `simulate` flies it (telemetry sampled for
     // the summary's highlights): the same flight, sampling does not steer

@@ -316,3 +316,130 @@ impl Progress {
         }
     }
 }
+
+/// What a run will cost: its flights and their estimated CPU and wall time,
+/// from flights timed before it (`sweep`, `montecarlo`: the first flights;
+/// `tune`, `payload`: one flight).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorkEstimate {
+    /// The command (`sweep`, `tune`, …).
+    pub command: &'static str,
+    /// Flights the run flies (at most, with `cap`).
+    pub flights: u64,
+    /// When `flights` is a cap, what it is (`--max-flights`, …).
+    pub cap: Option<String>,
+    /// Flights timed for the estimate.
+    pub timed: u64,
+    /// CPU time per flight measured, s.
+    pub per_flight_s: f64,
+    /// Threads flying at once.
+    pub threads: usize,
+}
+
+impl WorkEstimate {
+    /// A run estimated longer than this gets its estimate printed first, s.
+    pub const NOTICE_S: f64 = 60.0;
+
+    /// A campaign of `flights` whose first `timed` flights took `secs` on one
+    /// thread, flown on `threads` threads (at most the machine's cores count).
+    pub fn campaign(command: &'static str, flights: u64, timed: u64, secs: f64, threads: usize) -> WorkEstimate {
+        let per_flight_s = if timed == 0 { 0.0 } else { secs / timed as f64 };
+        let threads = crate::sweep::effective_threads(threads);
+        WorkEstimate { command, flights, cap: None, timed, per_flight_s, threads }
+    }
+
+    /// Estimated CPU time, s.
+    pub fn cpu_s(&self) -> f64 {
+        self.flights as f64 * self.per_flight_s
+    }
+
+    /// Estimated wall time, s.
+    pub fn wall_s(&self) -> f64 {
+        self.cpu_s() / self.threads.max(1) as f64
+    }
+
+    /// Whether the run is long enough to say so before it starts.
+    pub fn worth_a_notice(&self) -> bool {
+        self.wall_s() > Self::NOTICE_S
+    }
+
+    /// One line for stderr.
+    pub fn text(&self) -> String {
+        let flights = match &self.cap {
+            Some(cap) => format!("up to {} flights ({cap})", self.flights),
+            None => format!("{} flights", self.flights),
+        };
+        let at_most = if self.cap.is_some() { "up to " } else { "" };
+        let on = if self.threads == 1 { "on 1 thread".to_string() } else { format!("on {} threads", self.threads) };
+        let from = match self.timed {
+            0 => "nothing to time".to_string(),
+            1 => "from 1 flight timed".to_string(),
+            n => format!("from the first {n} flights timed"),
+        };
+        format!(
+            "ascent {}: {flights}, estimated {at_most}{} of CPU time, {at_most}{} {on} ({}, {from})\n",
+            self.command,
+            duration(self.cpu_s()),
+            duration(self.wall_s()),
+            duration_each(self.per_flight_s),
+        )
+    }
+}
+
+/// A duration for people: seconds, minutes, hours, days or years.
+pub fn duration(s: f64) -> String {
+    const MIN: f64 = 60.0;
+    const HOUR: f64 = 3600.0;
+    const DAY: f64 = 86_400.0;
+    const YEAR: f64 = 365.25 * DAY;
+    if !s.is_finite() {
+        "an unbounded time".to_string()
+    } else if s < 100.0 {
+        format!("{s:.1} s")
+    } else if s < 100.0 * MIN {
+        format!("{:.1} min", s / MIN)
+    } else if s < 48.0 * HOUR {
+        format!("{:.1} h", s / HOUR)
+    } else if s < 2.0 * YEAR {
+        format!("{:.0} days", s / DAY)
+    } else {
+        format!("{:.1} years", s / YEAR)
+    }
+}
+
+/// The time of one flight, in ms below a second.
+fn duration_each(s: f64) -> String {
+    if s < 1.0 {
+        format!("{:.3} ms a flight", s * 1e3)
+    } else {
+        format!("{} a flight", duration(s))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_estimate_reads_in_the_units_of_its_size() {
+        let e = WorkEstimate::campaign("montecarlo", 1_000_000_000_000, 64, 0.064, 1);
+        assert_eq!(e.threads, 1);
+        let t = e.text();
+        assert!(t.starts_with("ascent montecarlo: 1000000000000 flights, estimated 31.7 years of CPU time"), "{t}");
+        assert!(t.contains("from the first 64 flights timed"), "{t}");
+        assert!(e.worth_a_notice());
+        let small = WorkEstimate::campaign("sweep", 100, 64, 0.064, 1);
+        assert!(!small.worth_a_notice());
+        assert!(small.text().contains("0.1 s of CPU time"), "{}", small.text());
+        let capped =
+            WorkEstimate { cap: Some("--max-flights".into()), ..WorkEstimate::campaign("tune", 600, 1, 1.5, 1) };
+        assert!(
+            capped.text().contains("up to 600 flights (--max-flights), estimated up to 15.0 min"),
+            "{}",
+            capped.text()
+        );
+        assert_eq!(duration(59.94), "59.9 s");
+        assert_eq!(duration(7200.0), "2.0 h");
+        assert_eq!(duration(86_400.0 * 230.0), "230 days");
+    }
+}

@@ -284,7 +284,8 @@ fn a_consumer_that_stops_stops_the_flights_within_a_chunk_per_thread() {
 #[test]
 fn a_grid_whose_count_overflows_says_so() {
     let z = zmap();
-    let fields = vec![path(&z, "mission.guidance.tau_s"), path(&z, "payload.mass_kg"), path(&z, "aero.drag_coefficient")];
+    let fields =
+        vec![path(&z, "mission.guidance.tau_s"), path(&z, "payload.mass_kg"), path(&z, "aero.drag_coefficient")];
     // 2^22 × 2^22 × 2^22 = 2^66 flights: more than a u64 holds.
     let axis = Axis { start: 1.0, stop: 2.0, n: 1 << 22 };
     let e = Grid::new(fields.clone(), vec![axis; 3]).unwrap_err();

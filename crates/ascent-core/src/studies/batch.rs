@@ -74,7 +74,10 @@ pub enum BatchError {
     },
     /// A grid whose flight count (the product of its axes' counts) does not
     /// fit in a `u64`: more than `u64::MAX` flights, far over [`MAX_FLIGHTS`].
-    #[error("the grid has more than {} flights (the product of the counts overflows): at most {MAX_FLIGHTS} are accepted", u64::MAX)]
+    #[error(
+        "the grid has more than {} flights (the product of the counts overflows): at most {MAX_FLIGHTS} are accepted",
+        u64::MAX
+    )]
     CountOverflow,
     /// A shard or index range outside the batch.
     #[error("{0}")]

@@ -68,6 +68,7 @@
 //! `points[i].pitch_deg`), the mission carries radians as usual.
 
 use crate::flight::{self, Discard, Flight, FlightError, Outcome, Sample, TelemetrySink};
+use crate::integrate::IntegrateError;
 use crate::mission::{Guidance, KickTrigger, Mission, MissionError, Options, TableAxis};
 use crate::orbit::apsides;
 use crate::roots::{self, Bracket};
@@ -263,6 +264,47 @@ pub enum TuneError {
     /// No candidate could be flown at all (every one failed).
     #[error("no candidate flight could be flown: {0}")]
     NoFlight(FlightError),
+    /// [`STEP_LIMIT_RUN`] flights in a row stopped at the integrator's step
+    /// limit: the solver settings (a fixed step far too small, a tolerance
+    /// far too tight) would make every flight as long, so the search stops
+    /// rather than fly the rest of its budget that way.
+    #[error("{run} flights in a row stopped at the integrator's limit of {max_steps} steps (the last by t = {t_s} s), after {flights} flights")]
+    StepLimit {
+        /// Flights flown in all.
+        flights: usize,
+        /// How many in a row hit the limit ([`STEP_LIMIT_RUN`]).
+        run: usize,
+        /// The integrator's step limit.
+        max_steps: u64,
+        /// Flight time the last of them reached, s.
+        t_s: f64,
+    },
+}
+
+/// Flights in a row that may stop at the integrator's step limit before a
+/// tune (and so a payload search) gives up with [`TuneError::StepLimit`].
+pub const STEP_LIMIT_RUN: usize = 3;
+
+/// The flights in a row that stopped at the step limit.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct StepLimitRun {
+    run: usize,
+    /// (max steps, t s) of the last.
+    last: Option<(u64, f64)>,
+}
+
+impl StepLimitRun {
+    /// Note a flight's result; true once [`STEP_LIMIT_RUN`] in a row hit the limit.
+    fn note(&mut self, r: Result<(), &FlightError>) -> bool {
+        match r {
+            Err(FlightError::Integrate(IntegrateError::TooManySteps { t_s, max_steps })) => {
+                self.run += 1;
+                self.last = Some((*max_steps, *t_s));
+            }
+            _ => self.run = 0,
+        }
+        self.run >= STEP_LIMIT_RUN
+    }
 }
 
 /// The target inclination of `mission`, deg (`target.inclination_deg`),
@@ -747,6 +789,9 @@ struct Search<'a> {
     /// Best reached, by propellant left.
     best_reached: Option<(Vec<f64>, Judged)>,
     last_error: Option<FlightError>,
+    /// The flights in a row at the step limit; the search stops at [`STEP_LIMIT_RUN`].
+    step_limit: StepLimitRun,
+    step_limited: bool,
 }
 
 impl Search<'_> {
@@ -779,6 +824,11 @@ impl Search<'_> {
         } else {
             (flight::simulate_with(self.vehicle, &m, &self.solver, &mut Discard), 0.0)
         };
+        if self.step_limit.note(result.as_ref().map(|_| ())) {
+            // No more flights: every later `eval` finds the budget spent.
+            self.step_limited = true;
+            self.cap = self.flown;
+        }
         let f = match result {
             Ok(f) => f,
             Err(e) => {
@@ -945,6 +995,8 @@ pub fn tune(vehicle: &Vehicle, mission: &Mission, options: &TuneOptions) -> Resu
         best: None,
         best_reached: None,
         last_error: None,
+        step_limit: StepLimitRun::default(),
+        step_limited: false,
     };
     // Leave the refinement at least a third of the budget.
     let scan_cap = options.max_flights - options.max_flights / 3;
@@ -1008,6 +1060,10 @@ pub fn tune(vehicle: &Vehicle, mission: &Mission, options: &TuneOptions) -> Resu
         }
     }
     let flown = s.flown;
+    if s.step_limited {
+        let (max_steps, t_s) = s.step_limit.last.unwrap_or_default();
+        return Err(TuneError::StepLimit { flights: flown, run: s.step_limit.run, max_steps, t_s });
+    }
     let space = s.space.clone();
     let chosen = match (s.best_reached.take(), s.best.take()) {
         (Some(r), _) => r,
@@ -1079,6 +1135,24 @@ mod tests {
         assert!((gained - 100.0).abs() < 1e-3, "{gained}");
         assert_eq!(payload_for_dv(v, 0.0), Some(0.0));
         assert_eq!(payload_for_dv(v, 1e5), None);
+    }
+
+    #[test]
+    fn a_run_of_flights_at_the_step_limit_stops_the_search() {
+        let limit = |t_s| FlightError::Integrate(IntegrateError::TooManySteps { t_s, max_steps: 10_000_000 });
+        let other = FlightError::TooManyEvents { t_s: 1.0, limit: 10 };
+        let mut run = StepLimitRun::default();
+        // A flight that flies, or fails otherwise, breaks the run.
+        assert!(!run.note(Err(&limit(1.0))));
+        assert!(!run.note(Err(&limit(2.0))));
+        assert!(!run.note(Ok(())));
+        assert!(!run.note(Err(&limit(3.0))));
+        assert!(!run.note(Err(&other)));
+        for k in 1..STEP_LIMIT_RUN {
+            assert!(!run.note(Err(&limit(k as f64))));
+        }
+        assert!(run.note(Err(&limit(9.5))));
+        assert_eq!(run.last, Some((10_000_000, 9.5)));
     }
 
     #[test]
