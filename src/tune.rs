@@ -227,3 +227,36 @@ pub fn run(args: &TuneArgs) -> Result<()> {
     }
     simulate::print_summary(&summary, to_stdout)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        tune: TuneArgs,
+    }
+
+    fn sim(args: &[&str]) -> SimulateArgs {
+        Cli::try_parse_from([&["ascent"][..], args].concat()).unwrap().tune.sim
+    }
+
+    #[test]
+    fn a_search_stopped_at_the_step_limit_names_the_step_under_rk4() {
+        let e = TuneError::StepLimit { flights: 4, run: 3, max_steps: 10_000_000, t_s: 10.0 };
+        let err = step_limit_error("tuning", &sim(&["--integrator", "rk4", "--step", "1e-6s"]), &e).unwrap();
+        let bad = err.downcast_ref::<BadInput>().expect("exit 2: the user's --step");
+        assert_eq!((bad.field.as_deref(), bad.value.as_deref()), (Some("--step"), Some("1e-6s")));
+        assert!(bad.message.starts_with("tuning stopped after 4 flights: 3 flights in a row hit"), "{}", bad.message);
+        assert!(bad.message.contains("--step 1e-6s is too small"), "{}", bad.message);
+        // The adaptive integrator: not a flag's fault, exit 1.
+        let err = step_limit_error("the payload search", &sim(&[]), &e).unwrap();
+        assert!(err.downcast_ref::<BadInput>().is_none());
+        assert!(err.to_string().starts_with("the payload search stopped after 4 flights"), "{err}");
+        assert!(
+            step_limit_error("tuning", &sim(&[]), &TuneError::Options(MissionError::BadTable("x".into()))).is_none()
+        );
+    }
+}

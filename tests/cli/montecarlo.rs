@@ -187,3 +187,69 @@ fn an_unknown_key_in_a_dispersion_is_an_error_at_its_line() {
         .code(2)
         .stderr(predicate::str::contains("line 4").and(predicate::str::contains("sgma")));
 }
+
+#[test]
+fn a_closed_pipe_stops_the_campaign_at_once() {
+    // Issue 23, item 5: a broken pipe flew the whole campaign and exited 0.
+    let e = example();
+    let args = ["montecarlo", "--dispersions", e.to_str().unwrap(), "-n", "200000", "--seed", "1"];
+    let args = [&args[..], &["--quiet"]].concat();
+    let (secs, success, err) = crate::sweep::first_line_then_close(&args, std::time::Duration::from_secs(60));
+    assert!(!success && err.contains("Broken pipe"), "{err}");
+    assert!(secs < 20.0, "{secs} s after the pipe closed");
+}
+
+#[test]
+fn a_campaign_of_a_trillion_flights_is_estimated_before_it_flies() {
+    // Issue 23, item 7: `-n 1000000000000` (the cap) started flying with no word.
+    let e = example();
+    let base = ["montecarlo", "--dispersions", e.to_str().unwrap(), "-n", "1000000000000", "--seed", "1"];
+    let out = ascent().args(base).arg("--dry-run").output().unwrap();
+    assert!(out.status.success());
+    assert!(out.stdout.is_empty(), "a dry run prints no summary");
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.starts_with("ascent montecarlo: 1000000000000 flights, estimated "), "{err}");
+    assert!(err.contains("years") || err.contains("days"), "{err}");
+    // --quiet does not silence a dry run; in --json mode it is on stderr only.
+    let out = ascent().args(base).args(["--dry-run", "--quiet", "--json"]).output().unwrap();
+    assert!(out.status.success() && out.stdout.is_empty());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("1000000000000 flights"));
+    // Flown for real (no CSV file: the summary comes at the end), the
+    // estimate comes first, on stderr, after the first flights.
+    use std::io::BufRead;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(base)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    std::io::BufReader::new(child.stderr.take().unwrap()).read_line(&mut line).unwrap();
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(line.starts_with("ascent montecarlo: 1000000000000 flights, estimated "), "{line}");
+    // Above the cap: refused, naming the flag.
+    ascent()
+        .args(["montecarlo", "--dispersions", e.to_str().unwrap(), "-n", "1000000000001", "--seed", "1"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--flights").and(predicate::str::contains("from 0 to 1000000000000")));
+}
+
+#[test]
+fn a_dry_run_writes_no_output_and_no_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let (csv, json) = (dir.path().join("o.csv"), dir.path().join("s.json"));
+    let e = example();
+    let out = ascent()
+        .args(["montecarlo", "--dispersions", e.to_str().unwrap(), "-n", "100", "--seed", "1", "--dry-run", "-o"])
+        .arg(&csv)
+        .arg("--summary-json")
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!csv.exists() && !json.exists());
+    assert!(out.stdout.is_empty());
+    assert!(String::from_utf8_lossy(&out.stderr).starts_with("ascent montecarlo: 100 flights, estimated "));
+}

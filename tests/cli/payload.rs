@@ -140,3 +140,24 @@ fn payload_help_describes_its_output() {
         .stdout(predicate::str::contains("--resolution"))
         .stdout(predicate::str::contains("--max-tunes"));
 }
+
+#[test]
+fn a_payload_search_of_tiny_fixed_steps_is_estimated_before_it_flies() {
+    // Issue 23, item 6: the payload search with `--step 0.0001s` would take
+    // about 13 hours, and said nothing.
+    let slow = ["payload", "--integrator", "rk4", "--step", "0.0001s"];
+    let out = ascent().args(slow).arg("--dry-run").output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.starts_with("ascent payload: up to 24000 flights (--max-tunes × --max-flights), estimated up to "),
+        "{err}"
+    );
+    let (line, secs) = crate::tune::first_stderr_line(&slow);
+    assert!(line.starts_with("ascent payload: up to 24000 flights"), "{line}");
+    assert!(secs < 30.0, "{secs} s");
+    // --quiet: no estimate before the run.
+    let out = ascent().args(["payload", "--quiet", "--max-tunes", "2", "--max-flights", "8"]).output().unwrap();
+    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+}

@@ -121,3 +121,109 @@ fn a_vehicle_file_and_its_mission_flags_are_used() {
     let peri: f64 = r[1][5].parse().unwrap();
     assert!((peri - 100e3).abs() < 1.0, "{peri}");
 }
+
+/// Run `ascent ARGS -o FIFO` with a reader on the FIFO that takes the
+/// first line and closes it; wait at most `limit` for the end. (seconds to
+/// the end, whether it exited with success, stderr)
+pub fn first_line_then_close(args: &[&str], limit: std::time::Duration) -> (f64, bool, String) {
+    use std::io::{BufRead, Read};
+    use std::process::{Command, Stdio};
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("pipe");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let started = std::time::Instant::now();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(args)
+        .arg("-o")
+        .arg(&fifo)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Blocks until the run opens its output (before any flight).
+    let mut reader = std::io::BufReader::new(std::fs::File::open(&fifo).unwrap());
+    let mut line = String::new();
+    reader.read_line(&mut line).unwrap();
+    assert!(line.starts_with("index,"), "the first line is the header: {line:?}");
+    drop(reader);
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            let mut err = String::new();
+            child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+            return (started.elapsed().as_secs_f64(), status.success(), err);
+        }
+        if started.elapsed() > limit {
+            child.kill().unwrap();
+            child.wait().unwrap();
+            panic!("ascent {args:?} still flying {limit:?} after its reader closed the pipe");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+#[test]
+fn a_closed_pipe_stops_the_sweep_at_once() {
+    // Issue 23: `ascent sweep --vary payload.mass_kg=0:1:200000 | head -1`
+    // flew all 200 000 flights (15.7 s in release, minutes in a debug build)
+    // and exited 0. The CSV goes into a named pipe here (written through),
+    // so this checks the run loop whatever the stdout layer does with `-`.
+    for threads in ["1", "2"] {
+        let args = ["sweep", "--vary", "payload.mass_kg=0:1:200000", "--threads", threads, "--quiet"];
+        let (secs, success, err) = first_line_then_close(&args, std::time::Duration::from_secs(60));
+        assert!(!success, "a write error is not a success: {err}");
+        assert!(err.contains("Broken pipe"), "{err}");
+        // The whole grid takes minutes in a debug build; a few seconds is
+        // the first flights and the chunks in flight.
+        assert!(secs < 20.0, "{threads} threads: {secs} s after the pipe closed");
+    }
+}
+
+#[test]
+fn a_grid_whose_count_overflows_is_refused_as_such() {
+    let out = ascent()
+        .args([
+            "sweep",
+            "--json",
+            "--vary",
+            "payload.mass_kg=0:1:4194304",
+            "--vary",
+            "mission.guidance.tau_s=100:200:4194304",
+        ])
+        .args(["--vary", "aero.drag_coefficient=0:1:4194304"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let e: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let msg = e["message"].as_str().unwrap();
+    assert!(msg.contains("the grid has more than 18446744073709551615 flights") && msg.contains("overflows"), "{msg}");
+    assert!(!msg.contains("\"18446744073709551615 flights"), "{msg}");
+    assert_eq!(e["field"], "--vary");
+    // Over the cap but counted: refused with the count.
+    ascent()
+        .args(["sweep", "--vary", "payload.mass_kg=0:1:2000000", "--vary", "mission.guidance.tau_s=100:200:2000000"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--vary: 4000000000000 flights: at most 1000000000000 are accepted"));
+}
+
+#[test]
+fn a_dry_run_estimates_the_sweep_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_csv = dir.path().join("out.csv");
+    let started = std::time::Instant::now();
+    let out = ascent()
+        .args(["sweep", "--vary", "payload.mass_kg=0:1:200000", "--dry-run", "--quiet", "-o"])
+        .arg(&out_csv)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(started.elapsed().as_secs_f64() < 20.0, "a dry run flies only its first flights");
+    assert!(out.stdout.is_empty(), "no CSV");
+    assert!(!out_csv.exists(), "no output file");
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.starts_with("ascent sweep: 200000 flights, estimated "), "{err}");
+    assert!(err.contains("of CPU time") && err.contains("flights timed"), "{err}");
+    // A small sweep says nothing before it flies (estimated well under a minute).
+    assert!(sweep(&["--vary", "payload.mass_kg=0:1:3"]).lines().count() == 4);
+}

@@ -156,3 +156,46 @@ fn tune_help_describes_its_output_as_the_tuned_vehicle_file() {
         .stdout(predicate::str::contains("--reject-q"))
         .stdout(predicate::str::contains("--tolerance"));
 }
+
+/// `ascent ARGS`: the first line of its stderr, the process killed then,
+/// and how long that line took, s.
+pub fn first_stderr_line(args: &[&str]) -> (String, f64) {
+    use std::io::BufRead;
+    let started = std::time::Instant::now();
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    std::io::BufReader::new(child.stderr.take().unwrap()).read_line(&mut line).unwrap();
+    let secs = started.elapsed().as_secs_f64();
+    let _ = child.kill();
+    child.wait().unwrap();
+    (line, secs)
+}
+
+#[test]
+fn a_tune_of_tiny_fixed_steps_is_estimated_before_it_flies() {
+    // Issue 23, item 6: `tune --integrator rk4 --step 0.0001s` flew for
+    // over 120 s (about 15 min in release: 600 flights of 1.5 s at most)
+    // without a word. Its flights do not hit the step limit (4 M steps of
+    // the 10 M), so it may run, but says so first, and --dry-run stops there.
+    let slow = ["tune", "--integrator", "rk4", "--step", "0.0001s"];
+    let started = std::time::Instant::now();
+    let out = ascent().args(slow).args(["--dry-run", "-o", "/nonexistent-dir/t.toml"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(started.elapsed().as_secs_f64() < 30.0, "the estimate times one flight, about half a second");
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.starts_with("ascent tune: up to 600 flights (--max-flights), estimated up to "), "{err}");
+    assert!(err.contains(" h of CPU time") || err.contains(" days of CPU time"), "hours: {err}");
+    // Run for real: the estimate comes first, within seconds.
+    let (line, secs) = first_stderr_line(&slow);
+    assert!(line.starts_with("ascent tune: up to 600 flights"), "{line}");
+    assert!(secs < 30.0, "{secs} s");
+    // A normal tune is short: nothing is said (its stderr stays clean).
+    let out = ascent().args(["tune", "--max-flights", "8", "--dry-run", "--quiet"]).output().unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("up to 8 flights"));
+}
