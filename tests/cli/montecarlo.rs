@@ -192,11 +192,26 @@ fn an_unknown_key_in_a_dispersion_is_an_error_at_its_line() {
 fn a_closed_pipe_stops_the_campaign_at_once() {
     // Issue 23, item 5: a broken pipe flew the whole campaign and exited 0.
     let e = example();
-    let args = ["montecarlo", "--dispersions", e.to_str().unwrap(), "-n", "200000", "--seed", "1"];
-    let args = [&args[..], &["--quiet"]].concat();
-    let (secs, success, err) = crate::sweep::first_line_then_close(&args, std::time::Duration::from_secs(60));
-    assert!(!success && err.contains("Broken pipe"), "{err}");
-    assert!(secs < 20.0, "{secs} s after the pipe closed");
+    let d = e.to_str().unwrap();
+    for threads in [1usize, 2] {
+        let t = threads.to_string();
+        let args = ["montecarlo", "--dispersions", d, "-n", "200000", "--seed", "1", "--threads", &t, "--quiet"];
+        let (secs, success, err) = crate::sweep::first_line_then_close(&args, std::time::Duration::from_secs(120));
+        assert!(!success && err.contains("Broken pipe"), "{err}");
+        // Against one wave's worth of flights (1024 a thread), which the
+        // batch used to fly before it looked at the consumer again.
+        let n = (1024 * threads).to_string();
+        let started = std::time::Instant::now();
+        ascent()
+            .args(["montecarlo", "--dispersions", d, "-n", &n, "--seed", "1", "--threads", &t, "-o", "/dev/null"])
+            .assert()
+            .success();
+        let wave_secs = started.elapsed().as_secs_f64();
+        assert!(
+            secs < 0.5 * wave_secs,
+            "{threads} threads: {secs} s after the pipe closed, a wave takes {wave_secs} s"
+        );
+    }
 }
 
 #[test]

@@ -168,14 +168,23 @@ fn a_closed_pipe_stops_the_sweep_at_once() {
     // flew all 200 000 flights (15.7 s in release, minutes in a debug build)
     // and exited 0. The CSV goes into a named pipe here (written through),
     // so this checks the run loop whatever the stdout layer does with `-`.
-    for threads in ["1", "2"] {
-        let args = ["sweep", "--vary", "payload.mass_kg=0:1:200000", "--threads", threads, "--quiet"];
-        let (secs, success, err) = first_line_then_close(&args, std::time::Duration::from_secs(60));
+    for threads in [1usize, 2] {
+        let t = threads.to_string();
+        let args = ["sweep", "--vary", "payload.mass_kg=0:1:200000", "--threads", &t, "--quiet"];
+        let (secs, success, err) = first_line_then_close(&args, std::time::Duration::from_secs(120));
         assert!(!success, "a write error is not a success: {err}");
         assert!(err.contains("Broken pipe"), "{err}");
-        // The whole grid takes minutes in a debug build; a few seconds is
-        // the first flights and the chunks in flight.
-        assert!(secs < 20.0, "{threads} threads: {secs} s after the pipe closed");
+        // Against one wave's worth of the same flights (1024 a thread), which
+        // the batch used to fly before it looked at the consumer again: the
+        // run ends after the first flights and a chunk per thread.
+        let wave = format!("payload.mass_kg=0:1:{}", 1024 * threads);
+        let started = std::time::Instant::now();
+        ascent().args(["sweep", "--vary", &wave, "--threads", &t, "--quiet", "-o", "/dev/null"]).assert().success();
+        let wave_secs = started.elapsed().as_secs_f64();
+        assert!(
+            secs < 0.5 * wave_secs,
+            "{threads} threads: {secs} s after the pipe closed, a wave takes {wave_secs} s"
+        );
     }
 }
 
