@@ -299,6 +299,8 @@ struct Search<'a> {
     options: &'a PayloadOptions,
     probes: Vec<Probe>,
     flights: usize,
+    /// How the tunes fly a candidate ([`crate::flight::simulate_with`]).
+    fly: tune::Fly,
 }
 
 impl Search<'_> {
@@ -310,7 +312,9 @@ impl Search<'_> {
     /// flown counts as not reached, with no guide.
     fn probe(&mut self, p: f64) -> Result<Tuned, PayloadError> {
         let v = with_payload(self.vehicle, p);
-        let (probe, tuning) = match tune::tune(&v, self.mission, &self.options.tune) {
+        // A tune stopped at the step limit (`TuneError::StepLimit`) stops
+        // the search: every other payload's flights would stop there too.
+        let (probe, tuning) = match tune::tune_by(&v, self.mission, &self.options.tune, self.fly) {
             Ok(t) => {
                 let margin = if t.reached {
                     Some(payload_for_dv_spare(&v, dv_to_spare_m_s(&v, &t.flight)))
@@ -352,6 +356,16 @@ const EDGE: f64 = 0.05;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn payload(vehicle: &Vehicle, mission: &Mission, options: &PayloadOptions) -> Result<PayloadSearch, PayloadError> {
+    payload_by(vehicle, mission, options, crate::flight::simulate_with)
+}
+
+/// [`payload`], every tune's candidates flown by `fly`.
+fn payload_by(
+    vehicle: &Vehicle,
+    mission: &Mission,
+    options: &PayloadOptions,
+    fly: tune::Fly,
+) -> Result<PayloadSearch, PayloadError> {
     options.validate().map_err(PayloadError::Options)?;
     vehicle.validate().map_err(|e| PayloadError::Tune(TuneError::Flight(FlightError::from(e))))?;
     mission.validate().map_err(|e| PayloadError::Tune(TuneError::Flight(FlightError::from(e))))?;
@@ -365,7 +379,7 @@ pub fn payload(vehicle: &Vehicle, mission: &Mission, options: &PayloadOptions) -
         .into_iter()
         .find(|p| p.is_finite() && *p > 0.0)
         .unwrap_or(1.0);
-    let mut s = Search { vehicle, mission, options, probes: Vec::new(), flights: 0 };
+    let mut s = Search { vehicle, mission, options, probes: Vec::new(), flights: 0, fly };
 
     // Bracket: lo reached (with its tune), hi failed.
     let first = s.probe(start)?;
@@ -568,5 +582,15 @@ mod tests {
         ] {
             assert!(bad.validate().is_err(), "{bad:?}");
         }
+    }
+
+    #[test]
+    fn a_search_whose_flights_hit_the_step_limit_stops_at_its_first_tune() {
+        // Issue 23: with every flight at the step limit, the search flew
+        // all its tunes' budgets (about 13 hours at --step 0.0001s).
+        let z = file::load_str(file::ZMAP_TOML).unwrap();
+        let e =
+            payload_by(&z.vehicle, &z.mission, &PayloadOptions::default(), tune::tests::at_the_step_limit).unwrap_err();
+        assert!(matches!(e, PayloadError::Tune(TuneError::StepLimit { flights: tune::STEP_LIMIT_RUN, .. })), "{e:?}");
     }
 }

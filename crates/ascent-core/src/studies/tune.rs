@@ -773,6 +773,9 @@ impl Space {
     }
 }
 
+/// How the search flies a candidate.
+pub(crate) type Fly = fn(&Vehicle, &Mission, &Options, &mut dyn TelemetrySink) -> Result<Flight, FlightError>;
+
 /// The search state: flights flown, the best found.
 struct Search<'a> {
     vehicle: &'a Vehicle,
@@ -791,6 +794,8 @@ struct Search<'a> {
     last_error: Option<FlightError>,
     /// The flights in a row at the step limit; the search stops at [`STEP_LIMIT_RUN`].
     step_limit: StepLimitRun,
+    /// How a candidate is flown: [`flight::simulate_with`] (a test's stand-in otherwise).
+    fly: Fly,
     step_limited: bool,
 }
 
@@ -819,10 +824,10 @@ impl Search<'_> {
             // are sampled whenever samples are recorded.
             let mut sink = PeakAcceleration::default();
             let sampled = Options { sample_interval_s: Some(self.peak_interval_s), ..self.solver };
-            let r = flight::simulate_with(self.vehicle, &m, &sampled, &mut sink);
+            let r = (self.fly)(self.vehicle, &m, &sampled, &mut sink);
             (r, sink.peak_g)
         } else {
-            (flight::simulate_with(self.vehicle, &m, &self.solver, &mut Discard), 0.0)
+            ((self.fly)(self.vehicle, &m, &self.solver, &mut Discard), 0.0)
         };
         if self.step_limit.note(result.as_ref().map(|_| ())) {
             // No more flights: every later `eval` finds the budget spent.
@@ -975,6 +980,16 @@ fn nelder_mead(f: &mut dyn FnMut(&[f64]) -> f64, start: &[f64], step: f64, stop:
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn tune(vehicle: &Vehicle, mission: &Mission, options: &TuneOptions) -> Result<Tuning, TuneError> {
+    tune_by(vehicle, mission, options, flight::simulate_with)
+}
+
+/// [`tune`], each candidate flown by `fly`.
+pub(crate) fn tune_by(
+    vehicle: &Vehicle,
+    mission: &Mission,
+    options: &TuneOptions,
+    fly: Fly,
+) -> Result<Tuning, TuneError> {
     vehicle.validate().map_err(FlightError::from)?;
     mission.validate().map_err(FlightError::from)?;
     options.validate().map_err(TuneError::Options)?;
@@ -997,6 +1012,7 @@ pub fn tune(vehicle: &Vehicle, mission: &Mission, options: &TuneOptions) -> Resu
         last_error: None,
         step_limit: StepLimitRun::default(),
         step_limited: false,
+        fly,
     };
     // Leave the refinement at least a third of the budget.
     let scan_cap = options.max_flights - options.max_flights / 3;
@@ -1107,7 +1123,7 @@ fn scan_1d(s: &mut Search, n: usize, point: &dyn Fn(f64) -> Vec<f64>) -> (f64, f
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::file;
 
@@ -1153,6 +1169,35 @@ mod tests {
         }
         assert!(run.note(Err(&limit(9.5))));
         assert_eq!(run.last, Some((10_000_000, 9.5)));
+    }
+
+    /// A stand-in for a flight whose solver stops at the step limit (as a
+    /// flight of RK4 at 1 µs does after 10 s of flight and 10 M steps).
+    pub(crate) fn at_the_step_limit(
+        _: &Vehicle,
+        _: &Mission,
+        _: &Options,
+        _: &mut dyn TelemetrySink,
+    ) -> Result<Flight, FlightError> {
+        Err(FlightError::Integrate(IntegrateError::TooManySteps { t_s: 10.0, max_steps: 10_000_000 }))
+    }
+
+    #[test]
+    fn a_tune_whose_flights_hit_the_step_limit_stops_after_a_run_of_them() {
+        // Issue 23: the tune flew its whole budget (600 flights, hours)
+        // when every flight stopped at the step limit.
+        let z = file::load_str(file::ZMAP_TOML).unwrap();
+        for guidance in [
+            z.mission.guidance.clone(),
+            Guidance::GravityTurn { trigger: KickTrigger::Speed(50.0), kick_angle_rad: 0.1 },
+        ] {
+            let m = Mission { guidance, ..z.mission.clone() };
+            let e = tune_by(&z.vehicle, &m, &TuneOptions::default(), at_the_step_limit).unwrap_err();
+            assert_eq!(
+                e,
+                TuneError::StepLimit { flights: STEP_LIMIT_RUN, run: STEP_LIMIT_RUN, max_steps: 10_000_000, t_s: 10.0 }
+            );
+        }
     }
 
     #[test]
