@@ -66,14 +66,19 @@ pub fn run(args: &PayloadArgs) -> Result<()> {
         return crate::tune::search_option_error(&e);
     }
     let vehicle = &loaded.file.vehicle;
-    let flights = (options.max_tunes as u64).saturating_mul(options.tune.max_flights as u64);
-    let cap = "--max-tunes × --max-flights";
-    crate::tune::estimate_search("payload", &t.work, vehicle, &mission, &options.tune.solver, flights, cap);
+    let estimate = || {
+        let flights = (options.max_tunes as u64).saturating_mul(options.tune.max_flights as u64);
+        let cap = "--max-tunes × --max-flights";
+        crate::tune::estimate_search("payload", &t.work, vehicle, &mission, &options.tune.solver, flights, cap)
+    };
     if t.work.dry_run {
+        // Nothing opened, nothing written.
+        estimate();
         return Ok(());
     }
     // Refused before any work when it cannot be written or is the input.
     let simulate::Outputs { file: out, plot, to_stdout } = sim.open_outputs(&loaded, &mission)?;
+    estimate();
     let search = match payload::payload(vehicle, &mission, &options) {
         Ok(s) => s,
         Err(PayloadError::Tune(TuneError::Flight(FlightError::Mission(e)))) => {

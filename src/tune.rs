@@ -170,21 +170,19 @@ pub fn run(args: &TuneArgs) -> Result<()> {
         return search_option_error(&e);
     }
     let vehicle = &loaded.file.vehicle;
-    estimate_search(
-        "tune",
-        &args.work,
-        vehicle,
-        &mission,
-        &options.solver,
-        options.max_flights as u64,
-        "--max-flights",
-    );
+    let estimate = || {
+        let flights = options.max_flights as u64;
+        estimate_search("tune", &args.work, vehicle, &mission, &options.solver, flights, "--max-flights")
+    };
     if args.work.dry_run {
+        // Nothing opened, nothing written.
+        estimate();
         return Ok(());
     }
     // Refused before any work when it cannot be written or is the input.
     // `-o` and `--plot` (the tuned flight's page), refused before any work.
     let simulate::Outputs { file: out, mut plot, to_stdout } = sim.open_outputs(&loaded, &mission)?;
+    estimate();
     let tuning = match tune::tune(vehicle, &mission, &options) {
         Ok(t) => t,
         Err(TuneError::Flight(FlightError::Mission(e))) => return bad(format!("{}: mission: {e}", loaded.source)),
