@@ -243,12 +243,17 @@ fn a_campaign_of_a_trillion_flights_is_estimated_before_it_flies() {
     child.kill().unwrap();
     child.wait().unwrap();
     assert!(line.starts_with("ascent montecarlo: 1000000000000 flights, estimated "), "{line}");
-    // Above the cap: refused, naming the flag.
-    ascent()
-        .args(["montecarlo", "--dispersions", e.to_str().unwrap(), "-n", "1000000000001", "--seed", "1"])
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains("--flights").and(predicate::str::contains("from 0 to 1000000000000")));
+    // Above the cap, or past what 64 bits hold: refused, naming the flag and the value.
+    for n in ["1000000000001", "99999999999999999999"] {
+        ascent()
+            .args(["montecarlo", "--dispersions", e.to_str().unwrap(), "-n", n, "--seed", "1"])
+            .assert()
+            .code(2)
+            .stderr(
+                predicate::str::contains("--flights")
+                    .and(predicate::str::contains(format!("{n}: must be a whole number from 0 to 1000000000000"))),
+            );
+    }
 }
 
 #[test]
