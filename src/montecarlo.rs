@@ -7,7 +7,7 @@
 use crate::cli::BadInput;
 use crate::export::campaign::CampaignSummary;
 use crate::output;
-use crate::sweep::{fly, plot, CampaignArgs};
+use crate::sweep::{dry_run, fly, plot, CampaignArgs};
 use anyhow::{Context, Result};
 use ascent_core::studies::batch::{load_dispersions, MonteCarlo, MAX_FLIGHTS};
 use clap::Args;
@@ -71,6 +71,9 @@ pub fn run(args: &MonteCarloArgs) -> Result<()> {
     // Every output claimed (checked against the inputs and each other)
     // before any is created; the JSON summary's opened before any flight.
     crate::sweep::claim_outputs(c, false)?;
+    if c.work.dry_run {
+        return dry_run(c, &loaded, &mission, &mc, plot::Campaign::MonteCarlo);
+    }
     let json_out = match &args.summary_json {
         Some(p) => Some(output::create_for(p, output::SUMMARY_JSON)?),
         None => None,

@@ -443,7 +443,8 @@ const EVERY_COMMAND: [&[&str]; 12] = [
     &["budget"],
     &["budget", "--json", "--dv", "3km/s"],
     &["tune"],
-    &["payload", "--resolution", "100kg"],
+    // --quiet: a debug build's search is estimated over a minute, and says so.
+    &["payload", "--resolution", "100kg", "--quiet"],
     &["sweep", "--vary", "payload.mass_kg=0:100:3"],
     &["montecarlo", "--dispersions", "d.toml", "-n", "3", "--seed", "1"],
     &["montecarlo", "--dispersions", "d.toml", "-n", "3", "--seed", "1", "--summary-json", "-"],
@@ -475,7 +476,10 @@ fn a_closed_stdout_is_a_write_error_with_exit_1() {
             Command::new("bash").current_dir(dir.path()).arg("-c").arg(script).arg(bin()).args(args).output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
-        assert_eq!(err.lines().count(), 1, "{args:?}: one line: {err}");
+        // Besides the work estimate, which a slow (debug) build prints
+        // before a search estimated over a minute.
+        let lines = err.lines().filter(|l| !(l.starts_with("ascent ") && l.contains(" estimated "))).count();
+        assert_eq!(lines, 1, "{args:?}: one line: {err}");
         assert!(err.contains("cannot write") && err.contains("Bad file descriptor"), "{args:?}: {err}");
     }
     // A file opened while fd 1 is closed never becomes stdout: the CSV holds
