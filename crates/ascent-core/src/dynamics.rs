@@ -501,6 +501,26 @@ impl<'a> Segment<'a> {
     }
 }
 
+impl Segment<'_> {
+    /// The altitude events' slope from `rv` = r·v: r·v/R, or exactly 0 when
+    /// r·v is within its own rounding (3 ulps of |r|·|v| for a dot product
+    /// of three terms; 4 taken). A vehicle at rest on a rotating body has
+    /// r·v = r·(ω×r) = 0, computed as ±1e-16 or so: its sign is noise, and a
+    /// positive one read as "climbing" hid a lift-off that sank 5 m under
+    /// the ground within one 18 s step (the pitched skimmer of
+    /// `regressions.rs`), since only a turn from a falling or resting start
+    /// is searched.
+    #[inline]
+    fn vertical_slope(&self, r: &Vec3, v: &Vec3, rv: f64) -> f64 {
+        const NOISE: f64 = 4.0 * f64::EPSILON;
+        if rv * rv <= NOISE * NOISE * r.norm_squared() * v.norm_squared() {
+            0.0
+        } else {
+            rv / self.radius_m
+        }
+    }
+}
+
 /// Flight-path angle of velocity `v` at position `r` (above the local horizontal), rad.
 #[inline]
 pub fn flight_path_angle(r: &Vec3, v: &Vec3) -> f64 {
@@ -610,7 +630,7 @@ impl Problem<STATE_LEN> for Segment<'_> {
         for (i, (gi, si)) in g.iter_mut().zip(slopes.iter_mut()).enumerate() {
             let (value, slope) = match self.events.get(i) {
                 Some(&(EventKind::AltitudeUp(h) | EventKind::AltitudeDown(h))) => {
-                    (rn - self.radius_m - h, rv / self.radius_m)
+                    (rn - self.radius_m - h, self.vertical_slope(&r, &v, rv))
                 }
                 Some(EventKind::Apoapsis) => (rv, f64::NAN),
                 Some(_) => (self.event_with_derivative(i, t, y, dy), f64::NAN),
@@ -628,7 +648,8 @@ impl Problem<STATE_LEN> for Segment<'_> {
     fn event_slope(&self, index: usize, _t: f64, y: &State, _dy: &State) -> Option<f64> {
         match self.events.get(index) {
             Some(EventKind::AltitudeUp(_) | EventKind::AltitudeDown(_)) => {
-                Some(position(y).dot(&velocity(y)) / self.radius_m)
+                let (r, v) = (position(y), velocity(y));
+                Some(self.vertical_slope(&r, &v, r.dot(&v)))
             }
             _ => None,
         }

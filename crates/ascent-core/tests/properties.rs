@@ -85,12 +85,9 @@ where
     };
     // A fixed seed by default, so the test command gives the same verdict
     // on every run (CI must not flake); ASCENT_PROP_SEED=<n> explores others.
-    // Seeds known to find open bugs are kept as ignored tests at the end.
+    // Seeds that found bugs are kept as tests of their cases at the end.
     let seed: u64 = std::env::var("ASCENT_PROP_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(1);
-    let mut seed_bytes = [0u8; 32];
-    seed_bytes[..8].copy_from_slice(&seed.to_le_bytes());
-    seed_bytes[8..16].copy_from_slice(&seed.rotate_left(29).to_le_bytes());
-    let mut runner = TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes));
+    let mut runner = seeded_runner(config, seed);
     let tally = RefCell::new(Tally::default());
     let start = Instant::now();
     let result = runner.run(&strategy, |value| {
@@ -111,6 +108,55 @@ where
     if let Err(e) = result {
         panic!("{name}: {e}");
     }
+}
+
+/// The runner of [`run_property`] for `ASCENT_PROP_SEED=seed`.
+fn seeded_runner(config: ProptestConfig, seed: u64) -> TestRunner {
+    let mut seed_bytes = [0u8; 32];
+    seed_bytes[..8].copy_from_slice(&seed.to_le_bytes());
+    seed_bytes[8..16].copy_from_slice(&seed.rotate_left(29).to_le_bytes());
+    TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes))
+}
+
+/// Check `test` on the draws `draws` (0-based, rejected ones counted) of the
+/// run [`run_property`] makes with `ASCENT_PROP_SEED=seed`: the runner
+/// draws every case from the seeded generator whatever the test does with
+/// it, so the draws before `draws` are passed without flying them and draw
+/// k is the same value as in that run. A seed that found a bug far into a
+/// soak run is kept this way at the cost of a few flights.
+fn run_seeded_draws<S, F>(seed: u64, draws: std::ops::Range<usize>, strategy: S, test: F)
+where
+    S: Strategy,
+    S::Value: std::fmt::Debug,
+    F: Fn(S::Value, &mut Tally) -> Result<(), TestCaseError>,
+{
+    let config = ProptestConfig {
+        cases: draws.end as u32,
+        failure_persistence: None,
+        max_shrink_iters: 2048,
+        ..ProptestConfig::default()
+    };
+    let mut runner = seeded_runner(config, seed);
+    let drawn = std::cell::Cell::new(0usize);
+    let flown = std::cell::Cell::new(0usize);
+    let tally = RefCell::new(Tally::default());
+    let result = runner.run(&strategy, |value| {
+        let k = drawn.get();
+        drawn.set(k + 1);
+        // (A shrunk value comes after the last draw: it is checked too.)
+        if k < draws.start {
+            return Ok(());
+        }
+        let r = test(value, &mut tally.borrow_mut());
+        if r.is_ok() {
+            flown.set(flown.get() + 1);
+        }
+        r
+    });
+    if let Err(e) = result {
+        panic!("seed {seed}, draws {draws:?}: {e}");
+    }
+    assert!(flown.get() > 0, "seed {seed}: no draw in {draws:?} was flown");
 }
 
 // ---------------------------------------------------------------------------
@@ -525,6 +571,19 @@ fn pad_lift_margin_at_first_burnout(c: &Case, f: &Flight) -> Result<f64, TestCas
 #[test]
 fn prop_outcome_is_consistent() {
     run_property("outcome-consistent", 192, case(), |c, tally| {
+        let f = fly(&c, tally)?;
+        outcome_is_consistent(&c, &f)
+    });
+}
+
+/// The draws of `ASCENT_PROP_SEED=11 ASCENT_PROP_SCALE=40` around the one
+/// that found the skimmer (draw 5883: a pitched lift-off that sank 4.3 m
+/// under the ground inside one step and flew on; the shrunk case is
+/// `regress_a_sample_below_the_ground_before_a_late_impact` in
+/// `regressions.rs`). A few flights instead of the 5900 before them.
+#[test]
+fn prop_outcome_is_consistent_seed_11_draw_5883() {
+    run_seeded_draws(11, 5878..5890, case(), |c, tally| {
         let f = fly(&c, tally)?;
         outcome_is_consistent(&c, &f)
     });

@@ -676,16 +676,22 @@ fn open_bug_throttle_limiter_chatter() {
 }
 
 #[test]
-#[ignore = "fails until fixed: a sample 5.2 m below the ground at t = 58 s before the impact"]
 fn regress_a_sample_below_the_ground_before_a_late_impact() {
-    // Open (found by the property tests with ASCENT_PROP_SEED=11
-    // ASCENT_PROP_SCALE=40, outcome-consistent; on the code before the
-    // hidden-crossing search the same case went 27 m under, now 5.2 m): one
+    // Fixed (was: found by the property tests with ASCENT_PROP_SEED=11
+    // ASCENT_PROP_SCALE=40, outcome-consistent, kept as
+    // `prop_outcome_is_consistent_seed_11_draw_5883` in properties.rs: one
     // stage on the rotating Earth, from a pad at 0 m, pitched 77° at lift-off
-    // with a thrust-to-weight ratio just above 1 at rtol 2.2e-8, so it
-    // skims the ground. The allowance is 1 m + 10·rtol·R = 2.4 m. Not yet
-    // diagnosed: a step whose end slopes both climb can still hide a dip
-    // (up, down, up inside it), which the slope test does not see.
+    // with a thrust-to-weight ratio just above 1 at rtol 2.2e-8. Its vertical
+    // thrust is below its weight, so it sinks from the pad; the first step
+    // after lift-off was 18.2 s long (46.97 s to 65.1 s) and both its ends
+    // were above the ground, 5.15 m under it at t = 58 s in between. The
+    // hidden-crossing search looks into a step only when the slope at its
+    // start is ≤ 0 (falling or at rest), and the slope there, r·v/R with v
+    // the pad's rotation ω×r, came out +2.9e-16 m/s: rounding noise read as
+    // climbing. The flight flew on to a late "impact" at 65 s. The altitude
+    // events' slope is now exactly 0 within the rounding of r·v
+    // (dynamics.rs, `vertical_slope`), so the step is searched and the
+    // impact found 0.09 s after lift-off.)
     let v = Vehicle::new(
         "skimmer",
         vec![Stage {
@@ -734,8 +740,12 @@ fn regress_a_sample_below_the_ground_before_a_late_impact() {
         ..Options::default()
     };
     let f = flight::simulate(&v, &m, &options).unwrap();
-    let allowed = 1.0 + 10.0 * options.rtol * m.body.radius_m;
-    assert!(lowest_altitude(&f) >= -allowed, "{} m below the ground", -lowest_altitude(&f));
+    // Every sample at or above the ground (the impact event a millimetre
+    // under it), and the flight ends in the impact it sank into.
+    assert!(lowest_altitude(&f) >= 2.0 * flight::GROUND_M, "{} m below the ground", -lowest_altitude(&f));
+    assert_eq!(f.outcome, Outcome::Impact);
+    let lift_off = f.events.iter().find(|e| e.name == "lift-off").map(|e| e.t_s).unwrap();
+    assert!(f.end_t_s - lift_off < 1.0, "impact {} s after lift-off", f.end_t_s - lift_off);
 }
 
 #[test]
