@@ -314,7 +314,7 @@ impl Ctx<'_> {
         let mut e = self.at(src.map(|s| s.span.clone()), message);
         e.field = Some(field.to_string());
         if let Some(s) = src.filter(|s| s.value.is_some()) {
-            e.value = self.text.get(s.span.clone()).map(|t| truncate(t.trim(), 40));
+            e.value = self.text.get(s.span.clone()).map(|t| truncate(t.trim()));
         }
         e
     }
@@ -413,13 +413,25 @@ impl Ctx<'_> {
     }
 }
 
-/// At most `n` characters of `s`, with `…` when cut.
-fn truncate(s: &str, n: usize) -> String {
-    if s.chars().count() > n {
-        s.chars().take(n).collect::<String>() + "…"
-    } else {
-        s.to_string()
+/// Longest user value (a name, key, value or path) echoed whole in a
+/// message, in characters.
+pub const MAX_ECHO_CHARS: usize = 80;
+
+/// A user value as every message echoes it: whole up to
+/// [`MAX_ECHO_CHARS`] characters, else its first [`MAX_ECHO_CHARS`]
+/// characters, `…` and its full length (`xxxx… (5000000 bytes)`), so a
+/// 5 MB stage name makes a message of a line, not of 5 MB. The one home of
+/// that cut: the loader's, the rules' and the studies' messages, and the
+/// binary's, go through it.
+pub fn echo(s: &str) -> std::borrow::Cow<'_, str> {
+    match s.char_indices().nth(MAX_ECHO_CHARS) {
+        None => std::borrow::Cow::Borrowed(s),
+        Some((end, _)) => std::borrow::Cow::Owned(format!("{}… ({} bytes)", &s[..end], s.len())),
     }
+}
+
+fn truncate(s: &str) -> String {
+    echo(s).into_owned()
 }
 
 /// A number as the user would write it (`-5`, `0.5`, `nan`, `inf`), in
@@ -456,7 +468,7 @@ pub fn line_col(text: &str, pos: usize) -> (usize, usize) {
 
 /// The parser's message, with the `key = value` it concerns when the line
 /// has one (and that key and value, for [`LoadError`]). Echoed keys and
-/// values are cut to 40 characters.
+/// values are cut ([`echo`]).
 fn parse_message(text: &str, e: &toml::de::Error) -> (String, Option<String>, Option<String>) {
     let msg = e
         .message()
@@ -467,7 +479,7 @@ fn parse_message(text: &str, e: &toml::de::Error) -> (String, Option<String>, Op
     let msg: String = msg
         .split('`')
         .enumerate()
-        .map(|(i, part)| if i % 2 == 1 { truncate(part, 40) } else { part.to_string() })
+        .map(|(i, part)| if i % 2 == 1 { truncate(part) } else { part.to_string() })
         .collect::<Vec<_>>()
         .join("`");
     let Some(span) = e.span() else {
@@ -482,8 +494,8 @@ fn parse_message(text: &str, e: &toml::de::Error) -> (String, Option<String>, Op
     let line = text[start..end].trim();
     match line.split_once('=') {
         Some((key, value)) if !key.trim().is_empty() && !key.contains('[') && !key.contains('{') => {
-            let key = truncate(key.trim(), 40);
-            let value = truncate(value.trim(), 40);
+            let key = truncate(key.trim());
+            let value = truncate(value.trim());
             (format!("{key} = {value}: {msg}"), Some(key), Some(value))
         }
         _ => (msg, None, None),
@@ -539,10 +551,10 @@ pub fn load_str(text: &str) -> Result<VehicleFile, LoadError> {
         }
         let mut e = ctx.at(
             body_span,
-            format!("mission: body = \"{}\": unknown body (known: {})", truncate(&body_name, 40), known.join(", ")),
+            format!("mission: body = \"{}\": unknown body (known: {})", truncate(&body_name), known.join(", ")),
         );
         e.field = Some("mission.body".into());
-        e.value = Some(truncate(&body_name, 40));
+        e.value = Some(truncate(&body_name));
         return Err(e);
     };
     let body = if rotation { body } else { body.without_rotation() };
@@ -844,15 +856,15 @@ fn build_jettisons(ctx: &mut Ctx, raw: &RawFile, stages: &[Stage]) -> Result<Vec
             Some(sn) => match stages.iter().position(|s| s.name == *sn.get_ref()) {
                 Some(i) => i,
                 None => {
-                    let names: Vec<String> = stages.iter().map(|s| format!("\"{}\"", truncate(&s.name, 40))).collect();
+                    let names: Vec<String> = stages.iter().map(|s| format!("\"{}\"", truncate(&s.name))).collect();
                     return Err(grammar_error(
                         ctx,
                         sn.span(),
                         format!("{path}.stage"),
-                        Some(truncate(sn.get_ref(), 40)),
+                        Some(truncate(sn.get_ref())),
                         format!(
                             "{place}: stage = \"{}\": no stage of that name (the stages: {})",
-                            truncate(sn.get_ref(), 40),
+                            truncate(sn.get_ref()),
                             names.join(", ")
                         ),
                     ));
@@ -922,7 +934,7 @@ fn aero_drag(ctx: &mut Ctx, aero: &RawAero) -> Result<(f64, DragTable), LoadErro
             for (i, p) in table.get_ref().iter().enumerate() {
                 let path = format!("aero.drag_coefficient_table[{i}]");
                 ctx.note_table(path.clone(), "drag_coefficient_table", p.span());
-                let text = ctx.text.get(p.span()).map(|t| truncate(t.trim(), 40));
+                let text = ctx.text.get(p.span()).map(|t| truncate(t.trim()));
                 match p.get_ref().as_slice() {
                     &[mach, cd] => points.push([mach, cd]),
                     _ => {
@@ -944,7 +956,7 @@ fn aero_drag(ctx: &mut Ctx, aero: &RawAero) -> Result<(f64, DragTable), LoadErro
                 Err(err) => {
                     let mut e = ctx.vehicle_error(&err);
                     if let Some(src) = err.field().and_then(|f| ctx.srcs.get(&f)) {
-                        e.value = ctx.text.get(src.span.clone()).map(|t| truncate(t.trim(), 40));
+                        e.value = ctx.text.get(src.span.clone()).map(|t| truncate(t.trim()));
                     }
                     Err(e)
                 }
@@ -1018,9 +1030,9 @@ fn build_body(ctx: &mut Ctx, sp: &Spanned<RawBody>) -> Result<Body, LoadError> {
     let b = sp.get_ref();
     let name = b.name.get_ref().clone();
     let name_error = |ctx: &Ctx, why: &str| {
-        let mut e = ctx.at(Some(b.name.span()), format!("body: name = \"{}\": {why}", truncate(&name, 40)));
+        let mut e = ctx.at(Some(b.name.span()), format!("body: name = \"{}\": {why}", truncate(&name)));
         e.field = Some("body.name".into());
-        e.value = Some(truncate(&name, 40));
+        e.value = Some(truncate(&name));
         e
     };
     if name.trim().is_empty() {
@@ -1135,11 +1147,11 @@ fn build_atmosphere(ctx: &mut Ctx, a: &RawAtmosphere) -> Result<Atmosphere, Load
                 model_span,
                 format!(
                     "body.atmosphere: model = \"{}\": unknown (known: exponential, us1976, kerbin-ksp)",
-                    truncate(other, 40)
+                    truncate(other)
                 ),
             );
             e.field = Some("body.atmosphere.model".into());
-            e.value = Some(truncate(other, 40));
+            e.value = Some(truncate(other));
             Err(e)
         }
     }
@@ -1190,11 +1202,11 @@ fn build_mission(ctx: &mut Ctx, m: &RawMission, body: Body) -> Result<Mission, L
                 Some(d.span()),
                 format!(
                     "mission.launch: direction = \"{}\": must be \"northerly\" or \"southerly\"",
-                    truncate(d.get_ref(), 40)
+                    truncate(d.get_ref())
                 ),
             );
             e.field = Some("mission.launch.direction".into());
-            e.value = Some(truncate(d.get_ref(), 40));
+            e.value = Some(truncate(d.get_ref()));
             e
         })?;
     }
@@ -1230,10 +1242,10 @@ fn build_mission(ctx: &mut Ctx, m: &RawMission, body: Body) -> Result<Mission, L
             other => {
                 let mut e = ctx.at(
                     Some(u.mode.span()),
-                    format!("mission.upper: mode = \"{}\": must be \"seed\" or \"closed-loop\"", truncate(other, 40)),
+                    format!("mission.upper: mode = \"{}\": must be \"seed\" or \"closed-loop\"", truncate(other)),
                 );
                 e.field = Some("mission.upper.mode".into());
-                e.value = Some(truncate(other, 40));
+                e.value = Some(truncate(other));
                 return Err(e);
             }
         };
@@ -1273,10 +1285,10 @@ fn build_mission(ctx: &mut Ctx, m: &RawMission, body: Body) -> Result<Mission, L
         Some(c) => parse_cutoff(c.get_ref()).ok_or_else(|| {
             let mut e = ctx.at(
                 Some(c.span()),
-                format!("mission: cutoff = \"{}\": must be \"keplerian\" or \"flat-field\"", truncate(c.get_ref(), 40)),
+                format!("mission: cutoff = \"{}\": must be \"keplerian\" or \"flat-field\"", truncate(c.get_ref())),
             );
             e.field = Some("mission.cutoff".into());
-            e.value = Some(truncate(c.get_ref(), 40));
+            e.value = Some(truncate(c.get_ref()));
             e
         })?,
     };
@@ -1375,7 +1387,7 @@ fn build_guidance(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result<Guidance, 
                     other => {
                         return Err(ctx.at(
                             Some(b.span()),
-                            format!("{place}: by = \"{}\": must be \"time\" or \"altitude\"", truncate(other, 40)),
+                            format!("{place}: by = \"{}\": must be \"time\" or \"altitude\"", truncate(other)),
                         ))
                     }
                 },
@@ -1400,7 +1412,7 @@ fn build_guidance(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result<Guidance, 
             Some(g.program.span()),
             format!(
                 "{place}: program = \"{}\": must be \"exponential\", \"gravity-turn\" or \"pitch-table\"",
-                truncate(other, 40)
+                truncate(other)
             ),
         )),
     }

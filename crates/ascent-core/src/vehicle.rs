@@ -7,7 +7,7 @@
 //! **Units:** kg, kg/s, m/s, m², Pa.
 
 use crate::body::G0;
-use crate::file::fmt_num;
+use crate::file::{echo, fmt_num};
 use crate::mission::Problem;
 use crate::sequence::Sequence;
 use serde::Serialize;
@@ -408,8 +408,8 @@ impl fmt::Display for Place {
             Place::Cutoff { stage, name, engine } => {
                 write!(f, "{}: engine {}: cutoff", stage_place(*stage, name), engine + 1)
             }
-            Place::Jettison { index, name } => write!(f, "jettison {} \"{}\"", index + 1, name),
-            Place::JettisonAt { index, name } => write!(f, "jettison {} \"{}\": at", index + 1, name),
+            Place::Jettison { index, name } => write!(f, "jettison {} \"{}\"", index + 1, echo(name)),
+            Place::JettisonAt { index, name } => write!(f, "jettison {} \"{}\": at", index + 1, echo(name)),
         }
     }
 }
@@ -637,9 +637,10 @@ impl VehicleError {
     }
 }
 
-/// How a stage is named in messages: `stage 2 "core"` (1-based).
+/// How a stage is named in messages: `stage 2 "core"` (1-based; a long
+/// name cut by [`echo`]).
 pub fn stage_place(index: usize, name: &str) -> String {
-    format!("stage {} \"{}\"", index + 1, name)
+    format!("stage {} \"{}\"", index + 1, echo(name))
 }
 
 /// Largest mass accepted anywhere, kg (the Saturn V was 2.9e6 kg).

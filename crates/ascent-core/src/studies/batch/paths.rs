@@ -13,6 +13,7 @@
 
 use crate::atmosphere::Atmosphere;
 use crate::body::G0;
+use crate::file::echo;
 use crate::mission::{Guidance, KickTrigger, Mission};
 use crate::vehicle::Vehicle;
 use std::fmt;
@@ -70,9 +71,9 @@ enum Setter {
 
 /// A path that names no numeric field of this vehicle and mission.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
-#[error("{path}: {reason}; fields: {known}")]
+#[error("{}: {reason}; fields: {known}", echo(.path))]
 pub struct PathError {
-    /// The path as written.
+    /// The path as written (cut by [`echo`] when shown).
     pub path: String,
     /// Why it does not resolve.
     pub reason: String,
@@ -364,9 +365,12 @@ fn stage_setter(rest: &str, v: &Vehicle) -> Result<Setter, String> {
     let n = v.stages.len();
     let (index, rest) = if let Some(r) = rest.strip_prefix('[') {
         let (num, r) = r.split_once(']').ok_or("expected stage[INDEX]")?;
-        let i: usize = num.parse().map_err(|_| format!("stage index `{num}` is not a whole number"))?;
+        let i: usize = num.parse().map_err(|_| format!("stage index `{}` is not a whole number", echo(num)))?;
         if i >= n {
-            return Err(format!("no stage[{i}]: the vehicle has {n} stages (0 to {})", n - 1));
+            return Err(match n.checked_sub(1) {
+                None => format!("no stage[{i}]: the vehicle has no stages"),
+                Some(last) => format!("no stage[{i}]: the vehicle has {n} stages (0 to {last})"),
+            });
         }
         (i, r)
     } else if let Some(r) = rest.strip_prefix('.') {
@@ -390,17 +394,18 @@ fn stage_setter(rest: &str, v: &Vehicle) -> Result<Setter, String> {
         "propellant_kg" => return Ok(Setter::Propellant(index)),
         _ => {}
     }
-    let r = key.strip_prefix("engines[").ok_or_else(|| format!("stage[{index}] has no numeric field `{key}`"))?;
+    let r =
+        key.strip_prefix("engines[").ok_or_else(|| format!("stage[{index}] has no numeric field `{}`", echo(key)))?;
     let (num, r) = r.split_once(']').ok_or("expected engines[INDEX]")?;
-    let j: usize = num.parse().map_err(|_| format!("engine index `{num}` is not a whole number"))?;
-    let m = v.stages[index].engines.len();
+    let j: usize = num.parse().map_err(|_| format!("engine index `{}` is not a whole number", echo(num)))?;
+    let m = v.stages.get(index).map_or(0, |s| s.engines.len());
     if j >= m {
         return Err(format!("no stage[{index}].engines[{j}]: the stage has {m} engine groups"));
     }
     let k = r.strip_prefix('.').ok_or("expected a key after the engine group")?;
     match ENGINE_KEYS.iter().find(|(name, _)| *name == k) {
         Some((_, key)) => Ok(Setter::Engine(index, j, *key)),
-        None => Err(format!("an engine group has no numeric field `{k}`")),
+        None => Err(format!("an engine group has no numeric field `{}`", echo(k))),
     }
 }
 
@@ -408,13 +413,79 @@ fn stage_setter(rest: &str, v: &Vehicle) -> Result<Setter, String> {
 fn known(v: &Vehicle) -> String {
     let mut out: Vec<String> = FIXED.iter().map(|(k, _)| k.to_string()).collect();
     out.push("body.atmosphere.top_m".into());
-    let names: Vec<&str> = v.stages.iter().map(|s| s.name.as_str()).collect();
-    let last = v.stages.len().saturating_sub(1);
-    out.push(format!(
-        "stage[I].dry_mass_kg, stage[I].propellant_kg (I = 0 to {last}, or stage.NAME with NAME one of {})",
-        names.join(", ")
-    ));
+    // At most this many stage names (each cut by `echo`): a vehicle may
+    // have up to 256 stages.
+    const NAMES: usize = 8;
+    let mut names: Vec<String> = v.stages.iter().take(NAMES).map(|s| echo(&s.name).into_owned()).collect();
+    if v.stages.len() > NAMES {
+        names.push(format!("… ({} stages)", v.stages.len()));
+    }
+    out.push(match v.stages.len().checked_sub(1) {
+        None => "no stage fields (the vehicle has no stages)".to_string(),
+        Some(last) => format!(
+            "stage[I].dry_mass_kg, stage[I].propellant_kg (I = 0 to {last}, or stage.NAME with NAME one of {})",
+            names.join(", ")
+        ),
+    });
     let keys: Vec<&str> = ENGINE_KEYS.iter().map(|(k, _)| *k).collect();
     out.push(format!("stage[I].engines[J].{{{}}}", keys.join(", ")));
     out.join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::file;
+
+    fn zmap() -> file::VehicleFile {
+        file::load_str(file::ZMAP_TOML).unwrap()
+    }
+
+    #[test]
+    fn a_vehicle_without_stages_has_no_stage_fields_and_no_panic() {
+        // Was: `n - 1` with n = 0, a subtraction overflow under overflow
+        // checks and "0 to 18446744073709551615" in release.
+        let z = zmap();
+        let v = Vehicle { stages: vec![], ..z.vehicle };
+        for p in ["stage[0].dry_mass_kg", "stage[18446744073709551615].propellant_kg", "stage[0].engines[0].isp_vac_s"]
+        {
+            let e = FieldPath::resolve(p, &v, &z.mission).unwrap_err();
+            assert!(e.reason.ends_with("the vehicle has no stages"), "{e}");
+            assert!(!e.to_string().contains("18446744073709551615 stages"), "{e}");
+            assert!(e.known.contains("no stage fields"), "{}", e.known);
+        }
+        assert!(FieldPath::resolve("stage.core.dry_mass_kg", &v, &z.mission).is_err());
+    }
+
+    #[test]
+    fn a_stage_without_engines_has_no_engine_fields() {
+        let z = zmap();
+        let mut v = z.vehicle.clone();
+        v.stages[0].engines.clear();
+        let e = FieldPath::resolve("stage[0].engines[0].isp_vac_s", &v, &z.mission).unwrap_err();
+        assert!(e.reason.contains("the stage has 0 engine groups"), "{e}");
+    }
+
+    #[test]
+    fn long_paths_and_names_are_cut_in_messages() {
+        let z = zmap();
+        let mut v = z.vehicle.clone();
+        let long = "n".repeat(1_000_000);
+        for s in &mut v.stages {
+            s.name = long.clone();
+        }
+        for p in [
+            format!("stage[{long}].dry_mass_kg"),
+            format!("stage[0].{long}"),
+            format!("stage[0].engines[{long}].isp_vac_s"),
+            format!("stage[0].engines[0].{long}"),
+            long.clone(),
+        ] {
+            let e = FieldPath::resolve(&p, &v, &z.mission).unwrap_err();
+            assert_eq!(e.path.len(), p.len(), "the error keeps the path whole");
+            let shown = e.to_string();
+            assert!(shown.len() < 4_000, "{} bytes", shown.len());
+            assert!(shown.contains(" bytes)"), "{}", &shown[..200]);
+        }
+    }
 }
