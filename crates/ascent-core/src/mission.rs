@@ -688,6 +688,15 @@ impl Options {
         check(self.rtol >= 1e-14, "rtol", self.rtol, "must be at least 1e-14 (double precision)")?;
         check(self.max_step_s > 0.0, "max_step_s", self.max_step_s, "must be positive")?;
         check(self.max_time_s > 0.0, "max_time_s", self.max_time_s, "must be positive")?;
+        // As RK4's step below: a limit that asks for more steps than any
+        // flight may take (a 1e-12 s step ran the 10-million-step limit for
+        // minutes before failing) is refused up front.
+        check(
+            self.max_time_s / self.max_step_s <= 1e9,
+            "max_step_s",
+            self.max_step_s,
+            "is too small for the time limit",
+        )?;
         if let Some(dt) = self.sample_interval_s {
             check(dt > 0.0, "sample_interval_s", dt, "must be positive")?;
             check(self.max_time_s / dt <= 1e7, "sample_interval_s", dt, "gives more than 10 million samples")?;

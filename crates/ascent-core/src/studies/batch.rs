@@ -217,7 +217,7 @@ impl Axis {
     pub fn value(&self, i: u64) -> f64 {
         if self.n <= 1 {
             self.start
-        } else if i + 1 == self.n {
+        } else if i == self.n - 1 {
             self.stop
         } else {
             self.start + (self.stop - self.start) * (i as f64 / (self.n - 1) as f64)
