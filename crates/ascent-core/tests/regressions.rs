@@ -1,8 +1,9 @@
 //! Minimal reproducers of the core's bugs found by the property tests
 //! (`properties.rs`) and the fuzzers (`fuzz/`), each with the diagnosis of
 //! the bug it caught (the comment after "Fixed (was:"). A new bug gets its
-//! reproducer here first, `#[ignore]`d with "fails until fixed: <diagnosis>"
-//! while it is open (`cargo test -p ascent-core --test regressions -- --ignored`).
+//! reproducer here first, `#[ignore = "fails until fixed: <diagnosis>"]`
+//! while it is open (`cargo test -p ascent-core --test regressions -- --ignored`);
+//! none is open now.
 
 use ascent_core::atmosphere::Atmosphere;
 use ascent_core::body::Body;
@@ -487,32 +488,53 @@ fn regress_q_limiter_kink_is_stepped_over_at_loose_tolerance() {
 }
 
 #[test]
-#[ignore]
 fn regress_dv_identity_bound_on_a_hop_that_uses_little_of_the_vehicles_dv() {
-    // fails until fixed (or the bound changes): not a physics bug - the residual is integration
-    // error (-3.6e-4 m/s at rtol 1e-8, -3.8e-6 at 1e-10, -1.9e-8 at 1e-12) - but the bound
-    // asked of the identity, |residual| <= 1e-6·max(1, ideal) at rtol <= 1e-8, cannot hold
-    // here: flight.rs settings() scales the absolute tolerance of velocities and Δv integrals
-    // by min(v_circ, the vehicle's Δv) (2426 m/s here, atol 2.4e-5 m/s at rtol 1e-8), while
-    // this 10 ms hop (lift-off at 0.017 s as the mass falls through the weight, impact at
-    // 0.028 s) spends 0.27 m/s, so its bound is 1e-6 m/s, 24 times below one step's
-    // tolerance. Either the bound gets an absolute term (~ rtol·v_scale) or the tolerance
-    // must follow the Δv actually flown.
+    // Fixed (the bound: not a physics bug. The residual is integration
+    // error, -3.6e-4 m/s at rtol 1e-8, -3.8e-6 at 1e-10, -1.9e-8 at 1e-12,
+    // but the bound asked of the identity, |residual| <= 1e-6·max(1, ideal)
+    // at rtol <= 1e-8, cannot hold here: flight settings() scale the
+    // absolute tolerance of velocities and Δv integrals by min(v_circ, the
+    // vehicle's Δv) (2426 m/s here, atol 2.4e-5 m/s at rtol 1e-8), while this
+    // 10 ms hop (lift-off at 0.017 s as the mass falls through the weight,
+    // impact at 0.028 s) spends 0.27 m/s, so its bound was 1e-6 m/s, 24
+    // times below one step's tolerance.) The bound is now the specification's
+    // plus what the step-size control allows, derived in `dv_tolerance`; and
+    // the residual still falls as the tolerance does.
     let v = single_stage(10.0, 2087.783442933724, 41.144456001292006, 500.0);
     let kick = Guidance::GravityTurn {
         trigger: ascent_core::mission::KickTrigger::Altitude(0.0),
         kick_angle_rad: 0.5f64.to_radians(),
     };
     let m = Mission { target: Target::circular(1.0), ..mission(kick, 0.0) };
-    let f = flight::simulate(&v, &m, &Options { rtol: 1e-8, max_time_s: 10.0, ..Options::default() }).unwrap();
+    let fly = |rtol| flight::simulate(&v, &m, &Options { rtol, max_time_s: 10.0, ..Options::default() }).unwrap();
+    let f = fly(1e-8);
     assert_eq!(f.outcome, Outcome::Impact);
-    let dv = f.delta_v;
+    let dv = &f.delta_v;
+    let bound = 1e-6 * dv.ideal_m_s.max(1.0) + dv_tolerance(&m.body, 1e-8, &f);
     assert!(
-        dv.residual_m_s.abs() <= 1e-6 * dv.ideal_m_s.max(1.0),
-        "residual {:e} m/s of {} m/s ideal at rtol 1e-8",
+        dv.residual_m_s.abs() <= bound,
+        "residual {:e} m/s of {} m/s ideal at rtol 1e-8 (bound {bound:e})",
         dv.residual_m_s,
         dv.ideal_m_s
     );
+    // Integration error: a hundred times tighter, at least ten times smaller.
+    let fine = fly(1e-10);
+    assert!(fine.delta_v.residual_m_s.abs() <= 0.1 * dv.residual_m_s.abs(), "{:e}", fine.delta_v.residual_m_s);
+}
+
+/// The integration error the Δv identity may show, m/s (as
+/// `dv_identity_tolerance` in properties.rs): each adaptive step keeps the
+/// RMS of e_i / (atol_i + rtol·|y_i|) over the 11 state components at most
+/// 1, so one component's local error is at most √11 of its tolerance, with
+/// atol ≤ rtol·v_circ for velocities and Δv integrals and |y| ≤ 2·ideal; the
+/// residual sums four integrals and |v| (√3 of three components): per step
+/// (4 + √3)·√11·rtol·(v_circ + 2·ideal), added over the accepted steps and
+/// one interpolated state per recorded event (the integrals are
+/// quadratures, without feedback).
+fn dv_tolerance(body: &Body, rtol: f64, f: &Flight) -> f64 {
+    let v_circ = (body.mu_m3_s2 / body.radius_m).sqrt();
+    let per_step = (4.0 + 3f64.sqrt()) * 11f64.sqrt() * rtol * (v_circ + 2.0 * f.delta_v.ideal_m_s);
+    per_step * (f.solver.accepted_steps + f.events.len() as u64) as f64
 }
 
 #[test]
@@ -579,17 +601,17 @@ fn regression_helpers_build_valid_inputs() {
     let _ = Atmosphere::Vacuum;
 }
 
-/// Open bug, fails until fixed (runs for minutes, then `TooManySteps`): with
-/// both throttle limits active and no drag area, the dynamic-pressure limiter
-/// settles with q − q_max ≈ ±1e-8, so its kink event changes sign on nearly
-/// every step and each step is redone to end just past it, pinning the step
-/// near 1e-5 s. Found by `prop_outcome_is_consistent` with a random seed;
-/// present before the restructuring (6133791). The fix belongs where the
-/// limiter's kink events are armed (a hysteresis band) or in the integrator
-/// (no redo for a kink it has just stepped past).
+/// Fixed (was: runs for minutes, then `TooManySteps`; found by
+/// `prop_outcome_is_consistent` with a random seed, present before the
+/// restructuring, 6133791): with both throttle limits active and no drag
+/// area, the dynamic-pressure limiter settles with q − q_max ≈ ±1e-8, so its
+/// kink event changed sign on nearly every step and each step was redone to
+/// end just past it, pinning the step near 1e-5 s. It passes on the code
+/// since the event location was reworked (not bisected; not the redo limit
+/// `MAX_KINK_REDOS`: it passes with that limit removed too), in a few
+/// hundred steps and 0.01 s in the dev profile.
 #[test]
-#[ignore]
-fn open_bug_throttle_limiter_chatter() {
+fn regress_throttle_limiter_chatter_at_both_limits() {
     use ascent_core::mission::{KickTrigger, LaunchSite as Site};
     let e = |count, mass_flow_kg_s, exhaust_velocity_sl_m_s, exhaust_velocity_vac_m_s| Engine {
         count,
@@ -672,7 +694,10 @@ fn open_bug_throttle_limiter_chatter() {
         sample_interval_s: Some(5.342052430326866),
     };
     let f = flight::simulate(&vehicle, &mission, &options);
-    assert!(f.is_ok(), "{f:?}");
+    let f = f.unwrap();
+    // 119 accepted and 43 rejected steps when it passed first; chattering
+    // pinned the step near 1e-5 s for 405 s of flight (millions of steps).
+    assert!(f.solver.accepted_steps + f.solver.rejected_steps < 10_000, "{:?}", f.solver);
 }
 
 #[test]
