@@ -73,7 +73,9 @@ impl Engine {
         }
         let c = Checker { place };
         c.positive(Field::ExhaustVelocitySl, self.exhaust_velocity_sl_m_s)?;
+        c.at_least(Field::ExhaustVelocitySl, self.exhaust_velocity_sl_m_s, MIN_EXHAUST_VELOCITY_M_S)?;
         c.positive(Field::ExhaustVelocityVac, self.exhaust_velocity_vac_m_s)?;
+        c.at_least(Field::ExhaustVelocityVac, self.exhaust_velocity_vac_m_s, MIN_EXHAUST_VELOCITY_M_S)?;
         c.at_most(Field::ExhaustVelocityVac, self.exhaust_velocity_vac_m_s, MAX_EXHAUST_VELOCITY_M_S)?;
         if self.exhaust_velocity_sl_m_s > self.exhaust_velocity_vac_m_s {
             return Err(VehicleError::SeaLevelAboveVacuum {
@@ -83,6 +85,7 @@ impl Engine {
             });
         }
         c.positive(Field::MassFlow, self.mass_flow_kg_s)?;
+        c.at_least(Field::MassFlow, self.mass_flow_kg_s, MIN_MASS_FLOW_KG_S)?;
         let thrust = self.thrust(0.0, 1.0);
         if thrust > MAX_THRUST_N {
             return c.fail(Field::MassFlow, self.mass_flow_kg_s, Problem::ThrustTooLarge { thrust_n: thrust });
@@ -645,6 +648,28 @@ pub fn stage_place(index: usize, name: &str) -> String {
 
 /// Largest mass accepted anywhere, kg (the Saturn V was 2.9e6 kg).
 pub const MAX_MASS_KG: f64 = 1e12;
+/// Smallest dry mass and propellant of a stage accepted, kg (a milligram).
+/// A smaller one is no vehicle, and its ratios overflow: a dry mass of
+/// 1e-308 kg flew, but made the budget's structural parameter
+/// 1 + propellant/dry infinite, an error naming no field. With
+/// [`MAX_MASS_KG`] every mass ratio stays below 1e18, so every command
+/// accepts the same vehicles.
+pub const MIN_MASS_KG: f64 = 1e-6;
+/// Largest propellant of a stage accepted, as a multiple of its dry mass
+/// (real stages carry 5 to 30 times): beyond, the burnt-out mass (wet −
+/// propellant) loses its digits to rounding; with a dry mass of 1e-6 kg and
+/// 1e12 kg of propellant it came out 0 and the budget failed with "final
+/// mass must be positive, got 0".
+pub const MAX_PROPELLANT_RATIO: f64 = 1e6;
+/// Smallest mass flow of one engine accepted, kg/s (a microgram a second;
+/// an ion engine burns about 1e-6). With [`MIN_EXHAUST_VELOCITY_M_S`] the
+/// thrust is at least 1e-9 N, so the budget's thrust-to-weight terms (the
+/// square of weight/thrust) stay finite: a mass flow of 1e-300 kg/s made the
+/// finite-thrust factor infinite.
+pub const MIN_MASS_FLOW_KG_S: f64 = 1e-9;
+/// Smallest exhaust velocity accepted, m/s (an Isp of 0.1 s).
+pub const MIN_EXHAUST_VELOCITY_M_S: f64 = 1.0;
+const TOO_SMALL_WHY: &str = "smaller values make the estimates' ratios overflow";
 /// Largest exhaust velocity accepted, m/s (ion engines reach about 5e4).
 pub const MAX_EXHAUST_VELOCITY_M_S: f64 = 1e6;
 /// Largest thrust of one engine group accepted, N.
@@ -686,6 +711,16 @@ impl Checker<'_> {
             Ok(())
         } else {
             self.fail(field, value, Problem::Negative)
+        }
+    }
+
+    /// The lower bounds of [`MIN_MASS_KG`], [`MIN_MASS_FLOW_KG_S`] and
+    /// [`MIN_EXHAUST_VELOCITY_M_S`].
+    fn at_least(&self, field: Field, value: f64, limit: f64) -> Result<(), VehicleError> {
+        if value >= limit {
+            Ok(())
+        } else {
+            self.fail(field, value, Problem::TooSmall { limit, why: TOO_SMALL_WHY })
         }
     }
 
@@ -739,9 +774,19 @@ impl Vehicle {
             let place = Place::Stage { index: i, name: s.name.clone() };
             let c = Checker { place: &place };
             c.positive(Field::DryMass, s.dry_mass_kg)?;
+            c.at_least(Field::DryMass, s.dry_mass_kg, MIN_MASS_KG)?;
             c.at_most(Field::DryMass, s.dry_mass_kg, MAX_MASS_KG)?;
             c.positive(Field::Propellant, s.propellant_kg)?;
+            c.at_least(Field::Propellant, s.propellant_kg, MIN_MASS_KG)?;
             c.at_most(Field::Propellant, s.propellant_kg, MAX_MASS_KG)?;
+            if s.propellant_kg > MAX_PROPELLANT_RATIO * s.dry_mass_kg {
+                let rule = format!(
+                    "must be at most {} times dry_mass_kg = {} (a stage's final mass is lost in rounding beyond)",
+                    fmt_num(MAX_PROPELLANT_RATIO),
+                    fmt_num(s.dry_mass_kg)
+                );
+                return c.fail(Field::Propellant, s.propellant_kg, Problem::Rule(rule));
+            }
             if s.burns_with_next && i + 1 == n {
                 return Err(VehicleError::LastStageBurnsWithNext { place });
             }

@@ -529,3 +529,66 @@ fn regressions_found_by_the_hostile_grid() {
     assert!(e.contains("max_step_s") && e.contains("too small for the time limit"), "{e}");
     assert!(Options { max_step_s: 1e-6, ..o }.validate().is_ok());
 }
+
+/// Every vehicle the rules accept is one the budget can estimate: at the
+/// corners of the accepted ranges (masses, mass flows and exhaust
+/// velocities at their bounds), the budget fails only for a reason that
+/// names a rule or a limit of the physics, never with an intermediate that
+/// overflowed (`NonFinite`, `NonPositive`, `Negative`: no field, no line).
+/// Was: a dry mass of 1e-308 kg passed the rules and `simulate`, and the
+/// budget failed with "structural parameter must be finite, got inf"; a
+/// mass flow of 1e-300 kg/s made the finite-thrust factor infinite.
+#[test]
+fn every_accepted_vehicle_has_a_budget_or_a_reason() {
+    use ascent_core::estimate::EstimateError;
+    use ascent_core::vehicle::{MAX_EXHAUST_VELOCITY_M_S, MAX_MASS_KG, MIN_EXHAUST_VELOCITY_M_S, MIN_MASS_KG};
+    use ascent_core::vehicle::{MAX_MASS_FLOW_KG_S, MIN_MASS_FLOW_KG_S};
+    let z = zmap();
+    let mut p = Panics::default();
+    let (mut refused, mut accepted) = (Vec::new(), 0);
+    let masses = [MIN_MASS_KG, 1.0, MAX_MASS_KG];
+    let flows = [MIN_MASS_FLOW_KG_S, 1.0, MAX_MASS_FLOW_KG_S];
+    let speeds = [MIN_EXHAUST_VELOCITY_M_S, 3000.0, MAX_EXHAUST_VELOCITY_M_S];
+    for &dry in &masses {
+        for &prop in &masses {
+            for &flow in &flows {
+                for &ve in &speeds {
+                    for payload in [0.0, MAX_MASS_KG] {
+                        let e = Engine {
+                            count: 1,
+                            mass_flow_kg_s: flow,
+                            exhaust_velocity_sl_m_s: ve,
+                            exhaust_velocity_vac_m_s: ve,
+                        };
+                        let s = Stage {
+                            name: "s".into(),
+                            dry_mass_kg: dry,
+                            propellant_kg: prop,
+                            engines: vec![e],
+                            burns_with_next: false,
+                            ignitions: None,
+                        };
+                        let v = Vehicle { stages: vec![s.clone(), s], payload_kg: payload, ..z.vehicle.clone() };
+                        if v.validate().is_err() {
+                            continue;
+                        }
+                        accepted += 1;
+                        let label = format!("dry {dry}, propellant {prop}, flow {flow}, ve {ve}, payload {payload}");
+                        let r = p.call(|| label.clone(), || budget::budget(&v, &z.mission, &BudgetOptions::default()));
+                        if let Some(Err(
+                            e @ (EstimateError::NonFinite { .. }
+                            | EstimateError::NonPositive { .. }
+                            | EstimateError::Negative { .. }),
+                        )) = r
+                        {
+                            refused.push(format!("{label}: {e}"));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    p.check();
+    assert!(accepted >= 90, "only {accepted} corners are accepted vehicles");
+    assert!(refused.is_empty(), "{} accepted vehicles without a budget:\n{}", refused.len(), refused.join("\n"));
+}
