@@ -12,13 +12,17 @@ use std::borrow::Cow;
 use std::cmp::Ordering;
 use std::fmt::Write as _;
 
-/// A user string made safe for a terminal: control characters (newline,
-/// escape, ...) and the bidirectional overrides are written as Rust escapes
-/// (`\n`, `\u{1b}`); everything else, including non-ASCII names, is kept.
+/// A user string made safe for a terminal: cut to its first 80 characters
+/// and its length when longer (`ascent_core::file::echo`: a 5 MB stage
+/// name printed four times made a 20 MB budget), then control characters
+/// (newline, escape, ...) and the bidirectional overrides are written as
+/// Rust escapes (`\n`, `\u{1b}`); everything else, including non-ASCII
+/// names, is kept. (The JSON and CSV keep names whole: they are data.)
 pub fn esc(s: &str) -> Cow<'_, str> {
     let bad = |c: char| c.is_control() || matches!(c, '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}');
+    let s = ascent_core::file::echo(s);
     if !s.chars().any(bad) {
-        return Cow::Borrowed(s);
+        return s;
     }
     let mut out = String::with_capacity(s.len() + 8);
     for c in s.chars() {

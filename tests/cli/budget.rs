@@ -253,3 +253,26 @@ fn dv_beyond_the_limit_prints_the_limit() {
     fails_with(&["--dv", "99km/s"], "--dv 99000.0 m/s is beyond these stages");
     fails_with(&["--dv", "99km/s"], &format!("sum I_s ln s = {limit:.1} m/s"));
 }
+
+/// A vehicle with a 5 MB stage name: the readable budget and summary cut
+/// the name where they print it (the budget printed it in full four times,
+/// 20 MB); the JSON keeps it whole (data).
+#[test]
+fn a_huge_stage_name_is_cut_in_the_readable_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let name = "y".repeat(5_000_000);
+    let text = std::fs::read_to_string(repo("tests/bad/negative-propellant.toml"))
+        .unwrap()
+        .replace("\"core\"", &format!("\"{name}\""))
+        .replace("-5.0", "5000.0");
+    let path = dir.path().join("huge-name.toml");
+    std::fs::write(&path, text).unwrap();
+    for command in ["budget", "simulate"] {
+        let out = ascent().arg(command).arg(&path).output().unwrap();
+        assert_eq!(out.status.code(), Some(0), "{command}: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(out.stdout.len() < 20_000, "{command}: {} bytes", out.stdout.len());
+        assert!(String::from_utf8(out.stdout).unwrap().contains("… (5000000 bytes)"), "{command}");
+    }
+    let out = ascent().arg("budget").arg("--json").arg(&path).output().unwrap();
+    assert!(out.stdout.len() > 5_000_000, "the JSON keeps the name whole");
+}

@@ -91,3 +91,34 @@ fn a_vehicle_too_heavy_to_lift_is_an_outcome_not_an_error() {
         .success()
         .stdout(predicate::str::contains("Outcome: does not lift off: thrust never exceeds weight"));
 }
+
+/// A 5 MB stage name: the message about it echoes a cut name (its first 80
+/// characters and its length), in every command and in `--json`, so the
+/// message is a line, not 5 MB (it was echoed in full). Exit 2, the field
+/// named.
+#[test]
+fn a_huge_stage_name_is_cut_in_the_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let name = "x".repeat(5_000_000);
+    let bad = std::fs::read_to_string(repo("tests/bad/negative-propellant.toml"))
+        .unwrap()
+        .replace("\"core\"", &format!("\"{name}\""));
+    let path = dir.path().join("huge-name.toml");
+    std::fs::write(&path, bad).unwrap();
+    for command in ["simulate", "budget", "tune", "payload"] {
+        let out = ascent().arg(command).arg(&path).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{command}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(err.len() < 2_000, "{command}: a message of {} bytes", err.len());
+        assert!(
+            err.contains("… (5000000 bytes)\": propellant_kg = -5: must be a positive finite number"),
+            "{command}: {err}"
+        );
+        assert!(out.stdout.is_empty(), "{command}");
+        let out = ascent().arg(command).arg("--json").arg(&path).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{command} --json");
+        assert!(out.stdout.len() < 2_000, "{command} --json: {} bytes", out.stdout.len());
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(json["field"], "stage[0].propellant_kg");
+    }
+}

@@ -41,7 +41,7 @@ pub struct LoadError {
     /// The file key path of the offending value as the user wrote it
     /// (`stage[1].engines[0].isp_vac_s`, `aero.diameter_m`; 0-based indices), when known.
     pub field: Option<String>,
-    /// The offending value as text (as written, cut to 40 characters), when known.
+    /// The offending value as text (as written, cut by [`echo`]), when known.
     pub value: Option<String>,
     /// What is wrong, naming the table, field and value.
     pub message: String,
