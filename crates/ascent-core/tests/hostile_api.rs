@@ -273,7 +273,7 @@ fn hostile_vehicles_panic_nowhere() {
         for x in HOSTILE {
             let v = edited(v, |v| edit(v, x));
             // tune and payload for the values that stay finite and positive.
-            let deep = x > 0.0 && x.is_finite() && (x < 1e-300 || x > 1e300);
+            let deep = x > 0.0 && x.is_finite() && !(1e-300..=1e300).contains(&x);
             everything(&mut p, &format!("vehicle {name} = {x}"), &v, m, o, deep);
         }
     }
@@ -405,6 +405,7 @@ fn hostile_batches_and_dispersions_panic_nowhere() {
     p.call(|| "grid without fields".into(), || Grid::new(vec![], vec![]).map(|g| g.len()));
     let grid = Grid::new(vec![payload.clone()], vec![Axis { start: 1e308, stop: f64::NAN, n: 2 }]);
     if let Ok(g) = &grid {
+        #[allow(clippy::reversed_empty_ranges)] // (a reversed range is one of the hostile inputs)
         for range in [0..2, 0..u64::MAX, 1..0, u64::MAX..u64::MAX] {
             for threads in [0, 1, usize::MAX] {
                 p.call(
