@@ -593,3 +593,70 @@ fn every_accepted_vehicle_has_a_budget_or_a_reason() {
     assert!(accepted >= 90, "only {accepted} corners are accepted vehicles");
     assert!(refused.is_empty(), "{} accepted vehicles without a budget:\n{}", refused.len(), refused.join("\n"));
 }
+
+/// A number for a field: one of the hostile ones one time in ten, else a
+/// plausible one (so that some vehicles pass the rules and fly).
+fn number(plausible: std::ops::RangeInclusive<f64>) -> impl proptest::strategy::Strategy<Value = f64> {
+    use proptest::prelude::*;
+    prop_oneof![1 => proptest::sample::select(HOSTILE.to_vec()), 9 => plausible]
+}
+
+/// Random combinations of hostile numbers in several fields at once, with
+/// empty and short stage and engine lists (a fixed seed: the same 2000 cases
+/// on every run).
+#[test]
+fn hostile_combinations_panic_nowhere() {
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    let count = prop_oneof![1 => Just(0u32), 1 => Just(u32::MAX), 18 => 1u32..=3];
+    let engine = (count, number(1.0..=500.0), number(200.0..=1000.0), number(1000.0..=4000.0)).prop_map(
+        |(count, mass_flow_kg_s, exhaust_velocity_sl_m_s, exhaust_velocity_vac_m_s)| Engine {
+            count,
+            mass_flow_kg_s,
+            exhaust_velocity_sl_m_s,
+            exhaust_velocity_vac_m_s,
+        },
+    );
+    let stage =
+        (number(10.0..=1e4), number(10.0..=1e5), proptest::collection::vec(engine, 0..=2), prop::bool::weighted(0.1))
+            .prop_map(|(dry_mass_kg, propellant_kg, engines, burns_with_next)| Stage {
+                name: "s".into(),
+                dry_mass_kg,
+                propellant_kg,
+                engines,
+                burns_with_next,
+                ignitions: None,
+            });
+    let case = (
+        proptest::collection::vec(stage, 0..=3),
+        number(0.0..=1e4),
+        number(0.0..=2.0),
+        number(0.0..=20.0),
+        (number(3e12..=4e14), number(6e5..=6.4e6), number(-1e-4..=1e-4)),
+        (number(-1.5..=1.5), number(0.0..=5e3), number(1e4..=3e5), number(0.0..=1.0)),
+    );
+    let z = zmap();
+    let config = Config { cases: 2000, failure_persistence: None, ..Config::default() };
+    let mut runner = TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &[23; 32]));
+    let valid = std::cell::Cell::new(0);
+    let result = runner.run(&case, |(stages, payload, cd, area, (gm, radius, rotation), (lat, pad, apo, peri))| {
+        let mut v = z.vehicle.clone();
+        (v.stages, v.payload_kg, v.aero.drag_coefficient, v.aero.reference_area_m2) = (stages, payload, cd, area);
+        let mut m = z.mission.clone();
+        (m.body.mu_m3_s2, m.body.radius_m, m.body.rotation_rate_rad_s) = (gm, radius, rotation);
+        (m.launch.latitude_rad, m.launch.altitude_m) = (lat, pad);
+        (m.target.apoapsis_altitude_m, m.target.periapsis_altitude_m) = (pad + apo, (pad + apo) * peri);
+        let mut p = Panics::default();
+        if v.validate().is_ok() && m.validate().is_ok() {
+            valid.set(valid.get() + 1);
+        }
+        everything(&mut p, "combination", &v, &m, &quick(), false);
+        prop_assert!(p.0.is_empty(), "{}", p.0.join("\n"));
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+    // (86 of the 2000 pass every rule and fly.)
+    assert!(valid.get() >= 50, "only {} valid combinations", valid.get());
+}
