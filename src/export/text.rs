@@ -12,17 +12,13 @@ use std::borrow::Cow;
 use std::cmp::Ordering;
 use std::fmt::Write as _;
 
-/// A user string made safe for a terminal: cut to its first 80 characters
-/// and its length when longer (`ascent_core::file::echo`: a 5 MB stage
-/// name printed four times made a 20 MB budget), then control characters
-/// (newline, escape, ...) and the bidirectional overrides are written as
-/// Rust escapes (`\n`, `\u{1b}`); everything else, including non-ASCII
-/// names, is kept. (The JSON and CSV keep names whole: they are data.)
+/// A user string made safe for a terminal: control characters (newline,
+/// escape, ...) and the bidirectional overrides are written as Rust escapes
+/// (`\n`, `\u{1b}`); everything else, including non-ASCII names, is kept.
 pub fn esc(s: &str) -> Cow<'_, str> {
     let bad = |c: char| c.is_control() || matches!(c, '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}');
-    let s = ascent_core::file::echo(s);
     if !s.chars().any(bad) {
-        return s;
+        return Cow::Borrowed(s);
     }
     let mut out = String::with_capacity(s.len() + 8);
     for c in s.chars() {
@@ -33,6 +29,27 @@ pub fn esc(s: &str) -> Cow<'_, str> {
         }
     }
     Cow::Owned(out)
+}
+
+/// A name from the user's file (vehicle, stage, body, jettison) as the
+/// summary prints it: cut to its first 80 characters and its length when
+/// longer (`ascent_core::file::echo`: a 5 MB stage name printed four times
+/// made a 20 MB budget), then [`esc`]. The JSON and CSV keep names whole
+/// (they are data).
+pub fn user_name(s: &str) -> Cow<'_, str> {
+    match ascent_core::file::echo(s) {
+        Cow::Borrowed(b) => esc(b),
+        Cow::Owned(o) => Cow::Owned(esc(&o).into_owned()),
+    }
+}
+
+/// A budget phase as printed: its stages' names, each cut by [`user_name`],
+/// joined by " + " (the core's `name`, whole, when it lists no stages).
+fn phase_name(p: &ascent_core::estimate::budget::Phase) -> Cow<'_, str> {
+    if p.stages.is_empty() {
+        return esc(&p.name);
+    }
+    Cow::Owned(p.stages.iter().map(|n| user_name(n)).collect::<Vec<_>>().join(" + "))
 }
 
 /// Format a length in km with sensible precision.
@@ -149,7 +166,7 @@ pub fn flight_summary(
 ) -> String {
     let mut s = String::new();
     let rot = if m.body.rotation_rate_rad_s != 0.0 { "rotating" } else { "no rotation" };
-    let _ = writeln!(s, "{} ({})", esc(&vehicle.name), esc(source));
+    let _ = writeln!(s, "{} ({})", user_name(&vehicle.name), esc(source));
     let _ = writeln!(
         s,
         "  lift-off mass {:.1} kg, payload {:.1} kg, {} stages",
@@ -160,7 +177,7 @@ pub fn flight_summary(
     let _ = writeln!(
         s,
         "  body {} ({rot}), launch latitude {:.2} deg, azimuth {:.2} deg",
-        esc(&m.body.name),
+        user_name(&m.body.name),
         m.launch.latitude_rad.to_degrees(),
         m.launch_azimuth().unwrap_or(m.launch.azimuth_rad).to_degrees()
     );
@@ -267,7 +284,7 @@ pub fn flight_summary(
     for e in &f.events {
         // A jettison or an engine cut-off names what it dropped or shut down.
         let name = match &e.item {
-            Some(item) => format!("{} ({})", e.name.as_str(), esc(item)),
+            Some(item) => format!("{} ({})", e.name.as_str(), user_name(item)),
             None => e.name.as_str().to_string(),
         };
         let _ = writeln!(
@@ -275,7 +292,7 @@ pub fn flight_summary(
             "  {:>10.3}  {:<22} {:<12} {:>13.3} {:>11.1} {:>11.1}",
             e.t_s,
             name,
-            esc(e.stage.as_deref().unwrap_or("")),
+            user_name(e.stage.as_deref().unwrap_or("")),
             e.altitude_m / 1000.0,
             e.speed_m_s,
             e.mass_kg
@@ -293,7 +310,7 @@ pub fn flight_summary(
         let _ = writeln!(
             s,
             "  {:<14} {:>12.1} {:>12.1} {:>12} {:>14}",
-            format!("{} {}", i + 1, esc(&st.name)),
+            format!("{} {}", i + 1, user_name(&st.name)),
             st.propellant_loaded_kg,
             st.propellant_left_kg,
             t(st.burnout_t_s),
@@ -440,8 +457,8 @@ pub fn budget(
     } else {
         "no rotation".to_string()
     };
-    let _ = writeln!(s, "{} ({})", esc(&b.vehicle), esc(source));
-    let _ = writeln!(s, "  body {}: {rot}", esc(&b.body));
+    let _ = writeln!(s, "{} ({})", user_name(&b.vehicle), esc(source));
+    let _ = writeln!(s, "  body {}: {rot}", user_name(&b.body));
     let _ = writeln!(
         s,
         "  surface gravity mu/R^2 {:.3} m/s^2, surface pressure {:.3} kPa",
@@ -473,8 +490,11 @@ pub fn budget(
     let _ = writeln!(s);
     let _ = writeln!(s, "What the vehicle has: burn phases at full throttle, in time order");
     let _ = writeln!(s, "  dv = ve ln(m0/m1) (S2-1.9), ve = mass-flow weighted exhaust velocity of the burning");
-    let _ =
-        writeln!(s, "  engines (S2-1.14); SL = at the surface pressure of {}; T/W at ignition vs mu/R^2", esc(&b.body));
+    let _ = writeln!(
+        s,
+        "  engines (S2-1.14); SL = at the surface pressure of {}; T/W at ignition vs mu/R^2",
+        user_name(&b.body)
+    );
     let _ = writeln!(
         s,
         "  {:<16}{:>7}{:>7}{:>9}{:>9}{:>9}{:>9}{:>9}{:>9}{:>9}",
@@ -489,7 +509,7 @@ pub fn budget(
         let _ = writeln!(
             s,
             "  {:<16}{:>7.2}{:>7.2}{:>9.1}{:>9.1}{:>9.1}{:>9.1}{:>9.1}{:>9.2}{:>9.2}",
-            esc(&p.name),
+            phase_name(p),
             p.start_time_s,
             p.burn_time_s,
             p.ignition_mass_kg,
@@ -512,7 +532,7 @@ pub fn budget(
         .iter()
         .flat_map(|p| {
             let t = p.start_time_s + p.burn_time_s;
-            p.separated.iter().map(move |n| format!("{} at {t:.1} s", esc(n)))
+            p.separated.iter().map(move |n| format!("{} at {t:.1} s", user_name(n)))
         })
         .collect();
     if !drops.is_empty() {
@@ -545,7 +565,7 @@ pub fn budget(
                 s,
                 "    {:.2} g at \"{}\" ignition (vacuum T/W), so expect the flight to need more than this)",
                 p.twr_vacuum,
-                esc(&p.name)
+                phase_name(p)
             );
         }
         _ => {
@@ -623,7 +643,7 @@ pub fn budget(
                 let _ = writeln!(
                     s,
                     "  {:<16}{:>9.1}{:>8.3}{:>9.4}{:>10.1}{:>9.4}{:>10.1}{:>10.1}{:>11.1}",
-                    esc(&r.name),
+                    user_name(&r.name),
                     r.specific_impulse_m_s,
                     r.structural_parameter,
                     r.actual_z,
@@ -651,7 +671,7 @@ pub fn budget(
                 "",
             );
             let unused: Vec<String> =
-                st.stages.iter().filter(|r| r.optimal_dv_m_s == 0.0).map(|r| esc(&r.name).into_owned()).collect();
+                st.stages.iter().filter(|r| r.optimal_dv_m_s == 0.0).map(|r| user_name(&r.name).into_owned()).collect();
             if !unused.is_empty() {
                 let _ = writeln!(
                     s,
@@ -802,7 +822,7 @@ fn required_text(s: &mut String, b: &Budget, r: &Required, burn_label: &dyn Fn(&
             }
             row(
                 s,
-                &format!("  {} ({}), by {}", esc(&burn_label(f)), f.equation, esc(&f.phase)),
+                &format!("  {} ({}), by {}", esc(&burn_label(f)), f.equation, user_name(&f.phase)),
                 "(S2-3.12)",
                 &signed(f.extra_m_s),
                 "m/s",
@@ -823,7 +843,7 @@ fn required_text(s: &mut String, b: &Budget, r: &Required, burn_label: &dyn Fn(&
 /// The text of an optimal Δv split between the file's stages (S2-5.30).
 pub fn dv_split(source: &str, vehicle: &str, d: &DvSplit) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "{} ({})", esc(vehicle), esc(source));
+    let _ = writeln!(s, "{} ({})", user_name(vehicle), esc(source));
     let _ = writeln!(s);
     let _ = writeln!(
         s,
@@ -848,7 +868,7 @@ pub fn dv_split(source: &str, vehicle: &str, d: &DvSplit) -> String {
         let _ = writeln!(
             s,
             "  {:<12}{:>9.1}{:>7.3}{:>8.4}{:>9.1}{:>11.1}{:>9.3}{:>10.1}{:>10.1}{:>10.1}",
-            esc(&r.name),
+            user_name(&r.name),
             r.specific_impulse_m_s,
             r.structural_parameter,
             r.z,
@@ -862,7 +882,7 @@ pub fn dv_split(source: &str, vehicle: &str, d: &DvSplit) -> String {
     }
     let _ = writeln!(s, "  (M_n: mass at ignition of stage n with all above it, S2-5.16, 5.22; stage = dry + prop,");
     let _ = writeln!(s, "  S2-5.23; dry S2-5.24; prop S2-5.25; payload-referred forms S2-5.26..5.29)");
-    let unused: Vec<Cow<str>> = d.stages.iter().filter(|r| r.dv_m_s == 0.0).map(|r| esc(&r.name)).collect();
+    let unused: Vec<Cow<str>> = d.stages.iter().filter(|r| r.dv_m_s == 0.0).map(|r| user_name(&r.name)).collect();
     if !unused.is_empty() {
         let _ = writeln!(s, "  {} get no dv: S2-5.30 would leave them out", unused.join(", "));
     }
