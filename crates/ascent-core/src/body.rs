@@ -37,6 +37,13 @@ pub struct Body {
 // body: the Sun has μ = 1.3e20 m³/s² and R = 7e8 m, Venus's surface air is
 // 65 kg/m³ at 9.2e6 Pa, scale heights run from a few km to a few hundred km.
 
+/// Smallest gravitational parameter accepted, m³/s² (a rock of 15 000 t;
+/// the moonlet Dimorphos has 0.3): below, the surface gravity of a large
+/// body underflows and the budget's thrust-to-weight was infinite (found by
+/// the hostile-API test with μ = 1e-308).
+pub const MIN_MU_M3_S2: f64 = 1e-3;
+/// Why there is a smallest gravitational parameter (for messages).
+pub const MIN_MU_WHY: &str = "smaller values make the surface gravity underflow";
 /// Largest gravitational parameter accepted, m³/s² (a hundred Suns).
 pub const MAX_MU_M3_S2: f64 = 1e22;
 /// Smallest radius accepted, m.

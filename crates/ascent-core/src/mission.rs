@@ -490,6 +490,7 @@ impl Body {
     pub fn validate(&self) -> Result<(), MissionError> {
         use crate::body::*;
         positive("body.gm_m3_s2", self.mu_m3_s2)?;
+        at_least("body.gm_m3_s2", self.mu_m3_s2, MIN_MU_M3_S2, MIN_MU_WHY)?;
         at_most("body.gm_m3_s2", self.mu_m3_s2, MAX_MU_M3_S2)?;
         positive("body.radius_m", self.radius_m)?;
         at_least("body.radius_m", self.radius_m, MIN_RADIUS_M, MIN_RADIUS_WHY)?;

@@ -17,7 +17,7 @@
 
 use ascent_core::atmosphere::Atmosphere;
 use ascent_core::estimate::budget::{self, BudgetOptions};
-use ascent_core::estimate::{multistage, tsiolkovsky};
+use ascent_core::estimate::{multistage, tsiolkovsky, EstimateError};
 use ascent_core::file;
 use ascent_core::flight;
 use ascent_core::integrate::Method;
@@ -122,7 +122,17 @@ fn everything(p: &mut Panics, label: &str, v: &Vehicle, m: &Mission, o: &Options
         },
     );
     p.call(|| format!("{} simulate", l()), || flight::simulate(v, m, o).map(|f| f.samples.len()));
-    p.call(|| format!("{} budget", l()), || budget::budget(v, m, &BudgetOptions::default()).map(|_| ()));
+    let b = p.call(|| format!("{} budget", l()), || budget::budget(v, m, &BudgetOptions::default()).map(|_| ()));
+    // What the rules accept, the budget estimates or refuses for a reason
+    // that names a rule or a limit, not an intermediate that overflowed.
+    if let Some(Err(
+        e @ (EstimateError::NonFinite { .. } | EstimateError::NonPositive { .. } | EstimateError::Negative { .. }),
+    )) = b
+    {
+        if v.validate().is_ok() && m.validate().is_ok() {
+            p.0.push(format!("{label}: accepted, but the budget says: {e}"));
+        }
+    }
     p.call(
         || format!("{} budget to 1e308 m", l()),
         || {
@@ -529,6 +539,12 @@ fn regressions_found_by_the_hostile_grid() {
     let e = o.validate().unwrap_err().to_string();
     assert!(e.contains("max_step_s") && e.contains("too small for the time limit"), "{e}");
     assert!(Options { max_step_s: 1e-6, ..o }.validate().is_ok());
+    // μ = 1e-308 passed the body's rules; the budget's thrust-to-weight was
+    // infinite (an error naming no field).
+    let mut body = ascent_core::body::Body::kerbin();
+    body.mu_m3_s2 = 1e-308;
+    let e = body.validate().unwrap_err().to_string();
+    assert!(e.contains("body.gm_m3_s2") && e.contains("at least"), "{e}");
 }
 
 /// Every vehicle the rules accept is one the budget can estimate: at the
@@ -541,7 +557,6 @@ fn regressions_found_by_the_hostile_grid() {
 /// mass flow of 1e-300 kg/s made the finite-thrust factor infinite.
 #[test]
 fn every_accepted_vehicle_has_a_budget_or_a_reason() {
-    use ascent_core::estimate::EstimateError;
     use ascent_core::vehicle::{MAX_EXHAUST_VELOCITY_M_S, MAX_MASS_KG, MIN_EXHAUST_VELOCITY_M_S, MIN_MASS_KG};
     use ascent_core::vehicle::{MAX_MASS_FLOW_KG_S, MIN_MASS_FLOW_KG_S};
     let z = zmap();
