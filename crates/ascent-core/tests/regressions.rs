@@ -842,3 +842,72 @@ fn regress_a_kink_a_few_ulps_past_the_step_start_is_not_redone_into_an_underflow
         assert_eq!(f.outcome, Outcome::Impact, "rtol {rtol:e}");
     }
 }
+
+#[test]
+#[ignore = "fails until fixed: an RK4 step 3 times longer than the whole burn leaves an event state 25 m under the ground"]
+fn regress_rk4_step_longer_than_the_burn_puts_an_event_under_the_ground() {
+    // Open (found by the property tests with ASCENT_PROP_SEED=32
+    // ASCENT_PROP_SCALE=40, outcome-consistent, after the skimmer's fix and
+    // on the code before it too): a 87 t booster with 10 kg of propellant
+    // burning with a 2 t upper stage (thrust-to-weight about 170 once the
+    // booster drops at 1.2 ms), a 70 m target, closed-loop upper guidance,
+    // RK4 at 1.87 s while the whole powered flight lasts 0.66 s. A recorded
+    // event at t = 0.62 s is 25 m below the ground and the flight ends
+    // suborbital, no impact. Not yet diagnosed: the RK4 sub-step to a
+    // located event is judged neither for stability nor for accuracy (the
+    // RK4 analogue of the hidden-crossing search sees only the sub-steps'
+    // ends).
+    use ascent_core::mission::{ClosedLoop, Targeting, Upper};
+    let engine = |mass_flow_kg_s, exhaust_velocity_sl_m_s, exhaust_velocity_vac_m_s| Engine {
+        count: 1,
+        mass_flow_kg_s,
+        exhaust_velocity_sl_m_s,
+        exhaust_velocity_vac_m_s,
+    };
+    let v = Vehicle::new(
+        "random",
+        vec![
+            Stage {
+                name: "s1".into(),
+                dry_mass_kg: 87_169.824_649_482_89,
+                propellant_kg: 10.000_000_000_000_002,
+                engines: vec![engine(8_415.902_018_562_578, 500.0, 500.0)],
+                burns_with_next: true,
+                ignitions: None,
+            },
+            Stage {
+                name: "s2".into(),
+                dry_mass_kg: 10.000_000_000_000_002,
+                propellant_kg: 1_953.816_402_447_787,
+                engines: vec![engine(2_948.085_970_508_802_3, 1_125.662_596_178_280_9, 2_877.066_353_430_132)],
+                burns_with_next: false,
+                ignitions: None,
+            },
+        ],
+        0.0,
+        Aero::constant(0.083_007_481_821_369_95, 12.350_019_720_460_244),
+    )
+    .unwrap();
+    let m = Mission {
+        body: Body::kerbin(),
+        launch: LaunchSite { latitude_rad: 0.0, altitude_m: 0.0, azimuth_rad: 0.0 },
+        target: Target::circular(70.056_374_991_141_04),
+        guidance: Guidance::Exponential { tau_s: 10.000_000_000_000_002 },
+        throttle: ThrottleLimits::default(),
+        drag: true,
+        cutoff: Cutoff::Keplerian,
+        targeting: Targeting {
+            upper: Upper::ClosedLoop(ClosedLoop { engage_altitude_m: None, cycle_s: 1.0, coast: false }),
+            ..Default::default()
+        },
+    };
+    let o = Options {
+        method: Method::Rk4 { step_s: 1.871_849_612_427_058_5 },
+        rtol: 1e-9,
+        max_time_s: 10.000_000_000_000_002,
+        sample_interval_s: None,
+        ..Options::default()
+    };
+    let f = flight::simulate(&v, &m, &o).unwrap();
+    assert!(lowest_altitude(&f) >= -1.0, "{} m below the ground ({:?})", -lowest_altitude(&f), f.outcome);
+}
