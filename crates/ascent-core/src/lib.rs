@@ -18,6 +18,9 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![deny(missing_docs)]
+// The core promises no undefined behaviour on any input; its fuzzing runs
+// without AddressSanitizer on that account (fuzz/RESULTS.md).
+#![forbid(unsafe_code)]
 
 pub mod atmosphere;
 pub mod body;

@@ -276,8 +276,12 @@ fn a_consumer_that_stops_stops_the_flights_within_a_chunk_per_thread() {
         assert_eq!(handed.unwrap(), 3);
         assert_eq!(seen, [0, 1, 2], "in index order");
         let flown = v.built.load(std::sync::atomic::Ordering::Relaxed);
-        // The chunks taken before the break, and at most one more per thread.
-        assert!(flown <= (2 * threads * batch::CHUNK) as u64, "{threads} threads: {flown} flights flown");
+        // At most the lookahead window of chunks ahead of the rows handed on
+        // (the break comes in the first chunk), whatever the scheduler does:
+        // a bound, not a race (it failed at 112 of 96 on a loaded machine
+        // when only the workers' next look at a stop flag bounded it).
+        let bound = if threads == 1 { 3 } else { batch::LOOKAHEAD * threads * batch::CHUNK };
+        assert!(flown <= bound as u64, "{threads} threads: {flown} flights flown, at most {bound}");
     }
 }
 

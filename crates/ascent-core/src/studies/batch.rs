@@ -38,8 +38,7 @@ use crate::flight::{self, Discard, Flight, FlightError, Outcome};
 use crate::mission::{Guidance, Mission, MissionError, Options};
 use crate::vehicle::Vehicle;
 use std::ops::{ControlFlow, Range};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{mpsc, Mutex};
+use std::sync::{mpsc, Condvar, Mutex};
 use thiserror::Error;
 
 /// The most flights one batch may describe (grid size or `-n`).
@@ -50,6 +49,19 @@ pub const CHUNK: usize = 16;
 
 /// Flights per wave and thread: a wave holds `WAVE_PER_THREAD × threads` rows.
 pub const WAVE_PER_THREAD: usize = 1024;
+
+/// Chunks a worker may fly ahead of the consumer, per thread: the flights
+/// flown beyond the rows handed on are at most `LOOKAHEAD × threads ×`
+/// [`CHUNK`], whatever the scheduler does (a consumer that stops stops them).
+pub const LOOKAHEAD: usize = 4;
+
+/// The chunks of a wave not yet taken, the whole chunks handed on, and
+/// whether the consumer stopped: what a worker waits on before it takes one.
+struct Queue<I> {
+    chunks: I,
+    handed: usize,
+    stop: bool,
+}
 
 /// Why a batch cannot run at all (a bad variant is a row, not this).
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -498,31 +510,51 @@ pub fn run(
             }
         } else {
             // Workers take chunks and send each back when flown; this thread
-            // hands the rows on in index order as their chunks arrive. Once
-            // the consumer stops, no worker takes another chunk: at most one
-            // chunk per worker is flown after it.
-            let stop = AtomicBool::new(false);
-            let chunks = Mutex::new(active.chunks_mut(CHUNK).enumerate());
+            // hands the rows on in index order as their chunks arrive. A
+            // worker takes chunk c only while c < handed + LOOKAHEAD × threads
+            // (whole chunks handed on), so whatever the scheduler does, at most
+            // that many chunks are flown ahead of the consumer, and none once
+            // it stops (a closed pipe): the flights flown after it are bounded,
+            // not a race between this thread and the workers.
+            let window = LOOKAHEAD * threads;
             let n_chunks = count.div_ceil(CHUNK);
+            let queue = Mutex::new(Queue { chunks: active.chunks_mut(CHUNK).enumerate(), handed: 0, stop: false });
+            let moved = Condvar::new();
             let (tx, rx) = mpsc::channel::<(usize, &mut [Slot])>();
             let mut stopped = false;
             std::thread::scope(|scope| {
                 for w in works.iter_mut() {
-                    let (chunks, job, stop, tx) = (&chunks, &job, &stop, tx.clone());
-                    scope.spawn(move || {
-                        while !stop.load(Ordering::Relaxed) {
-                            let next = chunks.lock().unwrap_or_else(|e| e.into_inner()).next();
-                            let Some((c, chunk)) = next else { break };
-                            for (i, slot) in chunk.iter_mut().enumerate() {
-                                w.fly(job, start + (c * CHUNK + i) as u64, slot);
+                    let (queue, moved, job, tx) = (&queue, &moved, &job, tx.clone());
+                    scope.spawn(move || loop {
+                        let next = {
+                            let mut q = queue.lock().unwrap_or_else(|e| e.into_inner());
+                            loop {
+                                if q.stop {
+                                    break None;
+                                }
+                                let taken = n_chunks - q.chunks.len();
+                                if taken < q.handed + window {
+                                    break q.chunks.next();
+                                }
+                                q = moved.wait(q).unwrap_or_else(|e| e.into_inner());
                             }
-                            if tx.send((c, chunk)).is_err() {
-                                break;
-                            }
+                        };
+                        let Some((c, chunk)) = next else { break };
+                        for (i, slot) in chunk.iter_mut().enumerate() {
+                            w.fly(job, start + (c * CHUNK + i) as u64, slot);
+                        }
+                        if tx.send((c, chunk)).is_err() {
+                            break;
                         }
                     });
                 }
                 drop(tx);
+                let release = |stop: bool, handed: usize| {
+                    let mut q = queue.lock().unwrap_or_else(|e| e.into_inner());
+                    q.stop |= stop;
+                    q.handed = handed;
+                    moved.notify_all();
+                };
                 let mut arrived: Vec<Option<&mut [Slot]>> = (0..n_chunks).map(|_| None).collect();
                 let mut next = 0;
                 'chunks: while next < n_chunks {
@@ -534,13 +566,15 @@ pub fn run(
                             handed += 1;
                             if hand(start + (next * CHUNK + i) as u64, slot, consume).is_break() {
                                 stopped = true;
-                                stop.store(true, Ordering::Relaxed);
                                 break 'chunks;
                             }
                         }
                         next += 1;
+                        release(false, next);
                     }
                 }
+                // Stopped, done, or every worker gone: wake any that waits.
+                release(true, next);
                 drop(rx);
             });
             if stopped {
