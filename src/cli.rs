@@ -27,7 +27,8 @@ pub struct BadInput {
     pub column: Option<usize>,
     /// The field or flag at fault.
     pub field: Option<String>,
-    /// The value at fault, as written.
+    /// The value at fault, as written, cut by [`echo`] when long (so that
+    /// a JSON error object stays small).
     pub value: Option<String>,
 }
 
@@ -44,12 +45,26 @@ pub fn bad<T>(msg: impl Into<String>) -> Result<T> {
     Err(BadInput { message: msg.into(), ..BadInput::default() }.into())
 }
 
-/// Return a bad-input error about a flag and its value.
+/// A value the user gave, as every message of the binary echoes it: whole
+/// up to 80 characters, else cut with its full length noted
+/// ([`ascent_core::file::echo`], which the core's loader uses too). A 100 kB
+/// `--vary` or `--body` would otherwise be printed whole, and more than once.
+/// Cut once only: a cut value is not passed through again.
+pub fn echo(value: impl fmt::Display) -> String {
+    let text = value.to_string();
+    match file::echo(&text) {
+        std::borrow::Cow::Borrowed(_) => text,
+        std::borrow::Cow::Owned(cut) => cut,
+    }
+}
+
+/// Return a bad-input error about a flag and its value. The value is
+/// recorded cut ([`echo`]); `msg` must echo it through [`echo`] too.
 pub fn bad_flag<T>(flag: &str, value: impl fmt::Display, msg: impl Into<String>) -> Result<T> {
     Err(BadInput {
         message: msg.into(),
         field: Some(flag.to_string()),
-        value: Some(value.to_string()),
+        value: Some(echo(value)),
         ..BadInput::default()
     }
     .into())
@@ -325,7 +340,8 @@ impl MissionArgs {
                 if let Some(b) = &f.custom_body {
                     known.push(b.name.clone());
                 }
-                let message = format!("--body {name}: unknown body (known: {})", known.join(", "));
+                let known: Vec<String> = known.iter().map(echo).collect();
+                let message = format!("--body {}: unknown body (known: {})", echo(&name), known.join(", "));
                 return bad_flag("--body", &name, message);
             }
         }

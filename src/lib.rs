@@ -80,10 +80,8 @@ where
     T: Into<std::ffi::OsString> + Clone,
 {
     let argv = std::iter::once(std::ffi::OsString::from("ascent")).chain(args.into_iter().map(Into::into));
-    let cli = command()
-        .try_get_matches_from(argv)
-        .and_then(|m| Cli::from_arg_matches(&m))
-        .map_err(|e| e.render().to_string())?;
+    let cli =
+        command().try_get_matches_from(argv).and_then(|m| Cli::from_arg_matches(&m)).map_err(|e| clap_text(&e))?;
     // Loaded once per process: a fuzzer calls this millions of times.
     static EMBEDDED: std::sync::OnceLock<Option<cli::Loaded>> = std::sync::OnceLock::new();
     let Some(embedded) = EMBEDDED.get_or_init(|| cli::load(None).ok()) else {
@@ -163,6 +161,7 @@ pub fn main() -> ExitCode {
                         line: b.line,
                         column: b.column,
                         field: b.field.clone(),
+                        // Cut where it was recorded (`cli::echo`).
                         value: b.value.clone(),
                         message: b.message.clone(),
                     },
@@ -196,7 +195,7 @@ fn clap_error(e: &clap::Error) -> ExitCode {
     }
     let json = std::env::args_os().skip(1).any(|a| a == "--json");
     if json {
-        let text = e.render().to_string();
+        let text = clap_text(e);
         let first = text.lines().next().unwrap_or("").trim_start_matches("error: ").to_string();
         let context = |k| match e.get(k) {
             Some(clap::error::ContextValue::String(v)) => Some(v.clone()),
@@ -208,16 +207,51 @@ fn clap_error(e: &clap::Error) -> ExitCode {
                 kind: "usage",
                 // `--dv <SPEED>` → `--dv`
                 field: context(clap::error::ContextKind::InvalidArg)
-                    .map(|a| a.split_whitespace().next().unwrap_or_default().to_string()),
-                value: context(clap::error::ContextKind::InvalidValue),
+                    .map(|a| cli::echo(a.split_whitespace().next().unwrap_or_default())),
+                value: context(clap::error::ContextKind::InvalidValue).map(cli::echo),
                 message: first,
                 ..ErrorObject::default()
             },
         );
-    } else {
+    } else if long_values(e).is_empty() {
+        // Clap's own rendering, coloured on a terminal.
         let _ = e.print();
+    } else {
+        output::write_stderr(clap_text(e).as_bytes());
     }
     ExitCode::from(2)
+}
+
+/// The values the user gave that clap's message would repeat and that are
+/// too long to echo whole (the invalid value, an unknown argument, …),
+/// longest first.
+fn long_values(e: &clap::Error) -> Vec<String> {
+    use clap::error::ContextValue;
+    let mut long = Vec::new();
+    for (_, v) in e.context() {
+        let texts = match v {
+            ContextValue::String(s) => vec![s.clone()],
+            ContextValue::Strings(v) => v.clone(),
+            ContextValue::StyledStr(s) => vec![s.to_string()],
+            ContextValue::StyledStrs(v) => v.iter().map(|s| s.to_string()).collect(),
+            _ => Vec::new(),
+        };
+        long.extend(texts.into_iter().filter(|t| cli::echo(t) != *t));
+    }
+    long.sort_by_key(|t| std::cmp::Reverse(t.len()));
+    long.dedup();
+    long
+}
+
+/// Clap's message as plain text, every long value the user gave cut as
+/// the binary's own messages cut it ([`cli::echo`]): clap repeats an invalid
+/// value whole, in its first line and again in its tip.
+fn clap_text(e: &clap::Error) -> String {
+    let mut text = e.render().to_string();
+    for v in long_values(e) {
+        text = text.replace(&v, &cli::echo(&v));
+    }
+    text
 }
 
 /// Print an error: `error: message` on stderr, or the JSON object on stdout.

@@ -20,7 +20,7 @@ pub const MAX_DISPERSIONS_BYTES: u64 = 1024 * 1024;
 fn parse_count(s: &str) -> Result<u64, String> {
     match s.parse::<u64>() {
         Ok(n) if n <= MAX_FLIGHTS => Ok(n),
-        _ => Err(format!("{s}: must be a whole number from 0 to {MAX_FLIGHTS}")),
+        _ => Err(format!("{}: must be a whole number from 0 to {MAX_FLIGHTS}", crate::cli::echo(s))),
     }
 }
 

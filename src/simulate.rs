@@ -314,7 +314,7 @@ pub mod plot {
         let page = {
             let vehicle = &loaded.file.vehicle;
             let names = vehicle.stages.iter().map(|s| s.name.clone()).collect();
-            let title = format!("{} ({})", vehicle.name, loaded.source);
+            let title = format!("{} ({})", crate::cli::echo(&vehicle.name), loaded.source);
             crate::export::plot::flight::FlightPlot::new(title, &mission.body, names)
         };
         #[cfg(not(feature = "plot"))]

@@ -3,7 +3,7 @@
 //! CSV row per flight; and what `sweep` and `montecarlo` share: the campaign
 //! flags (`-o`, `--shard`, `--threads`, tolerances) and the run loop.
 
-use crate::cli::{bad_flag, BadInput, Loaded, MissionArgs};
+use crate::cli::{bad_flag, echo, BadInput, Loaded, MissionArgs};
 use crate::export::campaign::{CampaignWriter, Progress, WorkEstimate};
 use crate::output;
 use crate::units;
@@ -66,8 +66,8 @@ pub struct Shard {
 /// `K/N` with 0 ≤ K < N.
 pub fn parse_shard(s: &str) -> Result<Shard, String> {
     let (k, n) = s.split_once('/').ok_or("expected K/N, e.g. 0/4 (K from 0 to N-1)")?;
-    let k: u64 = k.trim().parse().map_err(|_| format!("K = {k}: not a whole number"))?;
-    let n: u64 = n.trim().parse().map_err(|_| format!("N = {n}: not a whole number"))?;
+    let k: u64 = k.trim().parse().map_err(|_| format!("K = {}: not a whole number", echo(k)))?;
+    let n: u64 = n.trim().parse().map_err(|_| format!("N = {}: not a whole number", echo(n)))?;
     if n == 0 || k >= n {
         return Err(format!("{k}/{n}: K must be from 0 to N-1 (0-based, as Slurm's and Kubernetes' indices)"));
     }
@@ -77,7 +77,7 @@ pub fn parse_shard(s: &str) -> Result<Shard, String> {
 fn parse_threads(s: &str) -> Result<usize, String> {
     match s.parse::<usize>() {
         Ok(n) if (1..=256).contains(&n) => Ok(n),
-        _ => Err(format!("{s}: must be a whole number from 1 to 256")),
+        _ => Err(format!("{}: must be a whole number from 1 to 256", echo(s))),
     }
 }
 
@@ -323,7 +323,7 @@ pub struct SweepArgs {
 /// Parse one `--vary` against the vehicle and mission.
 fn parse_vary(text: &str, loaded: &Loaded, mission: &Mission) -> Result<(FieldPath, Axis)> {
     fn bad<T>(text: &str, msg: String) -> Result<T> {
-        bad_flag("--vary", text, format!("--vary {text}: {msg}"))
+        bad_flag("--vary", text, format!("--vary {}: {msg}", echo(text)))
     }
     let Some((path, spec)) = text.split_once('=') else {
         return bad(text, "expected FIELD=START:STOP:N".into());
@@ -335,13 +335,13 @@ fn parse_vary(text: &str, loaded: &Loaded, mission: &Mission) -> Result<(FieldPa
     let num = |s: &str, what: &str| -> Result<f64> {
         match s.trim().parse::<f64>() {
             Ok(x) if x.is_finite() => Ok(x),
-            _ => bad(text, format!("{what} = {s}: not a finite number (in the unit the key names)")),
+            _ => bad(text, format!("{what} = {}: not a finite number (in the unit the key names)", echo(s))),
         }
     };
     let (start, stop) = (num(start, "START")?, num(stop, "STOP")?);
     let n: u64 = match n.trim().parse() {
         Ok(n) if n >= 1 => n,
-        _ => return bad(text, format!("N = {n}: must be a whole number of at least 1")),
+        _ => return bad(text, format!("N = {}: must be a whole number of at least 1", echo(n))),
     };
     let field = match FieldPath::resolve(path.trim(), &loaded.file.vehicle, mission) {
         Ok(f) => f,
@@ -360,7 +360,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     for v in &args.vary {
         let (f, a) = parse_vary(v, &loaded, &mission)?;
         if fields.iter().any(|g: &FieldPath| g.as_str() == f.as_str()) {
-            return bad_flag("--vary", v, format!("--vary {v}: {f} is varied twice"));
+            return bad_flag("--vary", v, format!("--vary {}: {} is varied twice", echo(v), echo(&f)));
         }
         fields.push(f);
         axes.push(a);
@@ -368,7 +368,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let grid = Grid::new(fields, axes).map_err(|e| BadInput {
         message: format!("--vary: {e}"),
         field: Some("--vary".into()),
-        value: Some(args.vary.join(" ")),
+        value: Some(echo(args.vary.join(" "))),
         ..BadInput::default()
     })?;
     if c.work.dry_run {
@@ -466,12 +466,16 @@ pub mod plot {
         };
         let what = match campaign {
             Campaign::Sweep => {
-                let names: Vec<String> = fields.iter().map(|f| f.to_string()).collect();
+                let names: Vec<String> = fields.iter().map(crate::cli::echo).collect();
                 format!("over {}", names.join(" × "))
             }
             Campaign::MonteCarlo => format!("{} dispersed fields", fields.len()),
         };
-        let title = format!("ascent {command}: {} ({}), {what}{flights}", loaded.file.vehicle.name, loaded.source);
+        let title = format!(
+            "ascent {command}: {} ({}), {what}{flights}",
+            crate::cli::echo(&loaded.file.vehicle.name),
+            loaded.source
+        );
         // A sweep of the target itself has no one target to mark.
         let varies_target = fields.iter().any(|f| f.as_str().starts_with("mission.target."));
         let t = &mission.target;

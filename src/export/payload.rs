@@ -2,6 +2,7 @@
 //! margin it leaves, the tuned flight's Δv and losses, and the budget's
 //! estimate beside it with what the budget counts differently.
 
+use super::text::{esc, user_name};
 use super::tuning;
 use ascent_core::mission::Mission;
 use ascent_core::studies::payload::PayloadSearch;
@@ -52,11 +53,11 @@ pub fn json(source: &str, vehicle: &str, mission: &Mission, search: &PayloadSear
 /// The text of a payload search.
 pub fn text(source: &str, vehicle: &str, mission: &Mission, p: &PayloadSearch) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "Largest payload by flight: {vehicle} ({source})");
+    let _ = writeln!(s, "Largest payload by flight: {} ({})", user_name(vehicle), esc(source));
     let _ = writeln!(
         s,
         "  body {}, rotation {}, drag {}; target {:.1} x {:.1} km",
-        mission.body.name,
+        user_name(&mission.body.name),
         if mission.body.rotation_rate_rad_s != 0.0 { "on" } else { "off" },
         if mission.drag { "on" } else { "off" },
         mission.target.periapsis_altitude_m / 1e3,
