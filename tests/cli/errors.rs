@@ -127,3 +127,101 @@ fn a_huge_stage_name_is_cut_in_the_message() {
         assert_eq!(json["field"], "stage[0].propellant_kg");
     }
 }
+
+/// A value of 100 kB, the size of a careless paste or a hostile argument.
+fn huge() -> String {
+    "x".repeat(100_000)
+}
+
+/// Run `args` twice, plainly and with `--json`: each must exit 2 with a
+/// message of under 2 kB (the value was echoed whole, up to three times)
+/// that names `flag` and notes the value's length, and the JSON error
+/// object must be as small, its `value` (when known) cut with the length.
+fn assert_cut(args: &[String], flag: &str) {
+    let out = ascent().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{flag}: {}", &err[..err.len().min(300)]);
+    assert!(out.stdout.is_empty(), "{flag}: stdout");
+    assert!(err.len() < 2_000, "{flag}: a message of {} bytes", err.len());
+    assert!(err.contains(flag), "{flag}: {err}");
+    assert!(err.contains(" bytes)"), "{flag}: the length is not noted: {err}");
+    let out = ascent().args(args).arg("--json").output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "{flag} --json");
+    assert!(out.stdout.len() < 2_000, "{flag} --json: {} bytes", out.stdout.len());
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON error object");
+    let message = json["message"].as_str().unwrap();
+    assert!(message.contains(flag) || json["field"] == flag, "{flag} --json: {json}");
+    if let Some(v) = json["value"].as_str() {
+        assert!(v.len() < 200 && (v.len() <= 80 || v.contains(" bytes)")), "{flag} --json: value {v}");
+    }
+}
+
+fn args(list: &[&str]) -> Vec<String> {
+    list.iter().map(|s| s.to_string()).collect()
+}
+
+/// Clap's own errors repeat the value whole (its first line and its tip):
+/// a value outside the choices, a flag that does not exist, a value its
+/// parser refuses (the units' message, the shard's, the thread count's,
+/// the flight count's).
+#[test]
+fn clap_errors_cut_a_huge_value() {
+    let x = huge();
+    assert_cut(&args(&["simulate", "--integrator", &x]), "--integrator");
+    assert_cut(&args(&["simulate", &format!("--{x}")]), "unexpected argument");
+    assert_cut(&args(&["simulate", "--target-altitude", &x]), "--target-altitude");
+    assert_cut(&args(&["simulate", "--max-time", &x]), "--max-time");
+    assert_cut(&args(&["simulate", "--rtol", &x]), "--rtol");
+    assert_cut(&args(&["sweep", "--vary", "payload.mass_kg=1:2:2", "--shard", &format!("{x}/2")]), "--shard");
+    assert_cut(&args(&["sweep", "--vary", "payload.mass_kg=1:2:2", "--threads", &x]), "--threads");
+    let d = repo("docs/campaigns/zmap-dispersions.toml").display().to_string();
+    assert_cut(&args(&["montecarlo", "--dispersions", &d, "--seed", "1", "-n", &x]), "--flights");
+    assert_cut(&args(&["montecarlo", "--dispersions", &d, "-n", "1", "--seed", &x]), "--seed");
+}
+
+/// The binary's own refusals of a flag's value: `--body`, and every
+/// `--vary` message (no `=`, a bad number, a bad count, an unknown field).
+#[test]
+fn flag_refusals_cut_a_huge_value() {
+    let x = huge();
+    assert_cut(&args(&["simulate", "--body", &x]), "--body");
+    assert_cut(&args(&["budget", "--body", &x]), "--body");
+    assert_cut(&args(&["sweep", "--vary", &x]), "--vary");
+    assert_cut(&args(&["sweep", "--vary", &format!("payload.mass_kg={x}:2:2")]), "--vary");
+    assert_cut(&args(&["sweep", "--vary", &format!("payload.mass_kg=1:2:{x}")]), "--vary");
+    assert_cut(&args(&["sweep", "--vary", &format!("{x}=1:2:2")]), "--vary");
+    assert_cut(&args(&["sweep", "--vary", &format!("payload.mass_kg=1:2:2:{x}")]), "--vary");
+}
+
+/// A custom body with a 100 kB name, and `--body` naming another: the list
+/// of known bodies cuts the file's name too.
+#[test]
+fn the_known_bodies_cut_a_huge_custom_body_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(repo("vehicles/zmap.toml")).unwrap();
+    let path = dir.path().join("body.toml");
+    let x = huge();
+    std::fs::write(&path, format!("{text}\n[body]\nname = \"{x}\"\nradius_m = 600000.0\ngm_m3_s2 = 3.5316e12\n"))
+        .unwrap();
+    assert_cut(&args(&["simulate", path.to_str().unwrap(), "--body", "mars"]), "--body mars");
+}
+
+/// The readable output of `tune` and `payload` names the vehicle and the
+/// body: a 100 kB vehicle name is cut there, as in `simulate`'s and
+/// `budget`'s text (the JSON keeps it whole: it is data).
+#[test]
+fn tune_and_payload_text_cut_a_huge_vehicle_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(repo("vehicles/zmap.toml")).unwrap();
+    let x = huge();
+    let path = dir.path().join("named.toml");
+    std::fs::write(&path, text.replacen("name = \"Z-MAP Satellite Launch Kit\"", &format!("name = \"{x}\""), 1))
+        .unwrap();
+    for command in ["tune", "payload"] {
+        let out = ascent().arg(command).arg(&path).output().unwrap();
+        assert_eq!(out.status.code(), Some(0), "{command}: {}", String::from_utf8_lossy(&out.stderr));
+        let stdout = String::from_utf8(out.stdout).unwrap();
+        assert!(stdout.len() < 20_000, "{command}: {} bytes of text", stdout.len());
+        assert!(stdout.contains("… (100000 bytes)"), "{command}: the name is not cut with its length");
+    }
+}
