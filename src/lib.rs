@@ -66,6 +66,8 @@ pub fn command() -> clap::Command {
     Cli::command()
         .mut_subcommand("tune", |c| c.mut_arg("output", |a| a.help(tune::OUTPUT_HELP).value_name("FILE")))
         .mut_subcommand("payload", |c| c.mut_arg("output", |a| a.help(payload::OUTPUT_HELP).value_name("FILE")))
+        .mut_subcommand("sweep", |c| c.mut_arg("json", |a| a.help(sweep::JSON_HELP)))
+        .mut_subcommand("montecarlo", |c| c.mut_arg("json", |a| a.help(montecarlo::JSON_HELP)))
 }
 
 /// Parse an argument list (without the program's name) as the command line

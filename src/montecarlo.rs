@@ -24,6 +24,10 @@ fn parse_count(s: &str) -> Result<u64, String> {
     }
 }
 
+/// `montecarlo --json`, as its `--help` says it.
+pub const JSON_HELP: &str = "Print the summary as JSON on stdout (the document --summary-json \
+    writes) instead of the text; the per-flight CSV goes to -o. Errors too come as one JSON object on stdout.";
+
 /// Options of `ascent montecarlo`.
 #[derive(Debug, Clone, Args)]
 pub struct MonteCarloArgs {
@@ -70,6 +74,9 @@ pub fn run(args: &MonteCarloArgs) -> Result<()> {
         .map_err(|e| BadInput { message: e.to_string(), ..BadInput::default() })?;
     // Every output claimed (checked against the inputs and each other)
     // before any is created; the JSON summary's opened before any flight.
+    if c.mission.json {
+        crate::sweep::json_needs_stdout(c, &[("--summary-json", args.summary_json.as_deref())])?;
+    }
     crate::sweep::claim_outputs(c, false)?;
     if c.work.dry_run {
         return dry_run(c, &loaded, &mission, &mc, plot::Campaign::MonteCarlo);
@@ -86,6 +93,11 @@ pub fn run(args: &MonteCarloArgs) -> Result<()> {
         let text = summary.json(&loaded.source, args.seed, range.clone())?;
         out.write_all(text.as_bytes()).with_context(|| format!("cannot write {shown}"))?;
         out.commit()?;
+    }
+    if c.mission.json {
+        // The document --summary-json writes, on stdout.
+        let text = summary.json(&loaded.source, args.seed, range)?;
+        return output::write_stdout(text.as_bytes());
     }
     let text = summary.text(&loaded.source, args.seed, range);
     // The summary goes to stderr when stdout carries the CSV or the page.

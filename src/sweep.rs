@@ -4,7 +4,7 @@
 //! flags (`-o`, `--shard`, `--threads`, tolerances) and the run loop.
 
 use crate::cli::{bad_flag, echo, BadInput, Loaded, MissionArgs};
-use crate::export::campaign::{CampaignWriter, Progress, WorkEstimate};
+use crate::export::campaign::{CampaignSummary, CampaignWriter, JsonAxis, Progress, SweepSummary, WorkEstimate};
 use crate::output;
 use crate::units;
 use anyhow::{Context, Result};
@@ -320,6 +320,11 @@ pub struct SweepArgs {
     pub vary: Vec<String>,
 }
 
+/// `sweep --json`, as its `--help` says it.
+pub const JSON_HELP: &str = "Print the campaign's summary as JSON on stdout (the grid, the flights \
+    flown, their outcomes, where the rows went); the per-flight CSV goes to -o only, and without -o \
+    it is not written. Errors too come as one JSON object on stdout.";
+
 /// Parse one `--vary` against the vehicle and mission.
 fn parse_vary(text: &str, loaded: &Loaded, mission: &Mission) -> Result<(FieldPath, Axis)> {
     fn bad<T>(text: &str, msg: String) -> Result<T> {
@@ -365,7 +370,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         fields.push(f);
         axes.push(a);
     }
-    let grid = Grid::new(fields, axes).map_err(|e| BadInput {
+    let grid = Grid::new(fields, axes.clone()).map_err(|e| BadInput {
         message: format!("--vary: {e}"),
         field: Some("--vary".into()),
         value: Some(echo(args.vary.join(" "))),
@@ -374,7 +379,47 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     if c.work.dry_run {
         return dry_run(c, &loaded, &mission, &grid, plot::Campaign::Sweep);
     }
-    fly(c, &loaded, &mission, &grid, true, plot::Campaign::Sweep, &mut |_| {}).context("sweep failed").map(|_| ())
+    let json = c.mission.json;
+    if json {
+        json_needs_stdout(c, &[])?;
+    }
+    // With --json, the rows go to -o only: stdout carries the summary.
+    let mut summary = CampaignSummary::default();
+    let range = fly(c, &loaded, &mission, &grid, !json, plot::Campaign::Sweep, &mut |row| summary.observe(row))
+        .context("sweep failed")?;
+    if !json {
+        return Ok(());
+    }
+    let names: Vec<String> = grid.fields().iter().map(|f| f.to_string()).collect();
+    let axes: Vec<JsonAxis<'_>> =
+        names.iter().zip(&axes).map(|(field, a)| JsonAxis { field, start: a.start, stop: a.stop, n: a.n }).collect();
+    let rows = c.output.as_ref().map(|p| p.display().to_string());
+    let text = summary.sweep_json(&SweepSummary {
+        source: &loaded.source,
+        axes: &axes,
+        grid_flights: grid.len(),
+        range,
+        shard: c.shard.map(|s| format!("{}/{}", s.k, s.n)),
+        rows: rows.as_deref(),
+    })?;
+    output::write_stdout(text.as_bytes())
+}
+
+/// `--json` puts the campaign's summary on stdout: refuse, before any
+/// flight, an output that would go there too (`-o -`, `--plot -`, or one of
+/// `others`, each its flag and path).
+pub fn json_needs_stdout(args: &CampaignArgs, others: &[(&str, Option<&std::path::Path>)]) -> Result<()> {
+    let outputs = [("-o", args.output.as_deref()), ("--plot", args.plot.as_deref())];
+    for (flag, path) in outputs.iter().chain(others) {
+        if path.is_some_and(|p| p.as_os_str() == "-") {
+            return bad_flag(
+                flag,
+                "-",
+                format!("{flag} -: --json writes the summary to stdout; give {flag} a file, or leave out --json"),
+            );
+        }
+    }
+    Ok(())
 }
 
 /// `--plot` of `sweep` and `montecarlo`: the campaign page, opened before

@@ -267,6 +267,80 @@ impl CampaignSummary {
     }
 }
 
+/// One axis of a sweep's grid, as `--json` reports it: the field is a
+/// vehicle-file key path, which carries the unit of `start` and `stop`.
+#[derive(Serialize)]
+pub struct JsonAxis<'a> {
+    /// The key path (`payload.mass_kg`).
+    pub field: &'a str,
+    /// First value, in the key's unit.
+    pub start: f64,
+    /// Last value, in the key's unit.
+    pub stop: f64,
+    /// Number of values.
+    pub n: u64,
+}
+
+/// `ascent sweep --json`: the grid, the flights flown and how they ended,
+/// and where the per-flight rows went (field names are a contract).
+#[derive(Serialize)]
+struct JsonSweep<'a> {
+    source: &'a str,
+    /// The grid's axes, the last varying fastest.
+    axes: &'a [JsonAxis<'a>],
+    /// Flights of the whole grid.
+    grid_flights: u64,
+    /// Flights flown by this run (its shard's).
+    flights: u64,
+    /// Index of this run's first flight in the grid.
+    first_index: u64,
+    /// `K/N` when sharded.
+    shard: Option<String>,
+    orbits: u64,
+    success_rate: f64,
+    outcomes: std::collections::BTreeMap<&'static str, u64>,
+    /// The per-flight CSV's path (`-` for stdout), or null: not written.
+    rows: Option<&'a str>,
+}
+
+/// What a sweep's `--json` summary says besides the rows' counts.
+pub struct SweepSummary<'a> {
+    /// The vehicle file as shown.
+    pub source: &'a str,
+    /// The grid's axes.
+    pub axes: &'a [JsonAxis<'a>],
+    /// Flights of the whole grid.
+    pub grid_flights: u64,
+    /// This run's flights.
+    pub range: std::ops::Range<u64>,
+    /// `K/N` when sharded.
+    pub shard: Option<String>,
+    /// Where the rows went.
+    pub rows: Option<&'a str>,
+}
+
+impl CampaignSummary {
+    /// A sweep's summary as JSON (`ascent sweep --json`), from the rows
+    /// counted by [`CampaignSummary::observe`].
+    pub fn sweep_json(&self, sweep: &SweepSummary<'_>) -> serde_json::Result<String> {
+        let doc = JsonSweep {
+            source: sweep.source,
+            axes: sweep.axes,
+            grid_flights: sweep.grid_flights,
+            flights: self.flights,
+            first_index: sweep.range.start,
+            shard: sweep.shard.clone(),
+            orbits: self.orbits(),
+            success_rate: self.success_rate(),
+            outcomes: OUTCOME_NAMES.iter().copied().zip(self.counts).collect(),
+            rows: sweep.rows,
+        };
+        let mut s = serde_json::to_string_pretty(&doc)?;
+        s.push('\n');
+        Ok(s)
+    }
+}
+
 /// A progress bar on stderr, drawn only when stderr is a terminal, at most
 /// five times a second.
 pub struct Progress {

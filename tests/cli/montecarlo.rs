@@ -276,3 +276,57 @@ fn a_dry_run_writes_no_output_and_no_summary() {
     assert!(out.stdout.is_empty());
     assert!(String::from_utf8_lossy(&out.stderr).starts_with("ascent montecarlo: 100 flights, estimated "));
 }
+
+/// `--json` was accepted and ignored (the text came out): it now prints the
+/// document `--summary-json` writes, on stdout, and the rows go to `-o`.
+#[test]
+fn json_prints_the_summary_json_document() {
+    let dir = tempfile::tempdir().unwrap();
+    let e = example();
+    let file = dir.path().join("summary.json");
+    let csv = dir.path().join("rows.csv");
+    let (stdout, _) = montecarlo(&[
+        "--dispersions",
+        e.to_str().unwrap(),
+        "-n",
+        "8",
+        "--seed",
+        "7",
+        "--json",
+        "-o",
+        csv.to_str().unwrap(),
+        "--summary-json",
+        file.to_str().unwrap(),
+    ]);
+    let doc: serde_json::Value = serde_json::from_str(&stdout).expect("JSON on stdout, not the text");
+    assert_eq!(stdout, std::fs::read_to_string(&file).unwrap(), "the same document as --summary-json");
+    assert_eq!((doc["flights"].as_u64(), doc["seed"].as_u64()), (Some(8), Some(7)));
+    assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 9);
+    let total: u64 = doc["outcomes"].as_object().unwrap().values().map(|v| v.as_u64().unwrap()).sum();
+    assert_eq!(total, 8);
+    // Without -o: the summary alone.
+    let (alone, _) = montecarlo(&["--dispersions", e.to_str().unwrap(), "-n", "8", "--seed", "7", "--json"]);
+    assert_eq!(alone, stdout);
+}
+
+/// With `--json`, stdout is the summary's: `-o -`, `--plot -` and
+/// `--summary-json -` are refused (exit 2, naming the flag).
+#[test]
+fn json_refuses_another_output_on_stdout() {
+    let e = example();
+    for flag in ["-o", "--plot", "--summary-json"] {
+        let doc = crate::json_refusal(ascent().args([
+            "montecarlo",
+            "--dispersions",
+            e.to_str().unwrap(),
+            "-n",
+            "2",
+            "--seed",
+            "1",
+            "--json",
+            flag,
+            "-",
+        ]));
+        assert_eq!(doc["field"], flag, "{doc}");
+    }
+}

@@ -245,3 +245,57 @@ fn a_dry_run_estimates_the_sweep_and_writes_nothing() {
     // A small sweep says nothing before it flies (estimated well under a minute).
     assert!(sweep(&["--vary", "payload.mass_kg=0:1:3"]).lines().count() == 4);
 }
+
+/// `--json` was accepted and ignored (the CSV came out): it now prints the
+/// campaign's summary, the grid, the flights and their outcomes, and the
+/// rows go to `-o` only (without `-o`, nowhere).
+#[test]
+fn json_gives_the_summary_and_the_rows_go_to_o() {
+    let out = sweep(&["--vary", "payload.mass_kg=1000:1100:2", "--json"]);
+    let doc: serde_json::Value = serde_json::from_str(&out).expect("one JSON document, not the CSV");
+    assert_eq!(doc["axes"][0]["field"], "payload.mass_kg");
+    assert_eq!(doc["axes"][0]["start"], 1000.0);
+    assert_eq!(doc["axes"][0]["stop"], 1100.0);
+    assert_eq!(doc["axes"][0]["n"], 2);
+    assert_eq!(doc["grid_flights"], 2);
+    assert_eq!(doc["flights"], 2);
+    assert_eq!(doc["outcomes"]["orbit"], 2);
+    assert_eq!(doc["orbits"], 2);
+    assert!(doc["rows"].is_null(), "{doc}");
+
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("rows.csv");
+    let grid = ["--vary", "payload.mass_kg=0:30000:3", "--vary", "mission.guidance.tau_s=150:190:2"];
+    let mut a = grid.to_vec();
+    a.extend(["--json", "--shard", "0/2", "-o", csv.to_str().unwrap()]);
+    let doc: serde_json::Value = serde_json::from_str(&sweep(&a)).unwrap();
+    assert_eq!(doc["rows"], csv.to_str().unwrap());
+    assert_eq!(doc["grid_flights"], 6);
+    assert_eq!(
+        (doc["flights"].as_u64(), doc["first_index"].as_u64(), doc["shard"].as_str()),
+        (Some(3), Some(0), Some("0/2"))
+    );
+    // The rows are the plain run's, and the counts are theirs.
+    let plain = dir.path().join("plain.csv");
+    let mut b = grid.to_vec();
+    b.extend(["--shard", "0/2", "-o", plain.to_str().unwrap()]);
+    sweep(&b);
+    let rows = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(rows, std::fs::read_to_string(&plain).unwrap());
+    let orbits = rows.lines().skip(1).filter(|l| l.split(',').nth(3) == Some("orbit")).count() as u64;
+    assert_eq!(doc["orbits"].as_u64(), Some(orbits));
+    let total: u64 = doc["outcomes"].as_object().unwrap().values().map(|v| v.as_u64().unwrap()).sum();
+    assert_eq!(total, 3);
+}
+
+/// With `--json`, stdout is the summary's: `-o -` and `--plot -` are
+/// refused (exit 2, one JSON error naming the flag), before any flight.
+#[test]
+fn json_refuses_another_output_on_stdout() {
+    for flag in ["-o", "--plot"] {
+        let doc =
+            crate::json_refusal(ascent().args(["sweep", "--vary", "payload.mass_kg=1000:1100:2", "--json", flag, "-"]));
+        assert_eq!(doc["field"], flag, "{doc}");
+        assert!(doc["message"].as_str().unwrap().contains("--json writes the summary to stdout"), "{doc}");
+    }
+}
