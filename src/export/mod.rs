@@ -6,10 +6,7 @@ pub mod campaign;
 pub mod csv;
 pub mod json;
 pub mod payload;
-// The plot API is wider than `simulate` uses: `tune`, `sweep` and
-// `montecarlo` call the rest (campaign pages, the decimator's bounds).
 #[cfg(feature = "plot")]
-#[allow(dead_code)]
 pub mod plot;
 pub mod text;
 pub mod tuning;

@@ -224,6 +224,8 @@ impl Histogram {
         }
     }
 
+    /// Values counted (the tests check that none is lost).
+    #[cfg(test)]
     fn count(&self) -> u64 {
         match &self.fixed {
             Some((_, c)) => c.iter().sum::<u64>() + self.below + self.above,
@@ -424,13 +426,15 @@ impl CampaignPlot {
         }
     }
 
-    /// Flights seen.
+    /// Flights seen (the tests check the count).
+    #[cfg(test)]
     pub fn flights(&self) -> u64 {
         self.flights
     }
 
     /// Values held in memory now, over all pictures (bounded by
-    /// 4 × [`FIRST_PASS`] plus the fixed grids).
+    /// 4 × [`FIRST_PASS`] plus the fixed grids; the tests check the bound).
+    #[cfg(test)]
     pub fn held(&self) -> usize {
         let grid = |g: &Option<(Axis, Axis, Vec<[u32; KINDS]>)>| g.as_ref().map_or(0, |x| x.2.len());
         self.scatter.first.len()

@@ -135,12 +135,15 @@ impl<const S: usize> Decimator<S> {
         self.count
     }
 
-    /// Buckets held now (at most the cap).
+    /// Buckets held now (at most the cap; the tests check it).
+    #[cfg(test)]
     pub fn buckets(&self) -> usize {
         self.done.len() + usize::from(self.open.is_some())
     }
 
-    /// Memory held, in buckets (the buffer's capacity: it never grows past the cap).
+    /// Memory held, in buckets (the buffer's capacity: it never grows past
+    /// the cap; the tests check it).
+    #[cfg(test)]
     pub fn capacity(&self) -> usize {
         self.done.capacity()
     }
@@ -255,11 +258,6 @@ impl FlightPlot {
                 s.loss_steering_m_s,
             ],
         );
-    }
-
-    /// The decimated data (for tests and callers that check the bound).
-    pub fn data(&self) -> &Decimator<12> {
-        &self.data
     }
 
     /// The page as SVG text, the flight's events marked and listed.
