@@ -1,6 +1,18 @@
-//! What the commands share: reading input files (the vehicle file, the
-//! dispersions file) safely, the mission flags, and the "bad input" error
-//! that exits with code 2.
+//! What every command shares:
+//!
+//! - the "bad input" error, [`BadInput`] (exit 2, and the parts of a
+//!   `--json` error: file, line, column, field, value), made by [`bad`] and
+//!   [`bad_flag`]; and [`echo`], through which every message that repeats a
+//!   user's value cuts a long one;
+//! - reading an input file safely, [`read_input`]: a regular file of at
+//!   most its [`InputKind`]'s size, or standard input once ([`one_stdin`]),
+//!   claimed as an input so that no output may overwrite it; [`load`] reads
+//!   and validates the vehicle file with it (`montecarlo` its dispersions
+//!   file, with its own `InputKind`);
+//! - the vehicle and mission flags, [`MissionArgs`] (flattened into every
+//!   command's flags; `--json` is one of them), resolved against the loaded
+//!   file into a validated `Mission`; and the vacuum-phase guidance flags,
+//!   [`UpperArgs`] (`simulate`, and `tune` and `payload` through it).
 
 use crate::output;
 use crate::units;

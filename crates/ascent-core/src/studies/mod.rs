@@ -1,20 +1,22 @@
-//! Studies: batch runs of the simulator's own equations of motion and
-//! integrator that reproduce published results or measure the numerics — the
-//! future home of batch runs and ascent tuning.
+//! Studies: many flights of the simulator's own equations of motion, for
+//! one answer. The product's campaigns and searches live here (the binary's
+//! `sweep`, `montecarlo`, `tune` and `payload` are thin layers over them),
+//! beside the experiments that reproduce published results or measure the
+//! numerics.
 //!
-//! - [`gravity_turn`] (`table_4_1.rs`): seed 002's table 4.1 — a pure gravity
-//!   turn at constant thrust acceleration from a vertical start, on the book's
-//!   airless, non-rotating Earth, shot onto circular speed.
-//! - [`batch`]: sweeps and Monte Carlo campaigns, streamed in index order.
-//! - [`work_precision`] (`work_precision.rs`): final-state error of a whole
-//!   flight against a very tight reference, versus right-hand-side
-//!   evaluations, per integrator.
-//! - [`tune`] (`tune.rs`): tuning of the atmospheric phase's open-loop
-//!   parameters for the target orbit, and the shortfall when it is out of reach.
-//! - [`payload`] (`payload.rs`): the largest payload by flight, a search over
-//!   the payload mass that re-tunes at every step.
+//! | module | file | what |
+//! |---|---|---|
+//! | [`batch`] | `batch.rs`, `batch/` | sweeps and Monte Carlo campaigns: one row per flight, streamed in index order on worker threads; the vehicle-file field paths, the dispersions file, the flat-memory statistics, shards |
+//! | [`tune`] | `tune.rs` | tuning of the atmospheric phase's open-loop guidance parameters for the target orbit, and the shortfall when it is out of reach (`ascent tune`) |
+//! | [`payload`] | `payload.rs` | the largest payload by flight: a search over the payload mass that re-tunes at every step (`ascent payload`) |
+//! | [`gravity_turn`] | `table_4_1.rs` | seed 002's table 4.1: a pure gravity turn at constant thrust acceleration from a vertical start, on the book's airless, non-rotating Earth, shot onto circular speed |
+//! | [`work_precision`] | `work_precision.rs` | final-state error of a whole flight against a very tight reference, versus right-hand-side evaluations, per integrator |
 //!
-//! **Units:** SI.
+//! Each has its own error type ([`batch::BatchError`], [`tune::TuneError`],
+//! [`payload::PayloadError`]); the two experiments share
+//! [`ExperimentError`].
+//!
+//! **Units:** SI, except a field path's value, which is in the unit its key names.
 
 use crate::flight::FlightError;
 use crate::integrate::IntegrateError;
