@@ -61,12 +61,36 @@ pub fn bad<T>(msg: impl Into<String>) -> Result<T> {
 /// up to 80 characters, else cut with its full length noted
 /// ([`ascent_core::file::echo`], which the core's loader uses too). A 100 kB
 /// `--vary` or `--body` would otherwise be printed whole, and more than once.
-/// Cut once only: a cut value is not passed through again.
+/// A value already cut (by this or by the core) is returned as it is, so a
+/// value cut twice still notes its first length.
 pub fn echo(value: impl fmt::Display) -> String {
     let text = value.to_string();
+    if is_cut(&text) {
+        return text;
+    }
     match file::echo(&text) {
         std::borrow::Cow::Borrowed(_) => text,
         std::borrow::Cow::Owned(cut) => cut,
+    }
+}
+
+/// Whether `text` is what [`file::echo`] makes of a long value: its first
+/// [`file::MAX_ECHO_CHARS`] characters, then `… (N bytes)`.
+fn is_cut(text: &str) -> bool {
+    let Some((end, _)) = text.char_indices().nth(file::MAX_ECHO_CHARS) else { return false };
+    let Some(n) = text[end..].strip_prefix("… (").and_then(|t| t.strip_suffix(" bytes)")) else { return false };
+    !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit())
+}
+
+/// `message` with every occurrence of `value` cut as [`echo`] cuts it: for
+/// a message made elsewhere (the core's loaders, clap) that repeats the
+/// value whole.
+pub fn cut_in(message: &str, value: &str) -> String {
+    let cut = echo(value);
+    if cut == value {
+        message.to_string()
+    } else {
+        message.replace(value, &cut)
     }
 }
 
@@ -81,6 +105,10 @@ pub fn bad_flag<T>(flag: &str, value: impl fmt::Display, msg: impl Into<String>)
     }
     .into())
 }
+
+/// The longest input path shown whole in a message, bytes (Linux's
+/// PATH_MAX: a longer one cannot be opened).
+const MAX_PATH_SHOWN: usize = 4096;
 
 /// The most a vehicle file may hold, bytes.
 pub const MAX_VEHICLE_BYTES: u64 = 16 * 1024 * 1024;
@@ -222,7 +250,11 @@ pub fn read_input(p: &Path, kind: &InputKind) -> Result<(String, String)> {
         output::claim_input(kind.what, "stdin", None);
         (bytes, "stdin".to_string())
     } else {
-        let shown = p.display().to_string();
+        // A path longer than any the system opens (PATH_MAX) is cut too.
+        let mut shown = p.display().to_string();
+        if shown.len() > MAX_PATH_SHOWN {
+            shown = echo(&shown);
+        }
         (read_regular(p, &shown, kind)?, shown)
     };
     if bytes.len() as u64 > kind.max_bytes {
@@ -463,5 +495,22 @@ impl UpperArgs {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{cut_in, echo};
+
+    #[test]
+    fn echo_cuts_once_and_keeps_the_first_length() {
+        assert_eq!(echo("mars"), "mars");
+        let long = "é".repeat(50_000);
+        let cut = echo(&long);
+        assert!(cut.ends_with("… (100000 bytes)") && cut.chars().count() < 100, "{cut}");
+        // Cut again (a value the core has cut already): unchanged.
+        assert_eq!(echo(&cut), cut);
+        assert_eq!(cut_in(&format!("kind = \"{long}\": unknown"), &long), format!("kind = \"{cut}\": unknown"));
+        assert_eq!(cut_in("short", "mars"), "short");
     }
 }

@@ -257,11 +257,41 @@ fn clap_text(e: &clap::Error) -> String {
 }
 
 /// Print an error: `error: message` on stderr, or the JSON object on stdout.
+/// A message longer than [`MAX_MESSAGE_BYTES`] is cut in its middle
+/// ([`bounded`]).
 fn report(json: bool, obj: &ErrorObject) {
-    if json && output::write_stdout(export::json::error(obj).as_bytes()).is_ok() {
-        return;
+    let message = bounded(&obj.message);
+    if json {
+        let obj = ErrorObject { message: message.clone().into_owned(), ..obj.clone() };
+        if output::write_stdout(export::json::error(&obj).as_bytes()).is_ok() {
+            return;
+        }
     }
-    output::write_stderr(format!("error: {}\n", obj.message).as_bytes());
+    output::write_stderr(format!("error: {message}\n").as_bytes());
+}
+
+/// The longest error message printed whole, bytes. Every message that
+/// repeats a user's value cuts it ([`cli::echo`]); this is the last
+/// resort for one made elsewhere (a parser's) that repeats it whole.
+const MAX_MESSAGE_BYTES: usize = 4096;
+
+/// `message`, or when longer than [`MAX_MESSAGE_BYTES`] its first and last
+/// half kilobyte (where the file, line and reason are) around a note of the
+/// bytes left out.
+fn bounded(message: &str) -> std::borrow::Cow<'_, str> {
+    const KEEP: usize = 512;
+    if message.len() <= MAX_MESSAGE_BYTES {
+        return message.into();
+    }
+    let mut head = KEEP;
+    while !message.is_char_boundary(head) {
+        head -= 1;
+    }
+    let mut tail = message.len() - KEEP;
+    while !message.is_char_boundary(tail) {
+        tail += 1;
+    }
+    format!("{} … ({} bytes cut) … {}", &message[..head], tail - head, &message[tail..]).into()
 }
 
 /// An error and its causes, `a: b: c`, leaving out a cause whose text the
@@ -283,7 +313,19 @@ fn chain(e: &anyhow::Error) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::chain;
+    use super::{bounded, chain, MAX_MESSAGE_BYTES};
+
+    #[test]
+    fn a_huge_message_is_cut_in_its_middle() {
+        let short = "a.toml: line 3: unknown field";
+        assert_eq!(bounded(short), short);
+        let long = format!("a.toml: line 3: unknown field `{}é`, expected one of `field`", "x".repeat(200_000));
+        let cut = bounded(&long);
+        assert!(cut.len() < MAX_MESSAGE_BYTES, "{} bytes", cut.len());
+        assert!(cut.starts_with("a.toml: line 3: unknown field `xxx"));
+        assert!(cut.ends_with("é`, expected one of `field`"));
+        assert!(cut.contains(" bytes cut) "));
+    }
 
     #[test]
     fn a_cause_already_in_the_message_is_not_repeated() {

@@ -62,13 +62,17 @@ pub fn run(args: &MonteCarloArgs) -> Result<()> {
     let loaded = c.mission.load()?;
     let mission = c.mission.mission(&loaded)?;
     let (text, shown) = crate::cli::read_input(&args.dispersions, &DISPERSIONS_FILE)?;
+    // The loader's message may repeat a long value whole: cut here.
     let dispersions = load_dispersions(&text, &loaded.file.vehicle, &mission).map_err(|e| BadInput {
-        message: format!("{shown}: {e}"),
+        message: match &e.value {
+            Some(v) => crate::cli::cut_in(&format!("{shown}: {e}"), v),
+            None => format!("{shown}: {e}"),
+        },
         file: Some(shown.clone()),
         line: e.line,
         column: e.column,
         field: e.field.clone(),
-        value: e.value.clone(),
+        value: e.value.as_deref().map(crate::cli::echo),
     })?;
     let mc = MonteCarlo::new(dispersions, args.seed, args.flights)
         .map_err(|e| BadInput { message: e.to_string(), ..BadInput::default() })?;

@@ -144,7 +144,7 @@ fn assert_cut(args: &[String], flag: &str) {
     assert!(out.stdout.is_empty(), "{flag}: stdout");
     assert!(err.len() < 2_000, "{flag}: a message of {} bytes", err.len());
     assert!(err.contains(flag), "{flag}: {err}");
-    assert!(err.contains(" bytes)"), "{flag}: the length is not noted: {err}");
+    assert!(err.contains(" bytes)") || err.contains(" bytes cut)"), "{flag}: the length is not noted: {err}");
     let out = ascent().args(args).arg("--json").output().unwrap();
     assert_eq!(out.status.code(), Some(2), "{flag} --json");
     assert!(out.stdout.len() < 2_000, "{flag} --json: {} bytes", out.stdout.len());
@@ -224,4 +224,37 @@ fn tune_and_payload_text_cut_a_huge_vehicle_name() {
         assert!(stdout.len() < 20_000, "{command}: {} bytes of text", stdout.len());
         assert!(stdout.contains("… (100000 bytes)"), "{command}: the name is not cut with its length");
     }
+}
+
+/// The dispersions file: a 100 kB field path, kind or key. The loader's
+/// message repeated the value whole (100 kB on stderr, 200 kB in `--json`);
+/// a key, which serde's message names, is cut by the last resort that
+/// bounds every message (its first and last half kilobyte).
+#[test]
+fn dispersions_messages_cut_a_huge_value() {
+    let dir = tempfile::tempdir().unwrap();
+    let x = huge();
+    let cases = [
+        (format!("[[dispersion]]\nfield = \"{x}\"\nkind = \"normal\"\nsigma = 0.01\n"), "dispersion[0]: field"),
+        (format!("[[dispersion]]\nfield = \"payload.mass_kg\"\nkind = \"{x}\"\nsigma = 0.01\n"), "dispersion[0]: kind"),
+        (
+            format!("[[dispersion]]\nfield = \"payload.mass_kg\"\n{x} = 1\nkind = \"normal\"\nsigma = 0.01\n"),
+            "unknown field",
+        ),
+    ];
+    for (i, (text, flag)) in cases.iter().enumerate() {
+        let path = dir.path().join(format!("d{i}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let d = path.to_str().unwrap();
+        assert_cut(&args(&["montecarlo", "--dispersions", d, "-n", "1", "--seed", "1"]), flag);
+    }
+}
+
+/// A vehicle path of 100 kB (longer than any the system opens) is cut in
+/// the "cannot read" message.
+#[test]
+fn a_huge_input_path_is_cut() {
+    let x = huge();
+    assert_cut(&args(&["simulate", &x]), "cannot read");
+    assert_cut(&args(&["budget", &format!("{x}.toml")]), "cannot read");
 }
