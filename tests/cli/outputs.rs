@@ -436,7 +436,7 @@ fn into_a_broken_pipe(args: &[&str]) -> Output {
 }
 
 /// Every command's stdout result, as run in [`campaign_dir`].
-const EVERY_COMMAND: [&[&str]; 12] = [
+const EVERY_COMMAND: [&[&str]; 14] = [
     &["simulate"],
     &["simulate", "--json"],
     &["simulate", "-o", "-"],
@@ -448,6 +448,8 @@ const EVERY_COMMAND: [&[&str]; 12] = [
     &["sweep", "--vary", "payload.mass_kg=0:100:3"],
     &["montecarlo", "--dispersions", "d.toml", "-n", "3", "--seed", "1"],
     &["montecarlo", "--dispersions", "d.toml", "-n", "3", "--seed", "1", "--summary-json", "-"],
+    &["sweep", "--vary", "payload.mass_kg=0:100:3", "--json"],
+    &["montecarlo", "--dispersions", "d.toml", "-n", "3", "--seed", "1", "--json"],
     &["completions", "bash"],
     &["--help"],
 ];
