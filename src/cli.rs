@@ -1,6 +1,18 @@
-//! What the commands share: reading input files (the vehicle file, the
-//! dispersions file) safely, the mission flags, and the "bad input" error
-//! that exits with code 2.
+//! What every command shares:
+//!
+//! - the "bad input" error, [`BadInput`] (exit 2, and the parts of a
+//!   `--json` error: file, line, column, field, value), made by [`bad`] and
+//!   [`bad_flag`]; and [`echo`], through which every message that repeats a
+//!   user's value cuts a long one;
+//! - reading an input file safely, [`read_input`]: a regular file of at
+//!   most its [`InputKind`]'s size, or standard input once ([`one_stdin`]),
+//!   claimed as an input so that no output may overwrite it; [`load`] reads
+//!   and validates the vehicle file with it (`montecarlo` its dispersions
+//!   file, with its own `InputKind`);
+//! - the vehicle and mission flags, [`MissionArgs`] (flattened into every
+//!   command's flags; `--json` is one of them), resolved against the loaded
+//!   file into a validated `Mission`; and the vacuum-phase guidance flags,
+//!   [`UpperArgs`] (`simulate`, and `tune` and `payload` through it).
 
 use crate::output;
 use crate::units;
@@ -27,7 +39,8 @@ pub struct BadInput {
     pub column: Option<usize>,
     /// The field or flag at fault.
     pub field: Option<String>,
-    /// The value at fault, as written.
+    /// The value at fault, as written, cut by [`echo`] when long (so that
+    /// a JSON error object stays small).
     pub value: Option<String>,
 }
 
@@ -44,16 +57,58 @@ pub fn bad<T>(msg: impl Into<String>) -> Result<T> {
     Err(BadInput { message: msg.into(), ..BadInput::default() }.into())
 }
 
-/// Return a bad-input error about a flag and its value.
+/// A value the user gave, as every message of the binary echoes it: whole
+/// up to 80 characters, else cut with its full length noted
+/// ([`ascent_core::file::echo`], which the core's loader uses too). A 100 kB
+/// `--vary` or `--body` would otherwise be printed whole, and more than once.
+/// A value already cut (by this or by the core) is returned as it is, so a
+/// value cut twice still notes its first length.
+pub fn echo(value: impl fmt::Display) -> String {
+    let text = value.to_string();
+    if is_cut(&text) {
+        return text;
+    }
+    match file::echo(&text) {
+        std::borrow::Cow::Borrowed(_) => text,
+        std::borrow::Cow::Owned(cut) => cut,
+    }
+}
+
+/// Whether `text` is what [`file::echo`] makes of a long value: its first
+/// [`file::MAX_ECHO_CHARS`] characters, then `… (N bytes)`.
+fn is_cut(text: &str) -> bool {
+    let Some((end, _)) = text.char_indices().nth(file::MAX_ECHO_CHARS) else { return false };
+    let Some(n) = text[end..].strip_prefix("… (").and_then(|t| t.strip_suffix(" bytes)")) else { return false };
+    !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit())
+}
+
+/// `message` with every occurrence of `value` cut as [`echo`] cuts it: for
+/// a message made elsewhere (the core's loaders, clap) that repeats the
+/// value whole.
+pub fn cut_in(message: &str, value: &str) -> String {
+    let cut = echo(value);
+    if cut == value {
+        message.to_string()
+    } else {
+        message.replace(value, &cut)
+    }
+}
+
+/// Return a bad-input error about a flag and its value. The value is
+/// recorded cut ([`echo`]); `msg` must echo it through [`echo`] too.
 pub fn bad_flag<T>(flag: &str, value: impl fmt::Display, msg: impl Into<String>) -> Result<T> {
     Err(BadInput {
         message: msg.into(),
         field: Some(flag.to_string()),
-        value: Some(value.to_string()),
+        value: Some(echo(value)),
         ..BadInput::default()
     }
     .into())
 }
+
+/// The longest input path shown whole in a message, bytes (Linux's
+/// PATH_MAX: a longer one cannot be opened).
+const MAX_PATH_SHOWN: usize = 4096;
 
 /// The most a vehicle file may hold, bytes.
 pub const MAX_VEHICLE_BYTES: u64 = 16 * 1024 * 1024;
@@ -195,7 +250,11 @@ pub fn read_input(p: &Path, kind: &InputKind) -> Result<(String, String)> {
         output::claim_input(kind.what, "stdin", None);
         (bytes, "stdin".to_string())
     } else {
-        let shown = p.display().to_string();
+        // A path longer than any the system opens (PATH_MAX) is cut too.
+        let mut shown = p.display().to_string();
+        if shown.len() > MAX_PATH_SHOWN {
+            shown = echo(&shown);
+        }
         (read_regular(p, &shown, kind)?, shown)
     };
     if bytes.len() as u64 > kind.max_bytes {
@@ -325,7 +384,8 @@ impl MissionArgs {
                 if let Some(b) = &f.custom_body {
                     known.push(b.name.clone());
                 }
-                let message = format!("--body {name}: unknown body (known: {})", known.join(", "));
+                let known: Vec<String> = known.iter().map(echo).collect();
+                let message = format!("--body {}: unknown body (known: {})", echo(&name), known.join(", "));
                 return bad_flag("--body", &name, message);
             }
         }
@@ -435,5 +495,22 @@ impl UpperArgs {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{cut_in, echo};
+
+    #[test]
+    fn echo_cuts_once_and_keeps_the_first_length() {
+        assert_eq!(echo("mars"), "mars");
+        let long = "é".repeat(50_000);
+        let cut = echo(&long);
+        assert!(cut.ends_with("… (100000 bytes)") && cut.chars().count() < 100, "{cut}");
+        // Cut again (a value the core has cut already): unchanged.
+        assert_eq!(echo(&cut), cut);
+        assert_eq!(cut_in(&format!("kind = \"{long}\": unknown"), &long), format!("kind = \"{cut}\": unknown"));
+        assert_eq!(cut_in("short", "mars"), "short");
     }
 }

@@ -66,6 +66,8 @@ pub fn command() -> clap::Command {
     Cli::command()
         .mut_subcommand("tune", |c| c.mut_arg("output", |a| a.help(tune::OUTPUT_HELP).value_name("FILE")))
         .mut_subcommand("payload", |c| c.mut_arg("output", |a| a.help(payload::OUTPUT_HELP).value_name("FILE")))
+        .mut_subcommand("sweep", |c| c.mut_arg("json", |a| a.help(sweep::JSON_HELP)))
+        .mut_subcommand("montecarlo", |c| c.mut_arg("json", |a| a.help(montecarlo::JSON_HELP)))
 }
 
 /// Parse an argument list (without the program's name) as the command line
@@ -80,10 +82,8 @@ where
     T: Into<std::ffi::OsString> + Clone,
 {
     let argv = std::iter::once(std::ffi::OsString::from("ascent")).chain(args.into_iter().map(Into::into));
-    let cli = command()
-        .try_get_matches_from(argv)
-        .and_then(|m| Cli::from_arg_matches(&m))
-        .map_err(|e| e.render().to_string())?;
+    let cli =
+        command().try_get_matches_from(argv).and_then(|m| Cli::from_arg_matches(&m)).map_err(|e| clap_text(&e))?;
     // Loaded once per process: a fuzzer calls this millions of times.
     static EMBEDDED: std::sync::OnceLock<Option<cli::Loaded>> = std::sync::OnceLock::new();
     let Some(embedded) = EMBEDDED.get_or_init(|| cli::load(None).ok()) else {
@@ -163,6 +163,7 @@ pub fn main() -> ExitCode {
                         line: b.line,
                         column: b.column,
                         field: b.field.clone(),
+                        // Cut where it was recorded (`cli::echo`).
                         value: b.value.clone(),
                         message: b.message.clone(),
                     },
@@ -196,7 +197,7 @@ fn clap_error(e: &clap::Error) -> ExitCode {
     }
     let json = std::env::args_os().skip(1).any(|a| a == "--json");
     if json {
-        let text = e.render().to_string();
+        let text = clap_text(e);
         let first = text.lines().next().unwrap_or("").trim_start_matches("error: ").to_string();
         let context = |k| match e.get(k) {
             Some(clap::error::ContextValue::String(v)) => Some(v.clone()),
@@ -208,24 +209,89 @@ fn clap_error(e: &clap::Error) -> ExitCode {
                 kind: "usage",
                 // `--dv <SPEED>` → `--dv`
                 field: context(clap::error::ContextKind::InvalidArg)
-                    .map(|a| a.split_whitespace().next().unwrap_or_default().to_string()),
-                value: context(clap::error::ContextKind::InvalidValue),
+                    .map(|a| cli::echo(a.split_whitespace().next().unwrap_or_default())),
+                value: context(clap::error::ContextKind::InvalidValue).map(cli::echo),
                 message: first,
                 ..ErrorObject::default()
             },
         );
-    } else {
+    } else if long_values(e).is_empty() {
+        // Clap's own rendering, coloured on a terminal.
         let _ = e.print();
+    } else {
+        output::write_stderr(clap_text(e).as_bytes());
     }
     ExitCode::from(2)
 }
 
-/// Print an error: `error: message` on stderr, or the JSON object on stdout.
-fn report(json: bool, obj: &ErrorObject) {
-    if json && output::write_stdout(export::json::error(obj).as_bytes()).is_ok() {
-        return;
+/// The values the user gave that clap's message would repeat and that are
+/// too long to echo whole (the invalid value, an unknown argument, …),
+/// longest first.
+fn long_values(e: &clap::Error) -> Vec<String> {
+    use clap::error::ContextValue;
+    let mut long = Vec::new();
+    for (_, v) in e.context() {
+        let texts = match v {
+            ContextValue::String(s) => vec![s.clone()],
+            ContextValue::Strings(v) => v.clone(),
+            ContextValue::StyledStr(s) => vec![s.to_string()],
+            ContextValue::StyledStrs(v) => v.iter().map(|s| s.to_string()).collect(),
+            _ => Vec::new(),
+        };
+        long.extend(texts.into_iter().filter(|t| cli::echo(t) != *t));
     }
-    output::write_stderr(format!("error: {}\n", obj.message).as_bytes());
+    long.sort_by_key(|t| std::cmp::Reverse(t.len()));
+    long.dedup();
+    long
+}
+
+/// Clap's message as plain text, every long value the user gave cut as
+/// the binary's own messages cut it ([`cli::echo`]): clap repeats an invalid
+/// value whole, in its first line and again in its tip.
+fn clap_text(e: &clap::Error) -> String {
+    let mut text = e.render().to_string();
+    for v in long_values(e) {
+        text = text.replace(&v, &cli::echo(&v));
+    }
+    text
+}
+
+/// Print an error: `error: message` on stderr, or the JSON object on stdout.
+/// A message longer than [`MAX_MESSAGE_BYTES`] is cut in its middle
+/// ([`bounded`]).
+fn report(json: bool, obj: &ErrorObject) {
+    let message = bounded(&obj.message);
+    if json {
+        let obj = ErrorObject { message: message.clone().into_owned(), ..obj.clone() };
+        if output::write_stdout(export::json::error(&obj).as_bytes()).is_ok() {
+            return;
+        }
+    }
+    output::write_stderr(format!("error: {message}\n").as_bytes());
+}
+
+/// The longest error message printed whole, bytes. Every message that
+/// repeats a user's value cuts it ([`cli::echo`]); this is the last
+/// resort for one made elsewhere (a parser's) that repeats it whole.
+const MAX_MESSAGE_BYTES: usize = 4096;
+
+/// `message`, or when longer than [`MAX_MESSAGE_BYTES`] its first and last
+/// half kilobyte (where the file, line and reason are) around a note of the
+/// bytes left out.
+fn bounded(message: &str) -> std::borrow::Cow<'_, str> {
+    const KEEP: usize = 512;
+    if message.len() <= MAX_MESSAGE_BYTES {
+        return message.into();
+    }
+    let mut head = KEEP;
+    while !message.is_char_boundary(head) {
+        head -= 1;
+    }
+    let mut tail = message.len() - KEEP;
+    while !message.is_char_boundary(tail) {
+        tail += 1;
+    }
+    format!("{} … ({} bytes cut) … {}", &message[..head], tail - head, &message[tail..]).into()
 }
 
 /// An error and its causes, `a: b: c`, leaving out a cause whose text the
@@ -247,7 +313,19 @@ fn chain(e: &anyhow::Error) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::chain;
+    use super::{bounded, chain, MAX_MESSAGE_BYTES};
+
+    #[test]
+    fn a_huge_message_is_cut_in_its_middle() {
+        let short = "a.toml: line 3: unknown field";
+        assert_eq!(bounded(short), short);
+        let long = format!("a.toml: line 3: unknown field `{}é`, expected one of `field`", "x".repeat(200_000));
+        let cut = bounded(&long);
+        assert!(cut.len() < MAX_MESSAGE_BYTES, "{} bytes", cut.len());
+        assert!(cut.starts_with("a.toml: line 3: unknown field `xxx"));
+        assert!(cut.ends_with("é`, expected one of `field`"));
+        assert!(cut.contains(" bytes cut) "));
+    }
 
     #[test]
     fn a_cause_already_in_the_message_is_not_repeated() {

@@ -20,9 +20,13 @@ pub const MAX_DISPERSIONS_BYTES: u64 = 1024 * 1024;
 fn parse_count(s: &str) -> Result<u64, String> {
     match s.parse::<u64>() {
         Ok(n) if n <= MAX_FLIGHTS => Ok(n),
-        _ => Err(format!("{s}: must be a whole number from 0 to {MAX_FLIGHTS}")),
+        _ => Err(format!("{}: must be a whole number from 0 to {MAX_FLIGHTS}", crate::cli::echo(s))),
     }
 }
+
+/// `montecarlo --json`, as its `--help` says it.
+pub const JSON_HELP: &str = "Print the summary as JSON on stdout (the document --summary-json \
+    writes) instead of the text; the per-flight CSV goes to -o. Errors too come as one JSON object on stdout.";
 
 /// Options of `ascent montecarlo`.
 #[derive(Debug, Clone, Args)]
@@ -58,18 +62,25 @@ pub fn run(args: &MonteCarloArgs) -> Result<()> {
     let loaded = c.mission.load()?;
     let mission = c.mission.mission(&loaded)?;
     let (text, shown) = crate::cli::read_input(&args.dispersions, &DISPERSIONS_FILE)?;
+    // The loader's message may repeat a long value whole: cut here.
     let dispersions = load_dispersions(&text, &loaded.file.vehicle, &mission).map_err(|e| BadInput {
-        message: format!("{shown}: {e}"),
+        message: match &e.value {
+            Some(v) => crate::cli::cut_in(&format!("{shown}: {e}"), v),
+            None => format!("{shown}: {e}"),
+        },
         file: Some(shown.clone()),
         line: e.line,
         column: e.column,
         field: e.field.clone(),
-        value: e.value.clone(),
+        value: e.value.as_deref().map(crate::cli::echo),
     })?;
     let mc = MonteCarlo::new(dispersions, args.seed, args.flights)
         .map_err(|e| BadInput { message: e.to_string(), ..BadInput::default() })?;
     // Every output claimed (checked against the inputs and each other)
     // before any is created; the JSON summary's opened before any flight.
+    if c.mission.json {
+        crate::sweep::json_needs_stdout(c, &[("--summary-json", args.summary_json.as_deref())])?;
+    }
     crate::sweep::claim_outputs(c, false)?;
     if c.work.dry_run {
         return dry_run(c, &loaded, &mission, &mc, plot::Campaign::MonteCarlo);
@@ -86,6 +97,11 @@ pub fn run(args: &MonteCarloArgs) -> Result<()> {
         let text = summary.json(&loaded.source, args.seed, range.clone())?;
         out.write_all(text.as_bytes()).with_context(|| format!("cannot write {shown}"))?;
         out.commit()?;
+    }
+    if c.mission.json {
+        // The document --summary-json writes, on stdout.
+        let text = summary.json(&loaded.source, args.seed, range)?;
+        return output::write_stdout(text.as_bytes());
     }
     let text = summary.text(&loaded.source, args.seed, range);
     // The summary goes to stderr when stdout carries the CSV or the page.
