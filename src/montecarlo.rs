@@ -78,9 +78,6 @@ pub fn run(args: &MonteCarloArgs) -> Result<()> {
         .map_err(|e| BadInput { message: e.to_string(), ..BadInput::default() })?;
     // Every output claimed (checked against the inputs and each other)
     // before any is created; the JSON summary's opened before any flight.
-    if c.mission.json {
-        crate::sweep::json_needs_stdout(c, &[("--summary-json", args.summary_json.as_deref())])?;
-    }
     crate::sweep::claim_outputs(c, false)?;
     if c.work.dry_run {
         return dry_run(c, &loaded, &mission, &mc, plot::Campaign::MonteCarlo);
@@ -99,8 +96,13 @@ pub fn run(args: &MonteCarloArgs) -> Result<()> {
         out.commit()?;
     }
     if c.mission.json {
-        // The document --summary-json writes, on stdout.
+        // The document --summary-json writes, on stdout, or on stderr when
+        // -o -, --plot - or --summary-json - takes stdout.
         let text = summary.json(&loaded.source, args.seed, range)?;
+        if crate::sweep::stdout_taken(c, &[("--summary-json", args.summary_json.as_deref())]) {
+            output::write_stderr(text.as_bytes());
+            return Ok(());
+        }
         return output::write_stdout(text.as_bytes());
     }
     let text = summary.text(&loaded.source, args.seed, range);

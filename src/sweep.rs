@@ -380,10 +380,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         return dry_run(c, &loaded, &mission, &grid, plot::Campaign::Sweep);
     }
     let json = c.mission.json;
-    if json {
-        json_needs_stdout(c, &[])?;
-    }
-    // With --json, the rows go to -o only: stdout carries the summary.
+    // With --json, the rows go to -o only (none without it) and the summary
+    // to stdout, or to stderr when -o - or --plot - takes stdout.
     let mut summary = CampaignSummary::default();
     let range = fly(c, &loaded, &mission, &grid, !json, plot::Campaign::Sweep, &mut |row| summary.observe(row))
         .context("sweep failed")?;
@@ -402,24 +400,20 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         shard: c.shard.map(|s| format!("{}/{}", s.k, s.n)),
         rows: rows.as_deref(),
     })?;
+    if stdout_taken(c, &[]) {
+        output::write_stderr(text.as_bytes());
+        return Ok(());
+    }
     output::write_stdout(text.as_bytes())
 }
 
-/// `--json` puts the campaign's summary on stdout: refuse, before any
-/// flight, an output that would go there too (`-o -`, `--plot -`, or one of
-/// `others`, each its flag and path).
-pub fn json_needs_stdout(args: &CampaignArgs, others: &[(&str, Option<&std::path::Path>)]) -> Result<()> {
+/// Whether another output takes stdout (`-o -`, `--plot -`, or one of
+/// `others`, each its flag and path): then `--json`'s summary goes to stderr
+/// instead, as the Monte Carlo's text does, so that `--json -o -` keeps
+/// writing the rows to stdout as it did before `--json` was honoured.
+pub fn stdout_taken(args: &CampaignArgs, others: &[(&str, Option<&std::path::Path>)]) -> bool {
     let outputs = [("-o", args.output.as_deref()), ("--plot", args.plot.as_deref())];
-    for (flag, path) in outputs.iter().chain(others) {
-        if path.is_some_and(|p| p.as_os_str() == "-") {
-            return bad_flag(
-                flag,
-                "-",
-                format!("{flag} -: --json writes the summary to stdout; give {flag} a file, or leave out --json"),
-            );
-        }
-    }
-    Ok(())
+    outputs.iter().chain(others).any(|(_, path)| path.is_some_and(|p| p.as_os_str() == "-"))
 }
 
 /// `--plot` of `sweep` and `montecarlo`: the campaign page, opened before

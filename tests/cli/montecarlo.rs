@@ -312,21 +312,21 @@ fn json_prints_the_summary_json_document() {
 /// With `--json`, stdout is the summary's: `-o -`, `--plot -` and
 /// `--summary-json -` are refused (exit 2, naming the flag).
 #[test]
-fn json_refuses_another_output_on_stdout() {
+fn json_with_another_output_on_stdout_puts_the_summary_on_stderr() {
     let e = example();
-    for flag in ["-o", "--plot", "--summary-json"] {
-        let doc = crate::json_refusal(ascent().args([
-            "montecarlo",
-            "--dispersions",
-            e.to_str().unwrap(),
-            "-n",
-            "2",
-            "--seed",
-            "1",
-            "--json",
-            flag,
-            "-",
-        ]));
-        assert_eq!(doc["field"], flag, "{doc}");
-    }
+    let d = e.to_str().unwrap();
+    let base = ["montecarlo", "--dispersions", d, "-n", "2", "--seed", "1", "--json"];
+    // The rows on stdout, the summary document on stderr.
+    let out = ascent().args(base).args(["-o", "-"]).output().unwrap();
+    assert!(out.status.success());
+    let csv = String::from_utf8(out.stdout).unwrap();
+    assert!(csv.starts_with("index,") && csv.lines().count() == 3, "{csv}");
+    let doc: serde_json::Value = serde_json::from_slice(&out.stderr).unwrap();
+    assert!(doc.is_object(), "{doc}");
+    // --summary-json - writes the document to stdout; --json's copy goes to stderr.
+    let out = ascent().args(base).args(["--summary-json", "-"]).output().unwrap();
+    assert!(out.status.success());
+    let on_stdout: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let on_stderr: serde_json::Value = serde_json::from_slice(&out.stderr).unwrap();
+    assert_eq!(on_stdout, on_stderr);
 }
