@@ -164,6 +164,9 @@ pub fn claim(path: &Path, role: Role) -> Result<()> {
     if all.iter().any(mine) {
         return Ok(());
     }
+    // Messages cut a long path (issue 23: no value echoed whole); the claim
+    // keeps it whole, to tell one path from another.
+    let said = crate::cli::echo(&shown);
     let refuse = |message: String| bad_flag(role.flag, &shown, message);
     if path.as_os_str() == "-" {
         for c in all.iter() {
@@ -181,13 +184,15 @@ pub fn claim(path: &Path, role: Role) -> Result<()> {
     let existing = std::fs::metadata(&target).ok();
     let dir = parent_dir(&target);
     match &existing {
-        Some(m) if m.is_dir() => return refuse(format!("{} {shown}: is a directory", role.shown)),
+        Some(m) if m.is_dir() => return refuse(format!("{} {said}: is a directory", role.shown)),
         Some(_) => {}
         None => match std::fs::metadata(&dir) {
             Ok(m) if m.is_dir() => {}
-            Ok(_) => return refuse(format!("{} {shown}: {} is not a directory", role.shown, dir.display())),
+            Ok(_) => {
+                return refuse(format!("{} {said}: {} is not a directory", role.shown, crate::cli::echo(dir.display())))
+            }
             Err(e) if e.kind() == io::ErrorKind::NotFound || e.raw_os_error() == Some(sys::ENOTDIR) => {
-                return refuse(format!("{} {shown}: no such directory {}", role.shown, dir.display()))
+                return refuse(format!("{} {said}: no such directory {}", role.shown, crate::cli::echo(dir.display())))
             }
             // Not ours to judge (a directory this user may not search):
             // creating the file reports it.
@@ -199,12 +204,16 @@ pub fn claim(path: &Path, role: Role) -> Result<()> {
     for c in all.iter() {
         match c {
             Claim::Input { what, shown: input, id: Some(i), .. } if id == Some(*i) => {
-                return refuse(format!("{} {shown}: this is the {what} {input}; refusing to overwrite it", role.shown));
+                return refuse(format!(
+                    "{} {said}: this is the {what} {}; refusing to overwrite it",
+                    role.shown,
+                    crate::cli::echo(input)
+                ));
             }
             Claim::Output { role: other, id: oid, key: okey, stdout: false, .. }
                 if (id.is_some() && id == *oid) || (key.is_some() && key == *okey) =>
             {
-                return refuse(format!("{} {shown}: is also the {} output ({})", role.shown, other.what, other.shown));
+                return refuse(format!("{} {said}: is also the {} output ({})", role.shown, other.what, other.shown));
             }
             _ => {}
         }
@@ -246,7 +255,7 @@ enum Sink {
 /// module's rules).
 pub fn create_for(path: &Path, role: Role) -> Result<Output> {
     claim(path, role)?;
-    let shown = path.display().to_string();
+    let shown = crate::cli::echo(path.display());
     let output = |sink| Ok(Output { path: path.to_path_buf(), sink });
     if path.as_os_str() == "-" {
         return output(Sink::Stdout(io::stdout()));
@@ -481,7 +490,7 @@ impl Output {
     /// Finish the output: everything written reaches its place (the
     /// temporary file is renamed over the target, or copied into it).
     pub fn commit(mut self) -> Result<()> {
-        let shown = self.path.display().to_string();
+        let shown = crate::cli::echo(self.path.display());
         match &mut self.sink {
             Sink::Stdout(out) => {
                 if STDOUT_CLOSED.load(Ordering::Relaxed) {

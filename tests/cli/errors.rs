@@ -258,3 +258,33 @@ fn a_huge_input_path_is_cut() {
     assert_cut(&args(&["simulate", &x]), "cannot read");
     assert_cut(&args(&["budget", &format!("{x}.toml")]), "cannot read");
 }
+
+/// An output path is cut in every refusal that repeats it: a missing
+/// directory (the path and its directory, both up to PATH_MAX), a directory
+/// given as the output, an output that is the vehicle file.
+#[test]
+fn a_long_output_path_is_cut() {
+    let dir = tempfile::tempdir().unwrap();
+    // 3,000 bytes: 15 components of 199 bytes, under PATH_MAX and NAME_MAX.
+    let component = "d".repeat(199);
+    let missing = (0..15).map(|_| component.as_str()).collect::<Vec<_>>().join("/");
+    let out = format!("{missing}/out.csv");
+    assert!(out.len() > 2_900);
+    let run = |args: &[&str]| {
+        let out = ascent().current_dir(dir.path()).args(args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.len() < 600, "a message of {} bytes: {err}", err.len());
+        assert!(err.contains(" bytes)"), "the length is noted: {err}");
+        err
+    };
+    assert!(run(&["simulate", "-o", &out]).contains("-o "));
+    assert!(run(&["simulate", "--plot", &format!("{missing}/p.svg")]).contains("--plot "));
+    // A long name of a directory that exists, and of the vehicle file itself.
+    let long = "v".repeat(200);
+    std::fs::create_dir(dir.path().join(&long)).unwrap();
+    assert!(run(&["simulate", "-o", &long]).contains("is a directory"));
+    let vehicle = format!("{}.toml", "w".repeat(200));
+    std::fs::copy(crate::repo("vehicles/zmap.toml"), dir.path().join(&vehicle)).unwrap();
+    assert!(run(&["simulate", &vehicle, "-o", &vehicle]).contains("this is the vehicle file"));
+}
