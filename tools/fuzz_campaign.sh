@@ -21,6 +21,8 @@ cargo fuzz build -s "$sanitizer" --target-dir "$target_dir" 2>&1 | tail -1 >&2
 targets=("$@"); [ ${#targets[@]} -gt 0 ] || mapfile -t targets < <(cargo fuzz list)
 mkdir -p logs
 file_fed=(load load_then_simulate budget tune payload)
+# The statistics below are grepped from logs that may lack a line.
+set +o pipefail
 echo "| target | sanitizer | seconds | executions | exec/s | cov | ft | corpus | new units | peak RSS MB | crashes |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for target in "${targets[@]}"; do
@@ -42,7 +44,7 @@ for target in "${targets[@]}"; do
     rate=$(grep -h 'stat::average_exec_per_sec' "$stats" | awk '{s+=$2} END {print s+0}')
     rss=$(grep -h 'stat::peak_rss_mb' "$stats" | awk '{if ($2>m) m=$2} END {print m+0}')
     newu=$(grep -h 'stat::new_units_added' "$stats" | awk '{s+=$2} END {print s+0}')
-    done_line=$(grep -hE '^#[0-9]+ +DONE' "$stats" | tail -1)
+    done_line=$({ grep -hE '^#[0-9]+[[:space:]]+DONE' "$stats" || true; } | tail -1)
     cov=$(sed -nE 's/.* cov: ([0-9]+) .*/\1/p' <<<"$done_line"); ft=$(sed -nE 's/.* ft: ([0-9]+) .*/\1/p' <<<"$done_line")
     corp=$(sed -nE 's/.* corp: ([0-9]+\/[0-9]+[KMG]?b) .*/\1/p' <<<"$done_line")
     crashes=$(( $(ls "artifacts/$target" | wc -l) - before ))

@@ -29,5 +29,5 @@ for target in $(cargo fuzz list); do
         echo "fuzz smoke: $target FAILED (artifacts: $(ls "$scratch/artifacts-$target"))" >&2
         exit 1
     fi
-    echo "fuzz smoke: $target ok: $(grep -E '^#[0-9]+ +DONE' "$scratch/$target.log" | tail -1)"
+    echo "fuzz smoke: $target ok: $({ grep -E '^#[0-9]+[[:space:]]+DONE' "$scratch/$target.log" || true; } | tail -1)"
 done
