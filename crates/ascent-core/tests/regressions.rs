@@ -843,20 +843,31 @@ fn regress_a_kink_a_few_ulps_past_the_step_start_is_not_redone_into_an_underflow
     }
 }
 
+/// Fixed (was: found by the property tests with ASCENT_PROP_SEED=32
+/// ASCENT_PROP_SCALE=40, outcome-consistent, before and after the
+/// skimmer's fix: a 87 t booster with 10 kg of propellant burning with a
+/// 2 t upper stage (thrust-to-weight about 170 once the booster drops at
+/// 1.2 ms), a 70 m target, closed-loop upper guidance, RK4 at 1.87 s while
+/// the whole powered flight lasts 0.66 s. The true flight (dopri5, or RK4
+/// at 1 ms) climbs to 35 m, the guidance dives it and it hits the ground
+/// at t = 0.546 s. Here the cut-off was recorded at t = 0.62 s, 25 m
+/// under the ground, and the flight ended suborbital. Cause: RK4 detects
+/// events on the step's end values and locates one by re-stepping, g of
+/// an RK4 step of length tau from the step's start, then stops at that
+/// sub-step's end. But each tau is a different solution: the 1.87 s step
+/// straddles the burnout (its last stages thrustless), its end is above
+/// the ground and climbing, so neither the apex nor the impact bracketed
+/// a crossing (nor did their slopes turn); the 0.60 s sub-step to the
+/// located cut-off is falling and 25 m under. Nothing checked the other
+/// events at the stop. The dense methods had the same gap: an event
+/// located inside a step is read off the interpolant there, whose other
+/// events were only checked at the step's end. Now the stop is moved to
+/// the earliest event already past its crossing at the stop state
+/// (integrate/events.rs, earliest_consistent): here the apex at 0.387 s,
+/// then the impact at 0.547 s. Also checked with samples and at shorter
+/// steps (0.5 s crossed the burnout the same way: cut-off 89 m under).)
 #[test]
-#[ignore = "fails until fixed: an RK4 step 3 times longer than the whole burn leaves an event state 25 m under the ground"]
 fn regress_rk4_step_longer_than_the_burn_puts_an_event_under_the_ground() {
-    // Open (found by the property tests with ASCENT_PROP_SEED=32
-    // ASCENT_PROP_SCALE=40, outcome-consistent, after the skimmer's fix and
-    // on the code before it too): a 87 t booster with 10 kg of propellant
-    // burning with a 2 t upper stage (thrust-to-weight about 170 once the
-    // booster drops at 1.2 ms), a 70 m target, closed-loop upper guidance,
-    // RK4 at 1.87 s while the whole powered flight lasts 0.66 s. A recorded
-    // event at t = 0.62 s is 25 m below the ground and the flight ends
-    // suborbital, no impact. Not yet diagnosed: the RK4 sub-step to a
-    // located event is judged neither for stability nor for accuracy (the
-    // RK4 analogue of the hidden-crossing search sees only the sub-steps'
-    // ends).
     use ascent_core::mission::{ClosedLoop, Targeting, Upper};
     let engine = |mass_flow_kg_s, exhaust_velocity_sl_m_s, exhaust_velocity_vac_m_s| Engine {
         count: 1,
@@ -908,6 +919,24 @@ fn regress_rk4_step_longer_than_the_burn_puts_an_event_under_the_ground() {
         sample_interval_s: None,
         ..Options::default()
     };
-    let f = flight::simulate(&v, &m, &o).unwrap();
-    assert!(lowest_altitude(&f) >= -1.0, "{} m below the ground ({:?})", -lowest_altitude(&f), f.outcome);
+    // The impact event is g = altitude + 1 mm falling through zero,
+    // located strictly past the crossing to 1e-10 s (EVENT_TIME_TOLERANCE_S)
+    // at 1.6 km/s: a state at most 1 mm + 1 µm under the ground, no lower.
+    let floor = flight::GROUND_M - 1e-6;
+    for step_s in [1.871_849_612_427_058_5, 0.5] {
+        for sample_interval_s in [None, Some(0.01)] {
+            let o = Options { method: Method::Rk4 { step_s }, sample_interval_s, ..o };
+            let f = flight::simulate(&v, &m, &o).unwrap();
+            let at = format!("step {step_s} s, samples {sample_interval_s:?}");
+            assert!(
+                lowest_altitude(&f) >= floor,
+                "{at}: {} m below the ground ({:?})",
+                -lowest_altitude(&f),
+                f.outcome
+            );
+            assert_eq!(f.outcome, Outcome::Impact, "{at}");
+            // Where the true flight hits the ground (0.546 s), not after the burn.
+            assert!((f.end_t_s - 0.546).abs() < 0.01, "{at}: impact at {} s", f.end_t_s);
+        }
+    }
 }

@@ -216,7 +216,73 @@ pub(super) fn check_events<const N: usize, P: Problem<N>>(
             }
         }
     }
-    Ok(best)
+    let Some(first) = best else {
+        return Ok(None);
+    };
+    // The solution stops on the interpolant at te, not at the step's end:
+    // no other event may be past its crossing there.
+    let d = dense.get(stats);
+    let tolerance = ev.time_tolerance_s;
+    let mut y = [0.0; N];
+    let hit = earliest_consistent(
+        first,
+        |index, te, stats| {
+            if te >= t1 {
+                // The step's end: its values were checked above.
+                return Ok(None);
+            }
+            d.eval(te, &mut y);
+            let mut earliest: Option<(usize, f64)> = None;
+            for j in (0..ev.n()).filter(|&j| j != index) {
+                stats.event_evaluations += 1;
+                let gj = p.event(j, te, &y);
+                let Some(rising) = crossing(p.event_direction(j), ev.g[j], gj) else {
+                    continue;
+                };
+                let tj = locate(p, j, d, rising, t0, ev.g[j], te, gj, tolerance, stats)?;
+                if earliest.is_none_or(|(_, best)| tj < best) {
+                    earliest = Some((j, tj));
+                }
+            }
+            Ok(earliest)
+        },
+        stats,
+    )?;
+    Ok(Some(hit))
+}
+
+/// Largest number of times the stop is moved to an earlier event by
+/// [`earliest_consistent`] (each move is to a strictly earlier time; a flight
+/// arms a few dozen events at most).
+const MAX_CONSISTENCY_MOVES: u32 = 64;
+
+/// The stop of a step at the located event `(index, te)`, moved back to the
+/// earliest event that is already past its crossing there. `earlier(index,
+/// te, stats)` evaluates every other event at the state at `te` and, for
+/// those on the far side of where they were at the step's start, locates
+/// their crossing before `te`: it returns the earliest (event, time), or
+/// `None` when the state at `te` is on the near side of all of them.
+///
+/// A step's events are detected on its end values (and the slopes there),
+/// but the state a solution stops at is not the step's end: for RK4 it is a
+/// shorter RK4 step, a different solution (the seed-32 flight: a 1.87 s step
+/// over a 0.66 s burn ended above the ground, but the 0.6 s sub-step to the
+/// cut-off ended 25 m under it); for the dense methods it is the interpolant
+/// inside the step. An event whose end values did not bracket a crossing can
+/// be past it at the stop: the impact, the apex. Without this check the
+/// recorded state is under the ground and the flight is not an impact.
+pub(super) fn earliest_consistent(
+    (mut index, mut te): (usize, f64),
+    mut earlier: impl FnMut(usize, f64, &mut Stats) -> Result<Option<(usize, f64)>, IntegrateError>,
+    stats: &mut Stats,
+) -> Result<(usize, f64), IntegrateError> {
+    for _ in 0..MAX_CONSISTENCY_MOVES {
+        match earlier(index, te, stats)? {
+            Some((j, tj)) if tj < te => (index, te) = (j, tj),
+            _ => break,
+        }
+    }
+    Ok((index, te))
 }
 
 /// Largest number of event evaluations spent looking for a crossing hidden

@@ -13,8 +13,11 @@
 //! Event functions g(t, y) are checked at every accepted step; a sign change in
 //! the requested direction is located (`events.rs`, over the one bracketed root
 //! finder of [`crate::roots`]: Illinois regula falsi with bisection safeguard)
-//! to [`EVENT_TIME_TOLERANCE_S`], and the solution stops *at* the event. A
-//! problem may have any number of event functions.
+//! to [`EVENT_TIME_TOLERANCE_S`], and the solution stops *at* the event. The
+//! state it stops at is checked against every other event too: one already
+//! past its crossing there (its step-end values bracketed nothing) is
+//! located before it, and the earliest wins. A problem may have any number
+//! of event functions.
 //!
 //! This file holds the interface: the [`Problem`] trait, [`Settings`],
 //! [`Stats`], [`Stop`], [`IntegrateError`] and [`solve`]; the interpolant
@@ -768,6 +771,47 @@ mod tests {
             assert!((stop.t - 1.75).abs() <= 2.0 * EVENT_TIME_TOLERANCE_S, "{method:?}: {}", stop.t);
             let stop = solve(&ManyEvents, stop.t, &stop.y, 100.0, &s, &mut st, &mut |_| {}).unwrap();
             assert_eq!(stop.event, Some(0), "{method:?}");
+        }
+    }
+
+    /// y' = 1 from y = 0 (every method exact, one step of 1 s): event 0 is
+    /// y − 0.8 rising; event 1, (y − 0.3)(y − 0.9) falling, is negative
+    /// only inside the step, so its step-end values bracket nothing.
+    struct PastAtTheStop;
+
+    impl Problem<1> for PastAtTheStop {
+        fn rhs(&self, _t: f64, _y: &[f64; 1], dy: &mut [f64; 1]) {
+            dy[0] = 1.0;
+        }
+        fn event_count(&self) -> usize {
+            2
+        }
+        fn event(&self, i: usize, _t: f64, y: &[f64; 1]) -> f64 {
+            if i == 0 {
+                y[0] - 0.8
+            } else {
+                (y[0] - 0.3) * (y[0] - 0.9)
+            }
+        }
+        fn event_direction(&self, i: usize) -> Direction {
+            if i == 0 {
+                Direction::Rising
+            } else {
+                Direction::Falling
+            }
+        }
+    }
+
+    #[test]
+    fn no_event_is_past_its_crossing_where_the_solution_stops() {
+        // Event 0 is located at 0.8 inside the step; there event 1 is
+        // already past its crossing at 0.3 (the seed-32 flight: a cut-off
+        // located 25 m under the ground, the impact's step ends above it).
+        for method in [Method::DormandPrince45, Method::DormandPrince853, Method::Rk4 { step_s: 1.0 }] {
+            let s = Settings { method, rtol: 1e-6, atol: [1e-6], max_step_s: 1.0, initial_step_s: 1.0, max_steps: 100 };
+            let stop = solve(&PastAtTheStop, 0.0, &[0.0], 1.0, &s, &mut Stats::default(), &mut |_| {}).unwrap();
+            assert_eq!(stop.event, Some(1), "{method:?}: stopped at {}", stop.t);
+            assert!(stop.t >= 0.3 && stop.t - 0.3 <= 2.0 * EVENT_TIME_TOLERANCE_S, "{method:?}: {}", stop.t);
         }
     }
 

@@ -2,7 +2,7 @@
 //! event location by re-stepping (the root finder on τ ↦ g(RK4 step of length τ)).
 
 use super::dense::{Interpolant, ROWS};
-use super::events::{crossing, far_end, far_side_of_turn, find, turn_toward_far_side, EventState};
+use super::events::{crossing, earliest_consistent, far_end, far_side_of_turn, find, turn_toward_far_side, EventState};
 use super::{all_finite, lin, Dense, IntegrateError, Observer, Problem, Settings, Stats, Stop, EVENT_TIME_TOLERANCE_S};
 use crate::roots::Bracket;
 
@@ -117,6 +117,29 @@ pub(super) fn rk4<const N: usize, P: Problem<N>>(
             }
         }
         if let Some((index, tau, _)) = hit {
+            // The sub-step to the event is a solution of its own: an event
+            // whose step end was on its near side can be past its crossing
+            // there (across a burnout the full step's end says little about
+            // a shorter step). The stop must lie before every crossing.
+            let (index, tau) = earliest_consistent(
+                (index, tau),
+                |index, tau, stats| {
+                    let (ye, _) = rk4_step(p, t, &y, &k1, tau, &weights, stats);
+                    let mut earliest: Option<(usize, f64)> = None;
+                    for j in (0..ev.n()).filter(|&j| j != index) {
+                        stats.event_evaluations += 1;
+                        let Some(rising) = crossing(p.event_direction(j), ev.g[j], p.event(j, t + tau, &ye)) else {
+                            continue;
+                        };
+                        let tj = rk4_locate(p, j, rising, t, &y, &k1, tau, &weights, stats)?;
+                        if earliest.is_none_or(|(_, best)| tj < best) {
+                            earliest = Some((j, tj));
+                        }
+                    }
+                    Ok(earliest)
+                },
+                stats,
+            )?;
             let (ye, lambda_e) = rk4_step(p, t, &y, &k1, tau, &weights, stats);
             // The sub-step to the event is judged too (its stages lie before
             // the event, so a kink there does not inflate the estimate).
