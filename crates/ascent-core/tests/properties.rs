@@ -600,6 +600,19 @@ fn prop_outcome_is_consistent_seed_11_draw_5883() {
     });
 }
 
+/// The draws of `ASCENT_PROP_SEED=32 ASCENT_PROP_SCALE=40` around the first
+/// that put a flight under the ground with no impact (draw 6825: RK4 at a
+/// step longer than the burn, an event located 34 m under the ground and no
+/// impact; the shrunk case is `regress_rk4_step_longer_than_the_burn_puts_an_event_under_the_ground`
+/// in `regressions.rs`).
+#[test]
+fn prop_outcome_is_consistent_seed_32_draw_6825() {
+    run_seeded_draws(32, 6820..6830, case(), |c, tally| {
+        let f = fly(&c, tally)?;
+        outcome_is_consistent(&c, &f)
+    });
+}
+
 /// The checks of `prop_outcome_is_consistent` on one flight.
 fn outcome_is_consistent(c: &Case, f: &Flight) -> Result<(), TestCaseError> {
     prop_assert_eq!(f.outcome_description, f.outcome.describe());

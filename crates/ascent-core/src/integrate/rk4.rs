@@ -121,10 +121,14 @@ pub(super) fn rk4<const N: usize, P: Problem<N>>(
             // whose step end was on its near side can be past its crossing
             // there (across a burnout the full step's end says little about
             // a shorter step). The stop must lie before every crossing.
+            // The last sub-step looked at is the one stopped at (kept, not
+            // taken again).
+            let mut last: Option<(f64, [f64; N], f64)> = None;
             let (index, tau) = earliest_consistent(
                 (index, tau),
                 |index, tau, stats| {
-                    let (ye, _) = rk4_step(p, t, &y, &k1, tau, &weights, stats);
+                    let (ye, lambda_e) = rk4_step(p, t, &y, &k1, tau, &weights, stats);
+                    last = Some((tau, ye, lambda_e));
                     let mut earliest: Option<(usize, f64)> = None;
                     for j in (0..ev.n()).filter(|&j| j != index) {
                         stats.event_evaluations += 1;
@@ -140,7 +144,10 @@ pub(super) fn rk4<const N: usize, P: Problem<N>>(
                 },
                 stats,
             )?;
-            let (ye, lambda_e) = rk4_step(p, t, &y, &k1, tau, &weights, stats);
+            let (ye, lambda_e) = match last {
+                Some((at, ye, lambda_e)) if at == tau => (ye, lambda_e),
+                _ => rk4_step(p, t, &y, &k1, tau, &weights, stats),
+            };
             // The sub-step to the event is judged too (its stages lie before
             // the event, so a kink there does not inflate the estimate).
             if tau * lambda_e > RK4_STABILITY_LIMIT {
