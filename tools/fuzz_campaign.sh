@@ -33,10 +33,11 @@ for target in "${targets[@]}"; do
     fi
     log="logs/$target-$sanitizer-$(date -u +%Y%m%dT%H%M%S).log"
     before=$(ls "artifacts/$target" | wc -l)
+    parallel=(); [ "$jobs" -gt 1 ] && parallel=(-jobs="$jobs" -workers="$jobs")
     set +e
     cargo fuzz run -s "$sanitizer" --target-dir "$target_dir" "$target" "corpus/$target" "${extra[@]}" -- \
         -max_total_time="$seconds" -dict=ascent.dict -timeout=30 -rss_limit_mb=2048 \
-        -print_final_stats=1 -jobs="$jobs" -workers="$jobs" -artifact_prefix="artifacts/$target/" >"$log" 2>&1
+        -print_final_stats=1 "${parallel[@]}" -artifact_prefix="artifacts/$target/" >"$log" 2>&1
     set -e
     # With -jobs, each worker logs to fuzz-N.log: gather their statistics.
     stats="$log"; [ "$jobs" -gt 1 ] && { cat fuzz-*.log >>"$log"; rm -f fuzz-*.log; }
