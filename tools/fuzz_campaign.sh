@@ -39,8 +39,12 @@ for target in "${targets[@]}"; do
         -max_total_time="$seconds" -dict=ascent.dict -timeout=30 -rss_limit_mb=2048 \
         -print_final_stats=1 "${parallel[@]}" -artifact_prefix="artifacts/$target/" >"$log" 2>&1
     set -e
-    # With -jobs, each worker logs to fuzz-N.log: gather their statistics.
-    stats="$log"; [ "$jobs" -gt 1 ] && { cat fuzz-*.log >>"$log"; rm -f fuzz-*.log; }
+    # With -jobs, each worker logs to fuzz-N.log (which the controller's log
+    # also echoes): the statistics are the workers' own, counted once.
+    stats="$log"
+    if [ "$jobs" -gt 1 ]; then
+        stats="$log.workers"; cat fuzz-*.log >"$stats"; rm -f fuzz-*.log
+    fi
     execs=$(grep -h 'stat::number_of_executed_units' "$stats" | awk '{s+=$2} END {print s+0}')
     rate=$(grep -h 'stat::average_exec_per_sec' "$stats" | awk '{s+=$2} END {print s+0}')
     rss=$(grep -h 'stat::peak_rss_mb' "$stats" | awk '{if ($2>m) m=$2} END {print m+0}')
