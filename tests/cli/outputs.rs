@@ -304,11 +304,14 @@ fn a_signal_ignored_at_start_stays_ignored_whatever_the_output() {
     assert_eq!(names(dir.path()), Vec::<String>::new());
 }
 
-/// A slow flight to `out` in `dir`.
+/// A slow flight to `out` in `dir`: RK4 at 0.1 ms, 2.4 million steps (about
+/// 1 s with the test profile's optimised core; a 0.5 ms step ended within the
+/// tests' 300 ms wait once the core was optimised). Smaller steps are refused
+/// as too small for the time limit.
 fn slow_flight(dir: &Path, out: &Path) -> Command {
     let mut cmd = Command::new(bin());
     cmd.current_dir(dir)
-        .args(["simulate", "--integrator", "rk4", "--step", "0.0005s", "-o"])
+        .args(["simulate", "--integrator", "rk4", "--step", "0.0001s", "-o"])
         .arg(out)
         .stdout(Stdio::null())
         .stderr(Stdio::null());

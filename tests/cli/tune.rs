@@ -190,7 +190,12 @@ fn a_tune_of_tiny_fixed_steps_is_estimated_before_it_flies() {
     assert!(out.stdout.is_empty());
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(err.starts_with("ascent tune: up to 600 flights (--max-flights), estimated up to "), "{err}");
-    assert!(err.contains(" h of CPU time") || err.contains(" days of CPU time"), "hours: {err}");
+    // More than a minute, whatever the build's speed (minutes with the test
+    // profile's optimised core, hours unoptimised): that is when it is said.
+    assert!(
+        [" min of CPU time", " h of CPU time", " days of CPU time"].iter().any(|u| err.contains(u)),
+        "more than a minute: {err}"
+    );
     // Run for real: the estimate comes first, within seconds.
     let (line, secs) = first_stderr_line(&slow);
     assert!(line.starts_with("ascent tune: up to 600 flights"), "{line}");
