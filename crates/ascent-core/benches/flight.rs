@@ -70,7 +70,7 @@ fn flights(c: &mut Criterion) {
 /// phases tools/reference_flight.py flies with scipy: the Rust side of the
 /// cross-tool ratio (tools/bench_scipy.py runs both).
 fn reference_flight(c: &mut Criterion) {
-    let text = include_str!("../../../tests/data/reference-flight.toml");
+    let text = include_str!("../tests/data/reference-flight.toml");
     let z = file::load_str(text).expect("the reference vehicle loads");
     let full = Options { rtol: 1e-12, sample_interval_s: None, ..Options::default() };
     let f = simulate(&z.vehicle, &z.mission, &full).expect("the flight runs");

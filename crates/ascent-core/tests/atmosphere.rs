@@ -461,7 +461,7 @@ fn every_model_serialises_the_exponential_keys() {
 /// is: zero air at and above the top, the model's own below it.
 #[test]
 fn every_recorded_state_sees_the_atmosphere_cut_at_its_top() {
-    let falcon = file::load_str(include_str!("../../../vehicles/falcon9.toml")).unwrap();
+    let falcon = file::load_str(include_str!("data/falcon9.toml")).unwrap();
     let cases = [zmap_on("kerbin-seed"), zmap_on("kerbin-exponential"), falcon];
     for f in &cases {
         let body = &f.mission.body;

@@ -176,3 +176,39 @@ fn embedded_default_vehicle_is_the_users_vehicles_zmap_toml() {
     );
     assert_eq!(ascent_core::file::ZMAP_TOML.as_bytes(), &user[..]);
 }
+
+/// The packaged crate's tests read their vehicle files from
+/// `crates/ascent-core/tests/data/` (inside the crate, so that the unpacked
+/// `.crate` builds and runs them); each is a copy of a repository file that
+/// the binary's tests, the benches and the documents use. The copies must not
+/// drift from the originals; nor may the crate's copies of the license texts.
+#[test]
+fn the_crates_test_data_are_the_repositorys_files() {
+    let root = repo_root();
+    let copies = [
+        ("crates/ascent-core/tests/data/falcon9.toml", "vehicles/falcon9.toml"),
+        ("crates/ascent-core/tests/data/falcon9-like.toml", "tests/data/falcon9-like.toml"),
+        ("crates/ascent-core/tests/data/zmap-weak-kick.toml", "tests/data/zmap-weak-kick.toml"),
+        ("crates/ascent-core/tests/data/reference-flight.toml", "tests/data/reference-flight.toml"),
+        ("crates/ascent-core/LICENSE-MIT", "LICENSE-MIT"),
+        ("crates/ascent-core/LICENSE-APACHE", "LICENSE-APACHE"),
+    ];
+    let mut differ = Vec::new();
+    for (copy, original) in copies {
+        let a = fs::read(root.join(copy)).unwrap_or_else(|e| panic!("cannot read {copy}: {e}"));
+        let b = fs::read(root.join(original)).unwrap_or_else(|e| panic!("cannot read {original}: {e}"));
+        if a != b {
+            differ.push(format!("{copy} differs from {original}: cp {original} {copy}"));
+        }
+    }
+    // Every file in the crate's data directory is one of the listed copies.
+    let listed: BTreeSet<&str> =
+        copies.iter().filter_map(|(c, _)| c.strip_prefix("crates/ascent-core/tests/data/")).collect();
+    for entry in fs::read_dir(root.join("crates/ascent-core/tests/data")).expect("tests/data") {
+        let name = entry.expect("entry").file_name().to_string_lossy().into_owned();
+        if !listed.contains(name.as_str()) {
+            differ.push(format!("crates/ascent-core/tests/data/{name} is not listed as a copy here"));
+        }
+    }
+    assert!(differ.is_empty(), "{differ:#?}");
+}

@@ -9,7 +9,7 @@ use ascent_core::flight::{self, EventName, Flight, GuidanceEnd, Outcome};
 use ascent_core::mission::{ClosedLoop, Guidance, LaunchDirection, Mission, MissionError, Options, Target, Upper};
 use ascent_core::vehicle::Vehicle;
 
-const FALCON: &str = include_str!("../../../tests/data/falcon9-like.toml");
+const FALCON: &str = include_str!("data/falcon9-like.toml");
 
 fn options() -> Options {
     Options { sample_interval_s: None, ..Options::default() }
@@ -253,7 +253,7 @@ fn a_weak_last_stage_circularises_instead_of_pitching_up() {
     // stage. The null-radial law used to pitch it to ~80° (it cannot hold
     // the radial velocity), stop on the eccentricity minimum with 151 of
     // 200 kg unburnt and call the flight suborbital (periapsis −118 km).
-    let w = file::load_str(include_str!("../../../tests/data/zmap-weak-kick.toml")).expect("loads");
+    let w = file::load_str(include_str!("data/zmap-weak-kick.toml")).expect("loads");
     let mut m = w.mission.clone();
     m.body = Body::kerbin();
     m.guidance = Guidance::Exponential { tau_s: 120.0 };

@@ -1131,7 +1131,7 @@ fn ideal_delta_v_within_tsiolkovsky_vacuum_bound(seed: u64) {
 // Properties of the file loader
 // ---------------------------------------------------------------------------
 
-const REFERENCE_TOML: &str = include_str!("../../../tests/data/reference-flight.toml");
+const REFERENCE_TOML: &str = include_str!("data/reference-flight.toml");
 
 /// Load `text`; if it loads, fly it with a bounded time limit. Neither may
 /// panic (the runner turns a panic into a failure with the shrunk input).
