@@ -1,0 +1,390 @@
+//! The documents' figures against what the binary prints (issue 21, part 4).
+//!
+//! - Every ```text block of README.md that starts with a `$ ascent …` line is
+//!   run, and each of its lines must appear in the command's output, in order
+//!   (a `...` line stands for lines left out). A line that states a work
+//!   estimate ("estimated … CPU time") is a timing: only what comes before
+//!   "estimated" is compared.
+//! - The figures quoted in prose next to those blocks (the tune's τ and Δv,
+//!   the budget's comparison, the payload tables, the Speed section's
+//!   counts, docs/vehicles.md's summary table) are rebuilt from the binary's
+//!   output, formatted as the document writes them, and must be found in the
+//!   document (whitespace and line breaks aside).
+//! - BENCHMARKS.md's table of evaluations per tolerance is rebuilt from
+//!   `simulate --json`.
+//! - Timings (µs, ms, seconds of wall time) cannot be checked: the README's
+//!   Speed section must point to BENCHMARKS.md for them, and the README's
+//!   wall-time table must name the processor, the command and the date.
+//!
+//! A number that changes fails here until the document is updated.
+
+use crate::{ascent, repo};
+use serde_json::Value;
+use std::fs;
+
+fn read(path: &str) -> String {
+    fs::read_to_string(repo(path)).unwrap_or_else(|e| panic!("cannot read {path}: {e}"))
+}
+
+/// Whitespace runs (line breaks included) as one space.
+fn squash(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// stdout then stderr of `ascent ARGS`, run from the repository root.
+fn run(args: &[&str]) -> String {
+    let out = ascent().current_dir(repo("")).args(args).output().expect("runs");
+    assert!(
+        out.status.success(),
+        "ascent {} exited {:?}: {}",
+        args.join(" "),
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr)
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = ascent().current_dir(repo("")).args(args).output().expect("runs");
+    assert!(out.status.success(), "ascent {}: {}", args.join(" "), String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+}
+
+/// The number that follows `prefix` in `text` (the first occurrence).
+fn after(text: &str, prefix: &str) -> f64 {
+    let at = text.find(prefix).unwrap_or_else(|| panic!("{prefix:?} not in the output:\n{text}"));
+    let rest = text[at + prefix.len()..].trim_start();
+    let end = rest.find(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == '+')).unwrap_or(rest.len());
+    rest[..end].trim_end_matches('.').parse().unwrap_or_else(|_| panic!("no number after {prefix:?}: {rest:.40}"))
+}
+
+/// `x` with `decimals` decimals and thousands separators: 3722.9 → "3,722.9".
+fn grouped(x: f64, decimals: usize) -> String {
+    let s = format!("{:.*}", decimals, x.abs());
+    let (int, frac) = s.split_once('.').map_or((s.as_str(), None), |(i, f)| (i, Some(f)));
+    let mut out = String::new();
+    for (i, c) in int.chars().enumerate() {
+        if i > 0 && (int.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    if let Some(f) = frac {
+        out.push('.');
+        out.push_str(f);
+    }
+    if x < 0.0 {
+        format!("−{out}")
+    } else {
+        out
+    }
+}
+
+/// Every quoted figure must be found in `doc`; the message lists all that are not.
+fn assert_quoted(doc: &str, quotes: &[String]) {
+    let text = squash(&read(doc));
+    let missing: Vec<&String> = quotes.iter().filter(|q| !text.contains(&squash(q))).collect();
+    assert!(missing.is_empty(), "{doc} does not say what the binary prints; expected to find:\n{missing:#?}");
+}
+
+/// A work estimate's line ("…, estimated 562 days of CPU time, …"): a
+/// timing, which depends on the machine and the build. What comes before
+/// "estimated" (the command and the flight count) must be the same.
+fn is_timing(line: &str) -> bool {
+    line.contains("estimated") && line.contains("CPU time")
+}
+
+fn same_line(doc: &str, out: &str) -> bool {
+    if is_timing(doc) {
+        is_timing(out) && doc.split("estimated").next() == out.split("estimated").next()
+    } else {
+        doc == out
+    }
+}
+
+/// The ```text blocks of `doc` that start with `$ ascent `: (line number, block lines).
+fn command_blocks(doc: &str) -> Vec<(usize, Vec<String>)> {
+    let text = read(doc);
+    let mut blocks = Vec::new();
+    let mut lines = text.lines().enumerate();
+    while let Some((n, line)) = lines.next() {
+        if line.trim_end() == "```text" {
+            let body: Vec<String> =
+                lines.by_ref().map(|(_, l)| l).take_while(|l| !l.starts_with("```")).map(String::from).collect();
+            if body.first().is_some_and(|l| l.starts_with("$ ascent ") || l == "$ ascent") {
+                blocks.push((n + 1, body));
+            }
+        }
+    }
+    blocks
+}
+
+/// The lines of `block` (after its command) that are not in `output` in order.
+fn lines_not_in_order(block: &[String], output: &str) -> Vec<String> {
+    let out: Vec<&str> = output.lines().collect();
+    let mut i = 0;
+    let mut missing = Vec::new();
+    for line in &block[1..] {
+        if line.trim() == "..." {
+            continue;
+        }
+        match out[i..].iter().position(|o| same_line(line, o)) {
+            Some(k) => i += k + 1,
+            None => missing.push(line.clone()),
+        }
+    }
+    missing
+}
+
+#[test]
+fn readme_output_blocks_are_what_the_binary_prints() {
+    let blocks = command_blocks("README.md");
+    assert!(blocks.len() >= 6, "README.md has only {} `$ ascent` text blocks", blocks.len());
+    let mut wrong = Vec::new();
+    for (n, block) in &blocks {
+        let args: Vec<&str> = block[0].split_whitespace().skip(2).collect();
+        let output = run(&args);
+        for line in lines_not_in_order(block, &output) {
+            wrong.push(format!("README.md:{n} `{}`: not printed (in this order): {line:?}", block[0]));
+        }
+    }
+    assert!(wrong.is_empty(), "{wrong:#?}");
+}
+
+#[test]
+fn a_changed_line_or_order_is_caught() {
+    let out = "a 1.0\nb 2.0\nc 3.0\n";
+    let block = |lines: &[&str]| lines.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    assert!(lines_not_in_order(&block(&["$ ascent", "a 1.0", "...", "c 3.0"]), out).is_empty());
+    assert_eq!(lines_not_in_order(&block(&["$ ascent", "a 1.1"]), out), ["a 1.1"]);
+    assert_eq!(lines_not_in_order(&block(&["$ ascent", "c 3.0", "a 1.0"]), out), ["a 1.0"]);
+    let est = "x: 9 flights, estimated 5 days of CPU time (1.2 ms a flight)";
+    assert!(lines_not_in_order(
+        &block(&["$ ascent", est]),
+        "x: 9 flights, estimated 7 years of CPU time (0.3 s a flight)"
+    )
+    .is_empty());
+    assert!(!lines_not_in_order(
+        &block(&["$ ascent", est]),
+        "x: 8 flights, estimated 5 days of CPU time (1.2 ms a flight)"
+    )
+    .is_empty());
+    assert_eq!(grouped(3722.94, 1), "3,722.9");
+    assert_eq!(grouped(-635.3, 1), "−635.3");
+    assert_eq!(grouped(148012.3, 0), "148,012");
+    assert_eq!(after("gravity loss   596.6\n", "gravity loss"), 596.6);
+}
+
+/// The README's prose around `simulate`, `budget` and `tune`.
+#[test]
+fn readme_tour_and_tune_prose_quote_the_binary() {
+    let sim = run(&["simulate"]);
+    let drag = run(&["simulate", "--drag"]);
+    let budget = run(&["budget"]);
+    let tune = run(&["tune"]);
+    let gt = run(&["tune", "--guidance", "gravity-turn"]);
+    let dir = tempfile::tempdir().unwrap();
+    let slim = dir.path().join("slim.toml");
+    let zmap = read("vehicles/zmap.toml");
+    let line = zmap.lines().find(|l| l.starts_with("diameter_m")).expect("zmap.toml has diameter_m");
+    fs::write(&slim, zmap.replacen(line, "diameter_m = 1.25", 1)).unwrap();
+    let slim_tune = run(&["tune", slim.to_str().unwrap(), "--body", "kerbin", "--drag"]);
+    let fat = run(&["tune", "--body", "kerbin", "--drag"]);
+
+    let left = |out: &str, stage: &str| {
+        let row = out.lines().find(|l| l.trim_start().starts_with(stage)).expect("stage row");
+        let cells: Vec<&str> = row.split_whitespace().collect();
+        (cells[2].parse::<f64>().unwrap(), cells[3].parse::<f64>().unwrap())
+    };
+    let (upper_loaded, upper_left) = left(&sim, "3 upper");
+    let (_, kick_left) = left(&sim, "4 kick");
+    let (slim_loaded, slim_left) = left(&slim_tune, "3 upper");
+    let f = |x: f64, d: usize| format!("{x:.d$}");
+    assert_eq!(upper_loaded, slim_loaded);
+    let quotes = vec![
+        // The tour.
+        format!(
+            "solver line counts the work ({} right-hand-side evaluations with `--drag`)",
+            after(&drag, "rtol 1e-9:")
+        ),
+        // Budget before flight.
+        format!(
+            "`ascent simulate` spends {} m/s of ideal Δv on the same target, {} m/s of it to gravity",
+            f(after(&sim, "ideal dv (integral of T/m)"), 0),
+            f(after(&sim, "gravity loss"), 0)
+        ),
+        // Tune.
+        format!(
+            "The seed's τ = 170 s reaches {} × 80 km with {} kg left; the tuned τ = {} s spends {} m/s of ideal Δv \
+             (gravity loss {}, steering {}) against the seed flight's {} ({}, {}) and `ascent budget`'s V_ch = {} m/s.",
+            f(after(&sim, "final orbit: apoapsis"), 0),
+            f(upper_left + kick_left, 1),
+            f(after(&tune, "tau_s"), 1),
+            f(after(&tune, "ideal dv (integral of T/m)"), 1),
+            f(after(&tune, "gravity loss"), 1),
+            f(after(&tune, "steering loss"), 1),
+            f(after(&sim, "ideal dv (integral of T/m)"), 1),
+            f(after(&sim, "gravity loss"), 1),
+            f(after(&sim, "steering loss"), 1),
+            f(after(&budget, "required V_ch"), 1),
+        ),
+        format!(
+            "τ = {} s and spends {} m/s of ideal Δv (gravity {}, drag {}, steering {})",
+            f(after(&slim_tune, "tau_s"), 1),
+            f(after(&slim_tune, "ideal dv (integral of T/m)"), 1),
+            f(after(&slim_tune, "gravity loss"), 1),
+            f(after(&slim_tune, "drag loss"), 1),
+            f(after(&slim_tune, "steering loss"), 1),
+        ),
+        format!("the upper stage's cut at the {} kg it burns", f(slim_loaded - slim_left, 1)),
+        format!(
+            "the search runs to its upper bound, τ = {} s, and says it is short by about {} m/s ({} kg of payload)",
+            f(after(&fat, "tau_s"), 0),
+            f(after(&fat, "short by"), 0),
+            f(after(&fat, "(about"), 0)
+        ),
+        // Speed.
+        format!(
+            "The default flight takes {} right-hand-side evaluations at rtol 1e-9 ({} accepted and {} rejected steps",
+            after(&sim, "rtol 1e-9:"),
+            after(&sim, "evaluations,"),
+            after(&sim, "accepted and")
+        ),
+        format!("{} with `--drag`", after(&drag, "rtol 1e-9:")),
+        format!(
+            "`ascent tune` flies {} flights, with `--guidance gravity-turn` {}",
+            after(&tune, "atmospheric phase:"),
+            after(&gt, "atmospheric phase:")
+        ),
+    ];
+    assert_quoted("README.md", &quotes);
+}
+
+/// The README's payload section: its prose and the Z-MAP rows of its table.
+#[test]
+fn readme_payload_figures_quote_the_binary() {
+    let dir = tempfile::tempdir().unwrap();
+    let slim = dir.path().join("slim.toml");
+    let zmap = read("vehicles/zmap.toml");
+    let line = zmap.lines().find(|l| l.starts_with("diameter_m")).expect("zmap.toml has diameter_m");
+    fs::write(&slim, zmap.replacen(line, "diameter_m = 1.25", 1)).unwrap();
+    let seed = json(&["payload", "--json"]);
+    let kd = json(&["payload", "--body", "kerbin", "--drag", "--json"]);
+    let kd10 = json(&["payload", "--body", "kerbin", "--drag", "--tolerance", "10km", "--json"]);
+    let sl = json(&["payload", slim.to_str().unwrap(), "--body", "kerbin", "--drag", "--json"]);
+    let text = run(&["payload"]);
+    let n = |v: &Value, p: &str| v.pointer(p).and_then(Value::as_f64).unwrap_or_else(|| panic!("no number at {p}"));
+    let row = |v: &Value| {
+        (
+            grouped(n(v, "/payload_kg"), 1),
+            n(v, "/tunes"),
+            n(v, "/flights_flown"),
+            grouped(n(v, "/estimate/payload_kg"), 1),
+            grouped(n(v, "/estimate/difference_pct"), 1),
+        )
+    };
+    let (p, t, fl, b, d) = row(&seed);
+    let mut quotes = vec![
+        format!("| {p} kg ({t} tunes, {fl} flights,"),
+        format!("| {b} kg | {d} % |"),
+        format!(
+            "the budget is {:.0} m/s too optimistic at the flown payload",
+            n(&seed, "/estimate/margin_m_s") - n(&seed, "/margin/dv_to_spare_m_s")
+        ),
+        format!("whose long burn costs the flight {:.1} m/s of gravity loss", n(&seed, "/delta_v/gravity_loss_m_s")),
+        format!("(η_b = {:.3})", after(&text, "η_b =")),
+        format!(
+            "its Q_a (S2-4.27, {:.0} m/s for the 5.14 m Z-MAP) is far below the flight's {} m/s of drag and {} m/s of steering",
+            n(&kd, "/estimate/drag_loss_m_s"),
+            grouped(n(&kd, "/delta_v/drag_loss_m_s"), 1),
+            grouped(n(&kd, "/delta_v/steering_loss_m_s"), 1)
+        ),
+    ];
+    let (p, t, fl, b, d) = row(&kd);
+    quotes.push(format!(
+        "| {p} kg, {:.1} kg of propellant left ({t} tunes, {fl} flights,",
+        n(&kd, "/margin/propellant_left_kg")
+    ));
+    quotes.push(format!("{} kg with `--tolerance 10km` | {b} kg | {d} % |", grouped(n(&kd10, "/payload_kg"), 1)));
+    let (p, t, fl, b, d) = row(&sl);
+    quotes.push(format!("| {p} kg ({t} tunes, {fl} flights,"));
+    quotes.push(format!("| {b} kg | {d} % |"));
+    // The Speed section's end-to-end line.
+    quotes.push(format!("`ascent payload` flies {} flights on the Z-MAP", n(&seed, "/flights_flown")));
+    assert_quoted("README.md", &quotes);
+}
+
+/// The timings the README keeps are stated with what measured them.
+#[test]
+fn readme_timings_name_their_machine_and_command() {
+    let readme = squash(&read("README.md"));
+    let speed = &readme[readme.find("## Speed").expect("a Speed section")..];
+    for needed in ["BENCHMARKS.md", "/usr/bin/time"] {
+        assert!(speed.contains(needed), "README's Speed section does not name {needed}");
+    }
+    let table = &readme[readme.find("**Which to trust for what.**").expect("the payload table")..];
+    let intro = &table[..table.find("| case |").expect("the table")];
+    for needed in ["release binary", "/usr/bin/time", "AMD EPYC", "2026-"] {
+        assert!(intro.contains(needed), "the payload table's wall times are not stated with {needed:?}: {intro}");
+    }
+}
+
+/// docs/vehicles.md's summary table: the orbit and the mass in orbit (Saturn V),
+/// the orbit and the propellant left (Atlas V, Falcon 9, Soyuz).
+#[test]
+fn vehicle_summary_table_quotes_the_binary() {
+    let orbit = |v: &Value| {
+        (
+            format!("{:.1}", n0(v, "/final_orbit/apoapsis_altitude_m") / 1000.0),
+            format!("{:.1}", n0(v, "/final_orbit/periapsis_altitude_m") / 1000.0),
+        )
+    };
+    let mut quotes = Vec::new();
+    let s = json(&["simulate", "vehicles/saturn-v.toml", "--json"]);
+    let (a, p) = orbit(&s);
+    quotes.push(format!("| reaches {a} × {p} km; {} kg in orbit |", grouped(n0(&s, "/end_mass_kg"), 0)));
+    quotes.push(format!("{} kg in a {a} × {p} km orbit", grouped(n0(&s, "/end_mass_kg"), 0)));
+    let s = json(&["simulate", "vehicles/atlas-v-401.toml", "--json"]);
+    let (a, p) = orbit(&s);
+    let left = n0(&s, "/stages/1/propellant_left_kg");
+    quotes.push(format!("| reaches {a} × {p} km with it, {left:.1} kg of propellant left |"));
+    quotes.push(format!("| orbit {a} × {p} km, {left:.1} kg left |"));
+    for file in ["falcon9", "soyuz-2.1b"] {
+        let s = json(&["simulate", &format!("vehicles/{file}.toml"), "--json"]);
+        let (a, p) = orbit(&s);
+        quotes.push(format!("{a} × {p} km"));
+    }
+    assert_quoted("docs/vehicles.md", &quotes);
+}
+
+fn n0(v: &Value, p: &str) -> f64 {
+    v.pointer(p).and_then(Value::as_f64).unwrap_or_else(|| panic!("no number at {p} in {v:.200}"))
+}
+
+/// BENCHMARKS.md's evaluations per tolerance (tools/wp_methods.py's table).
+#[test]
+fn benchmarks_work_precision_table_is_the_binarys() {
+    let flight = |m: &str, rtol: &str| json(&["simulate", "--json", "--integrator", m, "--rtol", rtol]);
+    let end = |v: &Value| -> Vec<f64> {
+        v["end_position_m"].as_array().expect("end_position_m").iter().map(|x| x.as_f64().unwrap()).collect()
+    };
+    let reference = end(&flight("dop853", "1e-13"));
+    let dist = |a: &[f64]| a.iter().zip(&reference).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt();
+    // Python's "{:.2e}": two decimals, a signed two-digit exponent.
+    let sci = |x: f64| {
+        let s = format!("{x:.2e}");
+        let (m, e) = s.split_once('e').unwrap();
+        let e: i32 = e.parse().unwrap();
+        format!("{m}e{}{:02}", if e < 0 { '-' } else { '+' }, e.abs())
+    };
+    let mut quotes = Vec::new();
+    for rtol in ["1e-06", "1e-07", "1e-08", "1e-09", "1e-10", "1e-11", "1e-12"] {
+        let mut row = format!("| {rtol} |");
+        for m in ["dopri5", "dop853"] {
+            let f = flight(m, rtol);
+            row += &format!(" {} | {} m |", f["solver"]["rhs_evaluations"], sci(dist(&end(&f))));
+        }
+        quotes.push(row);
+    }
+    assert_quoted("BENCHMARKS.md", &quotes);
+}
