@@ -4,14 +4,13 @@
 #![no_main]
 
 use ascent_core::estimate::budget::{budget, BudgetOptions};
-use ascent_core::file;
 use libfuzzer_sys::fuzz_target;
 
+#[path = "common.rs"]
+mod common;
+
 fuzz_target!(|data: &[u8]| {
-    let Ok(text) = std::str::from_utf8(data) else {
-        return;
-    };
-    let Ok(f) = file::load_str(text) else {
+    let Some(f) = common::vehicle_file(data) else {
         return;
     };
     let plain = BudgetOptions::default();

@@ -3,14 +3,14 @@
 //! never panic.
 #![no_main]
 
-use ascent_core::{file, flight, mission::Options};
+use ascent_core::{flight, mission::Options};
 use libfuzzer_sys::fuzz_target;
 
+#[path = "common.rs"]
+mod common;
+
 fuzz_target!(|data: &[u8]| {
-    let Ok(text) = std::str::from_utf8(data) else {
-        return;
-    };
-    let Ok(f) = file::load_str(text) else {
+    let Some(f) = common::vehicle_file(data) else {
         return;
     };
     let options = Options { max_time_s: 2e4, sample_interval_s: Some(10.0), ..Options::default() };

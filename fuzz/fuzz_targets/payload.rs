@@ -4,17 +4,16 @@
 //! format.
 #![no_main]
 
-use ascent_core::file;
 use ascent_core::mission::Options;
 use ascent_core::studies::payload::{payload, PayloadOptions};
 use ascent_core::studies::tune::{TuneOptions, MIN_FLIGHTS};
 use libfuzzer_sys::fuzz_target;
 
+#[path = "common.rs"]
+mod common;
+
 fuzz_target!(|data: &[u8]| {
-    let Ok(text) = std::str::from_utf8(data) else {
-        return;
-    };
-    let Ok(f) = file::load_str(text) else {
+    let Some(f) = common::vehicle_file(data) else {
         return;
     };
     let options = PayloadOptions {

@@ -234,17 +234,7 @@ fn a_campaign_of_a_trillion_flights_is_estimated_before_it_flies() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("1000000000000 flights"));
     // Flown for real (no CSV file: the summary comes at the end), the
     // estimate comes first, on stderr, after the first flights.
-    use std::io::BufRead;
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_ascent"))
-        .args(base)
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    std::io::BufReader::new(child.stderr.take().unwrap()).read_line(&mut line).unwrap();
-    child.kill().unwrap();
-    child.wait().unwrap();
+    let (line, _) = crate::tune::first_stderr_line(&base);
     assert!(line.starts_with("ascent montecarlo: 1000000000000 flights, estimated "), "{line}");
     // Above the cap, or past what 64 bits hold: refused, naming the flag and the value.
     for n in ["1000000000001", "99999999999999999999"] {
