@@ -201,18 +201,19 @@ fn a_closed_pipe_stops_the_campaign_at_once() {
         // Quietly, with the status of a SIGPIPE death (128 + 13); with the
         // CSV on stdout the summary would go to stderr, and none is printed.
         assert_eq!((code, err.as_str()), (Some(141), ""), "a closed pipe ends the run quietly with 141");
-        // Against one wave's worth of flights (1024 a thread), which the
-        // batch used to fly before it looked at the consumer again.
-        let n = (1024 * threads).to_string();
+        // Against a tenth of the campaign (20 000 flights) flown in the same
+        // test (see sweep's test: a wave of 1024 flights a thread now takes
+        // about a process's start-up; the flights flown after the stop are
+        // counted in ascent-core's tests/batch.rs).
         let started = std::time::Instant::now();
         ascent()
-            .args(["montecarlo", "--dispersions", d, "-n", &n, "--seed", "1", "--threads", &t, "-o", "/dev/null"])
+            .args(["montecarlo", "--dispersions", d, "-n", "20000", "--seed", "1", "--threads", &t, "-o", "/dev/null"])
             .assert()
             .success();
-        let wave_secs = started.elapsed().as_secs_f64();
+        let tenth_secs = started.elapsed().as_secs_f64();
         assert!(
-            secs < 0.5 * wave_secs,
-            "{threads} threads: {secs} s after the pipe closed, a wave takes {wave_secs} s"
+            secs < 0.5 * tenth_secs,
+            "{threads} threads: {secs} s after the pipe closed, a tenth of the campaign takes {tenth_secs} s"
         );
     }
 }

@@ -183,16 +183,22 @@ fn a_closed_pipe_stops_the_sweep_at_once() {
         // Quietly, with the status of a SIGPIPE death (128 + 13).
         assert_eq!(code, Some(141), "a closed pipe ends the run with 141: {err}");
         assert_eq!(err, "", "quietly");
-        // Against one wave's worth of the same flights (1024 a thread), which
-        // the batch used to fly before it looked at the consumer again: the
-        // run ends after the first flights and a chunk per thread.
-        let wave = format!("payload.mass_kg=0:1:{}", 1024 * threads);
+        // Against a tenth of the campaign (20 000 flights) flown in the same
+        // test: the run that lost its reader must end in well under that,
+        // not fly on. (A wave of 1024 flights a thread was the yardstick,
+        // but the optimised core flies one in 0.07 s, about the time a
+        // process takes to start, so that ratio measured the start-up; the
+        // bound on the flights flown after the stop is counted, not timed,
+        // in ascent-core's tests/batch.rs.)
         let started = std::time::Instant::now();
-        ascent().args(["sweep", "--vary", &wave, "--threads", &t, "--quiet", "-o", "/dev/null"]).assert().success();
-        let wave_secs = started.elapsed().as_secs_f64();
+        ascent()
+            .args(["sweep", "--vary", "payload.mass_kg=0:1:20000", "--threads", &t, "--quiet", "-o", "/dev/null"])
+            .assert()
+            .success();
+        let tenth_secs = started.elapsed().as_secs_f64();
         assert!(
-            secs < 0.5 * wave_secs,
-            "{threads} threads: {secs} s after the pipe closed, a wave takes {wave_secs} s"
+            secs < 0.5 * tenth_secs,
+            "{threads} threads: {secs} s after the pipe closed, a tenth of the campaign takes {tenth_secs} s"
         );
     }
 }
