@@ -202,8 +202,13 @@ pub fn fly(
     if let Ok((timed, secs)) = result {
         let rest = range.start + timed..range.end;
         if !failed.get() && !rest.is_empty() {
-            let estimate =
-                WorkEstimate::campaign(command(campaign), range.end - range.start, timed, secs, args.threads());
+            let estimate = WorkEstimate::campaign(
+                command(campaign),
+                range.end - range.start,
+                timed,
+                secs,
+                effective_threads(args.threads()),
+            );
             args.work.report(&estimate);
             result = batch::run(&loaded.file.vehicle, mission, &options, variants, rest, args.threads(), &mut handle)
                 .map(|n| (timed + n, secs));
@@ -301,7 +306,13 @@ pub fn dry_run(
     let range = args.range(variants.len());
     let (timed, secs) = probe(loaded, mission, &options, variants, range.clone(), &mut |_| ControlFlow::Continue(()))
         .map_err(|e| BadInput { message: e.to_string(), ..BadInput::default() })?;
-    args.work.report(&WorkEstimate::campaign(command(campaign), range.end - range.start, timed, secs, args.threads()));
+    args.work.report(&WorkEstimate::campaign(
+        command(campaign),
+        range.end - range.start,
+        timed,
+        secs,
+        effective_threads(args.threads()),
+    ));
     Ok(())
 }
 

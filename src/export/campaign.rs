@@ -415,10 +415,10 @@ impl WorkEstimate {
     pub const NOTICE_S: f64 = 60.0;
 
     /// A campaign of `flights` whose first `timed` flights took `secs` on one
-    /// thread, flown on `threads` threads (at most the machine's cores count).
+    /// thread, flown on `threads` threads (the caller's effective count: at
+    /// most the machine's cores).
     pub fn campaign(command: &'static str, flights: u64, timed: u64, secs: f64, threads: usize) -> WorkEstimate {
         let per_flight_s = if timed == 0 { 0.0 } else { secs / timed as f64 };
-        let threads = crate::sweep::effective_threads(threads);
         WorkEstimate { command, flights, cap: None, timed, per_flight_s, threads }
     }
 

@@ -205,16 +205,9 @@ fn a_closed_pipe_stops_the_campaign_at_once() {
         // test (see sweep's test: a wave of 1024 flights a thread now takes
         // about a process's start-up; the flights flown after the stop are
         // counted in ascent-core's tests/batch.rs).
-        let started = std::time::Instant::now();
-        ascent()
-            .args(["montecarlo", "--dispersions", d, "-n", "20000", "--seed", "1", "--threads", &t, "-o", "/dev/null"])
-            .assert()
-            .success();
-        let tenth_secs = started.elapsed().as_secs_f64();
-        assert!(
-            secs < 0.5 * tenth_secs,
-            "{threads} threads: {secs} s after the pipe closed, a tenth of the campaign takes {tenth_secs} s"
-        );
+        let tenth =
+            ["montecarlo", "--dispersions", d, "-n", "20000", "--seed", "1", "--threads", &t, "-o", "/dev/null"];
+        crate::sweep::assert_ends_before_half_of(secs, threads, &tenth);
     }
 }
 

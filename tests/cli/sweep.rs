@@ -170,6 +170,19 @@ pub fn first_line_then_close(
     }
 }
 
+/// A run that lost its reader `secs` after its start, against the run of
+/// `tenth` (a tenth of its flights, flown here to `/dev/null`): it must have
+/// ended in under half that time, not flown on.
+pub fn assert_ends_before_half_of(secs: f64, threads: usize, tenth: &[&str]) {
+    let started = std::time::Instant::now();
+    ascent().args(tenth).assert().success();
+    let tenth_secs = started.elapsed().as_secs_f64();
+    assert!(
+        secs < 0.5 * tenth_secs,
+        "{threads} threads: {secs} s after the pipe closed, a tenth of the campaign takes {tenth_secs} s"
+    );
+}
+
 #[test]
 fn a_closed_pipe_stops_the_sweep_at_once() {
     // Issue 23: `ascent sweep --vary payload.mass_kg=0:1:200000 | head -1`
@@ -190,16 +203,8 @@ fn a_closed_pipe_stops_the_sweep_at_once() {
         // process takes to start, so that ratio measured the start-up; the
         // bound on the flights flown after the stop is counted, not timed,
         // in ascent-core's tests/batch.rs.)
-        let started = std::time::Instant::now();
-        ascent()
-            .args(["sweep", "--vary", "payload.mass_kg=0:1:20000", "--threads", &t, "--quiet", "-o", "/dev/null"])
-            .assert()
-            .success();
-        let tenth_secs = started.elapsed().as_secs_f64();
-        assert!(
-            secs < 0.5 * tenth_secs,
-            "{threads} threads: {secs} s after the pipe closed, a tenth of the campaign takes {tenth_secs} s"
-        );
+        let tenth = ["sweep", "--vary", "payload.mass_kg=0:1:20000", "--threads", &t, "--quiet", "-o", "/dev/null"];
+        assert_ends_before_half_of(secs, threads, &tenth);
     }
 }
 
