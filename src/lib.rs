@@ -6,76 +6,42 @@
 //! hands the results to a writer in `export`. Exit codes: 0 done, 2 bad input
 //! or usage, 141 stdout's reader went away (a broken pipe, quietly), 1
 //! anything else (a write error on stdout too, a closed stdout included).
-//! With `--json`, an error is one JSON object on stdout (see
+//! With `--json` (`--format json`), an error is one JSON object on stdout (see
 //! `export::json::ErrorObject`).
 
-mod budget;
-mod cli;
+mod args;
+mod campaign;
+mod command;
 mod export;
-mod montecarlo;
+mod fly;
+mod input;
+mod message;
 mod output;
-mod payload;
-mod simulate;
-mod sweep;
-mod tune;
+mod resolve;
+mod search;
 mod units;
+mod work;
 
 #[doc(hidden)]
 pub use output::standard_fds;
 
-use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
+use args::{Cli, Command};
+use clap::FromArgMatches;
 use export::json::ErrorObject;
 use std::process::ExitCode;
 
-/// Rocket-ascent simulator: fly a staged launch vehicle from the pad of a
-/// spherical, optionally rotating planet to orbit, and budget its Δv.
-#[derive(Debug, Parser)]
-#[command(name = "ascent", version, propagate_version = true)]
-struct Cli {
-    #[command(subcommand)]
-    command: Command,
-}
-
-#[derive(Debug, Subcommand)]
-enum Command {
-    /// Fly the vehicle to orbit: telemetry CSV, final orbit, events and the Δv budget.
-    Simulate(simulate::SimulateArgs),
-    /// Before any flight: the Δv the vehicle has, what the target needs, margin, payload, staging.
-    Budget(budget::BudgetArgs),
-    /// Fly a grid of variants (--vary FIELD=START:STOP:N …) in parallel: one CSV row per flight.
-    Sweep(sweep::SweepArgs),
-    /// Fly N dispersed variants (--dispersions FILE -n N --seed S): per-flight CSV and a summary.
-    Montecarlo(montecarlo::MonteCarloArgs),
-    /// Tune the open-loop atmospheric phase for the target: the tuned flight, the tuning, `-o tuned.toml`.
-    Tune(tune::TuneArgs),
-    /// The largest payload the tuned ascent still puts into the target orbit, beside the budget's estimate.
-    Payload(payload::PayloadArgs),
-    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
-    Completions {
-        /// The shell.
-        #[arg(value_enum)]
-        shell: clap_complete::Shell,
-    },
-    /// Print the manual page (roff), e.g. `ascent man | man -l -`.
-    Man,
-}
-
-/// The command line: the derived one, with `tune`'s `-o` described as the
-/// tuned vehicle file it writes (the flag is `simulate`'s, flattened).
+/// The command line (clap's), as `completions` and `man` describe it.
 pub fn command() -> clap::Command {
-    Cli::command()
-        .mut_subcommand("tune", |c| c.mut_arg("output", |a| a.help(tune::OUTPUT_HELP).value_name("FILE")))
-        .mut_subcommand("payload", |c| c.mut_arg("output", |a| a.help(payload::OUTPUT_HELP).value_name("FILE")))
-        .mut_subcommand("sweep", |c| c.mut_arg("json", |a| a.help(sweep::JSON_HELP)))
-        .mut_subcommand("montecarlo", |c| c.mut_arg("json", |a| a.help(montecarlo::JSON_HELP)))
+    args::command()
 }
 
 /// Parse an argument list (without the program's name) as the command line
-/// does, then resolve what needs no file: the mission flags against the
-/// embedded default vehicle (a vehicle path named on the line is not read),
-/// the mission's rules and the solver options. Nothing is read, written or
-/// flown. `Err` is the message the user would see (clap's, or the resolved
-/// layer's). For the fuzz target `cli_args`, which feeds it any bytes.
+/// does, then resolve what needs no file ([`resolve::check`]): the output
+/// plan, the mission flags against the embedded default vehicle (a vehicle
+/// path named on the line is not read), the flight, search and campaign
+/// settings. Nothing is read, written or flown. `Err` is the message the
+/// user would see (clap's, or the resolved layer's). For the fuzz target
+/// `cli_args`, which feeds it any bytes.
 pub fn resolve_args<I, T>(args: I) -> Result<(), String>
 where
     I: IntoIterator<Item = T>,
@@ -85,29 +51,11 @@ where
     let cli =
         command().try_get_matches_from(argv).and_then(|m| Cli::from_arg_matches(&m)).map_err(|e| clap_text(&e))?;
     // Loaded once per process: a fuzzer calls this millions of times.
-    static EMBEDDED: std::sync::OnceLock<Option<cli::Loaded>> = std::sync::OnceLock::new();
-    let Some(embedded) = EMBEDDED.get_or_init(|| cli::load(None).ok()) else {
+    static EMBEDDED: std::sync::OnceLock<Option<input::Loaded>> = std::sync::OnceLock::new();
+    let Some(embedded) = EMBEDDED.get_or_init(|| input::load(None).ok()) else {
         return Err("the embedded vehicle file does not load".into());
     };
-    let resolved = |mission: &cli::MissionArgs, sim: Option<&simulate::SimulateArgs>| -> anyhow::Result<()> {
-        let mut m = mission.mission(embedded)?;
-        if let Some(sim) = sim {
-            sim.apply(&mut m)?;
-            sim.options(true).validate().map_err(|e| anyhow::anyhow!("option {e}"))?;
-        }
-        m.validate().map_err(|e| anyhow::anyhow!("mission: {e}"))?;
-        Ok(())
-    };
-    let result = match &cli.command {
-        Command::Simulate(a) => resolved(&a.mission, Some(a)),
-        Command::Budget(a) => resolved(&a.mission, None),
-        Command::Sweep(a) => resolved(&a.campaign.mission, None),
-        Command::Montecarlo(a) => resolved(&a.campaign.mission, None),
-        Command::Tune(a) => resolved(&a.sim.mission, Some(&a.sim)),
-        Command::Payload(a) => resolved(&a.tune.sim.mission, Some(&a.tune.sim)),
-        Command::Completions { .. } | Command::Man => Ok(()),
-    };
-    result.map_err(|e| chain(&e))
+    resolve::check(&cli.command, embedded).map_err(|e| chain(&e))
 }
 
 /// The program: parse the process's arguments, run the command, map its
@@ -119,22 +67,8 @@ pub fn main() -> ExitCode {
         Ok(c) => c,
         Err(e) => return clap_error(&e),
     };
-    let json = match &cli.command {
-        Command::Simulate(a) => a.mission.json,
-        Command::Budget(a) => a.mission.json,
-        Command::Sweep(a) => a.campaign.mission.json,
-        Command::Montecarlo(a) => a.campaign.mission.json,
-        Command::Tune(a) => a.sim.mission.json,
-        Command::Payload(a) => a.tune.sim.mission.json,
-        _ => false,
-    };
+    let json = resolve::json_errors(&cli.command);
     let result = match &cli.command {
-        Command::Simulate(a) => simulate::run(a),
-        Command::Budget(a) => budget::run(a),
-        Command::Sweep(a) => sweep::run(a),
-        Command::Montecarlo(a) => montecarlo::run(a),
-        Command::Tune(a) => tune::run(a),
-        Command::Payload(a) => payload::run(a),
         Command::Completions { shell } => {
             let mut buf = Vec::new();
             clap_complete::generate(*shell, &mut command(), "ascent", &mut buf);
@@ -147,6 +81,7 @@ pub fn main() -> ExitCode {
                 Err(e) => Err(anyhow::Error::from(e).context("cannot render the manual page")),
             }
         }
+        other => resolve::resolve(other).and_then(|r| r.as_ref().map_or(Ok(()), command::run)),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -154,7 +89,7 @@ pub fn main() -> ExitCode {
         // status of a run ended by SIGPIPE.
         Err(e) if output::is_broken_pipe(&e) => ExitCode::from(BROKEN_PIPE),
         Err(e) => {
-            let (code, obj) = match e.downcast_ref::<cli::BadInput>() {
+            let (code, obj) = match e.downcast_ref::<message::BadInput>() {
                 Some(b) => (
                     2,
                     ErrorObject {
@@ -163,7 +98,7 @@ pub fn main() -> ExitCode {
                         line: b.line,
                         column: b.column,
                         field: b.field.clone(),
-                        // Cut where it was recorded (`cli::echo`).
+                        // Cut where it was recorded (`message::echo`).
                         value: b.value.clone(),
                         message: b.message.clone(),
                     },
@@ -182,7 +117,8 @@ const BROKEN_PIPE: u8 = 141;
 
 /// Help, version and usage errors from clap. Help and version go to stdout
 /// and must arrive (a full disk is an error, a closed pipe is not); a usage
-/// error exits 2, as one JSON object on stdout when `--json` was given.
+/// error exits 2, as one JSON object on stdout when `--json` (or
+/// `--format json`) was given.
 fn clap_error(e: &clap::Error) -> ExitCode {
     if !e.use_stderr() {
         let text = e.render().to_string();
@@ -195,7 +131,9 @@ fn clap_error(e: &clap::Error) -> ExitCode {
             }
         };
     }
-    let json = std::env::args_os().skip(1).any(|a| a == "--json");
+    let argv: Vec<std::ffi::OsString> = std::env::args_os().skip(1).collect();
+    let json = argv.iter().any(|a| a == "--json" || a == "--format=json")
+        || argv.windows(2).any(|w| w[0] == "--format" && w[1] == "json");
     if json {
         let text = clap_text(e);
         let first = text.lines().next().unwrap_or("").trim_start_matches("error: ").to_string();
@@ -209,8 +147,8 @@ fn clap_error(e: &clap::Error) -> ExitCode {
                 kind: "usage",
                 // `--dv <SPEED>` → `--dv`
                 field: context(clap::error::ContextKind::InvalidArg)
-                    .map(|a| cli::echo(a.split_whitespace().next().unwrap_or_default())),
-                value: context(clap::error::ContextKind::InvalidValue).map(cli::echo),
+                    .map(|a| message::echo(a.split_whitespace().next().unwrap_or_default())),
+                value: context(clap::error::ContextKind::InvalidValue).map(message::echo),
                 message: first,
                 ..ErrorObject::default()
             },
@@ -238,7 +176,7 @@ fn long_values(e: &clap::Error) -> Vec<String> {
             ContextValue::StyledStrs(v) => v.iter().map(|s| s.to_string()).collect(),
             _ => Vec::new(),
         };
-        long.extend(texts.into_iter().filter(|t| cli::echo(t) != *t));
+        long.extend(texts.into_iter().filter(|t| message::echo(t) != *t));
     }
     long.sort_by_key(|t| std::cmp::Reverse(t.len()));
     long.dedup();
@@ -246,12 +184,12 @@ fn long_values(e: &clap::Error) -> Vec<String> {
 }
 
 /// Clap's message as plain text, every long value the user gave cut as
-/// the binary's own messages cut it ([`cli::echo`]): clap repeats an invalid
+/// the binary's own messages cut it ([`message::echo`]): clap repeats an invalid
 /// value whole, in its first line and again in its tip.
 fn clap_text(e: &clap::Error) -> String {
     let mut text = e.render().to_string();
     for v in long_values(e) {
-        text = text.replace(&v, &cli::echo(&v));
+        text = text.replace(&v, &message::echo(&v));
     }
     text
 }
@@ -271,7 +209,7 @@ fn report(json: bool, obj: &ErrorObject) {
 }
 
 /// The longest error message printed whole, bytes. Every message that
-/// repeats a user's value cuts it ([`cli::echo`]); this is the last
+/// repeats a user's value cuts it ([`message::echo`]); this is the last
 /// resort for one made elsewhere (a parser's) that repeats it whole.
 const MAX_MESSAGE_BYTES: usize = 4096;
 

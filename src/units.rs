@@ -13,12 +13,12 @@
 //! number is still read in its SI unit, with a warning on stderr, so scripts
 //! written from the old help keep working.
 
-use crate::cli::echo;
+use crate::message::echo;
 use std::fmt;
 
 /// Why a quantity was refused. The value is kept as given; the message
 /// ([`fmt::Display`], what clap prints) cuts a long one
-/// ([`crate::cli::echo`]). The deprecated bare-number reading
+/// ([`crate::message::echo`]). The deprecated bare-number reading
 /// ([`legacy_bare`]) decides on the variant, never on the message's text.
 #[derive(Debug, Clone, PartialEq)]
 pub enum UnitError {

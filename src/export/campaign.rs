@@ -341,6 +341,41 @@ impl CampaignSummary {
     }
 }
 
+impl CampaignSummary {
+    /// A sweep's summary for people (`ascent sweep --format text`): the
+    /// grid, the flights flown, how they ended and where the rows went.
+    pub fn sweep_text(&self, sweep: &SweepSummary<'_>) -> String {
+        let mut t = String::new();
+        let shard = sweep.shard.as_ref().map(|s| format!(", shard {s}")).unwrap_or_default();
+        let _ = writeln!(
+            t,
+            "Sweep of {}: flights {}..{} ({}) of a grid of {}{shard}",
+            super::text::esc(sweep.source),
+            sweep.range.start,
+            sweep.range.end,
+            self.flights,
+            sweep.grid_flights
+        );
+        for a in sweep.axes {
+            let _ = writeln!(t, "  {} from {} to {} ({} values)", super::text::esc(a.field), a.start, a.stop, a.n);
+        }
+        let _ = writeln!(t, "success rate (orbit): {:.4} ({} of {})", self.success_rate(), self.orbits(), self.flights);
+        let _ = writeln!(t, "outcomes:");
+        for (n, c) in OUTCOME_NAMES.iter().zip(self.counts) {
+            if c > 0 {
+                let _ = writeln!(t, "  {n:<18} {c}");
+            }
+        }
+        match sweep.rows {
+            Some(r) => {
+                let _ = writeln!(t, "rows: {}", super::text::esc(r));
+            }
+            None => t.push_str("rows: not written (give -o FILE for the per-flight CSV)\n"),
+        }
+        t
+    }
+}
+
 /// A progress bar on stderr, drawn only when stderr is a terminal, at most
 /// five times a second.
 pub struct Progress {

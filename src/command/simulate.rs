@@ -1,0 +1,58 @@
+//! `ascent simulate`: fly the vehicle, write telemetry, print the summary.
+
+use crate::export::{self, text};
+use crate::fly::{self, Outputs};
+use crate::output;
+use crate::resolve::Flying;
+use anyhow::{Context, Result};
+use ascent_core::flight::{self as core_flight, Sample};
+use std::ops::ControlFlow;
+
+/// Run `ascent simulate`.
+pub fn run(r: &Flying) -> Result<()> {
+    let (loaded, mission) = (&r.setup.loaded, &r.setup.mission);
+    let vehicle = &loaded.file.vehicle;
+    let Outputs { file: output, mut plot } = fly::open_outputs(r, mission, output::CSV)?;
+    let csv_written = output.is_some();
+    let shown = output.as_ref().map(|o| o.path().display().to_string()).unwrap_or_default();
+    let cannot_write = |e: std::io::Error| anyhow::Error::new(e).context(format!("cannot write {shown}"));
+    // Samples are made at the interval whether or not a CSV is written (the
+    // summary's "why" lines read their highlights), and streamed: each row is
+    // written as the flight makes it and nothing is kept, so memory stays flat
+    // in flight length and sample count.
+    let names: Vec<String> = vehicle.stages.iter().map(|s| s.name.clone()).collect();
+    let mut writer = output.map(|o| export::csv::TelemetryWriter::new(o, names));
+    if let Some(w) = writer.as_mut() {
+        w.write_header().map_err(cannot_write)?;
+    }
+    let mut highlights = text::Highlights::default();
+    let mut write_error = None;
+    let mut sink = |s: &Sample| {
+        highlights.observe(s);
+        if let Some(p) = plot.as_mut() {
+            p.observe(s);
+        }
+        if let Some(w) = writer.as_mut() {
+            if let Err(e) = w.write_row(s) {
+                write_error = Some(e);
+                return ControlFlow::Break(());
+            }
+        }
+        ControlFlow::Continue(())
+    };
+    let result = core_flight::simulate_with(vehicle, mission, &r.solver.sampled, &mut sink);
+    if let Some(e) = write_error {
+        return Err(cannot_write(e));
+    }
+    let flight = result.context("simulation failed")?;
+
+    // Telemetry first: if it cannot be written, no summary claims success.
+    if let Some(w) = writer {
+        w.finish().map_err(cannot_write)?.commit()?;
+    }
+    if let Some(p) = plot {
+        p.finish(&flight)?;
+    }
+    let text = fly::summary(r, mission, &flight, &highlights, csv_written, None)?;
+    fly::print_summary(&text, &r.setup.plan)
+}

@@ -1,0 +1,74 @@
+//! `ascent tune`: tune the open-loop atmospheric phase for the target,
+//! print the tuned flight as `simulate` does plus the tuning, and write the
+//! tuned vehicle file with `-o`.
+
+use crate::export::{text, vehicle_file};
+use crate::fly::{self, Outputs};
+use crate::message::bad;
+use crate::output;
+use crate::resolve::Search;
+use crate::search::{estimate_search, step_limit_error};
+use anyhow::{Context, Result};
+use ascent_core::flight::{self, FlightError, Sample};
+use ascent_core::studies::tune::{self, TuneError, TuneOptions};
+use std::io::Write;
+use std::ops::ControlFlow;
+
+/// Run `ascent tune`.
+pub fn run(r: &Search<TuneOptions>) -> Result<()> {
+    let f = &r.flying;
+    let (loaded, mission, options) = (&f.setup.loaded, &f.setup.mission, &r.options);
+    let vehicle = &loaded.file.vehicle;
+    let estimate = || {
+        let flights = options.max_flights as u64;
+        estimate_search("tune", &r.work, vehicle, mission, &options.solver, flights, "--max-flights")
+    };
+    if r.work.dry_run {
+        // Nothing opened, nothing written.
+        estimate();
+        return Ok(());
+    }
+    // `-o` and `--plot` (the tuned flight's page), refused before any work
+    // when they cannot be written or are the input.
+    let Outputs { file: out, mut plot } = fly::open_outputs(f, mission, output::TUNED_VEHICLE)?;
+    estimate();
+    let tuning = match tune::tune(vehicle, mission, options) {
+        Ok(t) => t,
+        Err(TuneError::Flight(FlightError::Mission(e))) => return bad(format!("{}: mission: {e}", loaded.source)),
+        Err(TuneError::Flight(FlightError::Vehicle(e))) => return bad(format!("{}: {e}", loaded.source)),
+        Err(e) => {
+            return Err(step_limit_error("tuning", &f.solver, &e)
+                .unwrap_or_else(|| anyhow::Error::new(e).context("tuning failed")))
+        }
+    };
+    // The tuned flight again, as `simulate` flies it (telemetry sampled for
+    // the summary's highlights): the same flight, sampling does not steer
+    // the integrator.
+    let mut highlights = text::Highlights::default();
+    let mut sink = |s: &Sample| {
+        highlights.observe(s);
+        if let Some(p) = plot.as_mut() {
+            p.observe(s);
+        }
+        ControlFlow::Continue(())
+    };
+    let flight = flight::simulate_with(vehicle, &tuning.mission, &f.solver.sampled, &mut sink)
+        .context("simulation of the tuned flight failed")?;
+    if let Some(p) = plot {
+        p.finish(&flight)?;
+    }
+    let summary = fly::summary(f, &tuning.mission, &flight, &highlights, false, Some(&tuning))?;
+    if let Some(mut o) = out {
+        let shown = o.path().display().to_string();
+        let header = format!(
+            "Tuned by `ascent tune` ({} flights): [mission] repeats the tuned flight with `ascent simulate`.\n\
+             The search's solver settings are not in the file: simulate with the same --integrator/--rtol/--step/--max-time.",
+            tuning.flights_flown
+        );
+        let text = vehicle_file::tuned(&loaded.text, &tuning.mission, &f.body_name, f.payload_kg, &header)
+            .with_context(|| format!("cannot edit {} into a tuned vehicle file", loaded.source))?;
+        o.write_all(text.as_bytes()).with_context(|| format!("cannot write {shown}"))?;
+        o.commit()?;
+    }
+    fly::print_summary(&summary, &f.setup.plan)
+}

@@ -1,0 +1,153 @@
+//! What the flying commands (`simulate`, `tune`, `payload`) share: their
+//! outputs (`-o` and `--plot`, claimed and opened before any flight), the
+//! flight page, the summary of a flight, and where a summary is printed.
+
+use crate::export::report::{self, FlightReport, Style};
+use crate::export::text::Highlights;
+use crate::output;
+use crate::resolve::{Flying, Plan};
+use anyhow::Result;
+use ascent_core::flight::Flight;
+use ascent_core::mission::Mission;
+use ascent_core::studies::tune::Tuning;
+
+/// The outputs of a flying command: `-o` and `--plot`, opened by [`open_outputs`].
+pub struct Outputs {
+    /// `-o FILE` (or stdout by `--format csv`).
+    pub file: Option<output::Output>,
+    /// `--plot FILE.svg`.
+    pub plot: Option<plot::Plot>,
+}
+
+/// Open `-o` (whose contents are `role`'s: the CSV, or the tuned vehicle
+/// file) and `--plot` before any work. Both are claimed first
+/// ([`output::claim`]): a path that is an input or the other output, or
+/// cannot be written, is refused before anything is created, and nothing
+/// is left there if the work fails.
+pub fn open_outputs(f: &Flying, mission: &Mission, role: output::Role) -> Result<Outputs> {
+    let plan = &f.setup.plan;
+    if let Some(path) = &plan.output {
+        output::claim(path, role)?;
+    }
+    if let Some(path) = &plan.plot {
+        plot::claim(path)?;
+    }
+    let file = match &plan.output {
+        Some(path) => Some(output::create_for(path, role)?),
+        None => None,
+    };
+    let plot = match &plan.plot {
+        Some(path) => Some(plot::open(path, &f.setup.loaded, mission)?),
+        None => None,
+    };
+    Ok(Outputs { file, plot })
+}
+
+/// The summary on stdout, or on stderr when an output took stdout.
+pub fn print_summary(text: &str, plan: &Plan) -> Result<()> {
+    if plan.stdout_taken() {
+        output::write_stderr(text.as_bytes());
+        Ok(())
+    } else {
+        output::write_stdout(text.as_bytes())
+    }
+}
+
+/// The summary of `flight` (of `mission`, `tune`'s answer when `tuning` is
+/// given) in the plan's style; `csv_written` says whether telemetry went to
+/// a CSV file.
+pub fn summary(
+    f: &Flying,
+    mission: &Mission,
+    flight: &Flight,
+    highlights: &Highlights,
+    csv_written: bool,
+    tuning: Option<&Tuning>,
+) -> Result<String> {
+    let r = FlightReport {
+        source: &f.setup.loaded.source,
+        vehicle: &f.setup.loaded.file.vehicle,
+        mission,
+        flight,
+        highlights,
+        integrator: f.solver.integrator,
+        rtol: f.solver.rtol,
+        tolerance: &f.solver.tolerance,
+        csv_written,
+        tuning,
+    };
+    Ok(report::render(&r, f.setup.plan.summary.unwrap_or(Style::Text))?)
+}
+
+/// `--plot`: the flight page, opened before the flight (refused like `-o`),
+/// fed every sample, written after it. `tune` and `payload` use it as is:
+/// [`open`](plot::open), [`Plot::observe`](plot::Plot::observe) in the
+/// sink, [`Plot::finish`](plot::Plot::finish) with the flight.
+pub mod plot {
+    use crate::input::Loaded;
+    use crate::message::bad_flag;
+    use crate::output::{self, Output};
+    use anyhow::Result;
+    use ascent_core::flight::{Flight, Sample};
+    use ascent_core::mission::Mission;
+    use std::path::Path;
+
+    /// Where the page goes and what it is built from.
+    pub struct Plot {
+        out: Output,
+        #[cfg(feature = "plot")]
+        page: crate::export::plot::flight::FlightPlot,
+    }
+
+    /// Claim the plot's output ([`output::claim`]; refused without the
+    /// `plot` feature).
+    pub fn claim(path: &Path) -> Result<()> {
+        if !cfg!(feature = "plot") {
+            let shown = path.display().to_string();
+            return bad_flag("--plot", &shown, "--plot: this ascent was built without its `plot` feature");
+        }
+        output::claim(path, output::PLOT)
+    }
+
+    /// Claim ([`claim`]) and open the plot's output.
+    pub fn open(path: &Path, loaded: &Loaded, mission: &Mission) -> Result<Plot> {
+        claim(path)?;
+        let out = output::create_for(path, output::PLOT)?;
+        #[cfg(feature = "plot")]
+        let page = {
+            let vehicle = &loaded.file.vehicle;
+            let names = vehicle.stages.iter().map(|s| s.name.clone()).collect();
+            let title = format!("{} ({})", crate::message::echo(&vehicle.name), loaded.source);
+            crate::export::plot::flight::FlightPlot::new(title, &mission.body, names)
+        };
+        #[cfg(not(feature = "plot"))]
+        let _ = (loaded, mission);
+        Ok(Plot {
+            out,
+            #[cfg(feature = "plot")]
+            page,
+        })
+    }
+
+    impl Plot {
+        /// One telemetry sample.
+        pub fn observe(&mut self, _s: &Sample) {
+            #[cfg(feature = "plot")]
+            self.page.observe(_s);
+        }
+
+        /// Draw the page and write it through the safe output.
+        pub fn finish(self, _flight: &Flight) -> Result<()> {
+            #[cfg(feature = "plot")]
+            {
+                let svg = self.page.render(_flight)?;
+                crate::export::plot::write_page(self.out, &svg)
+            }
+            #[cfg(not(feature = "plot"))]
+            {
+                drop(self.out);
+                Ok(())
+            }
+        }
+    }
+}

@@ -1,0 +1,740 @@
+//! The resolved command line: the raw flags of [`crate::args`], checked
+//! once against the vehicle file and each other, become ONE validated
+//! structure per command ([`Resolved`]): the loaded vehicle, the mission
+//! with every flag applied and validated once, the solver, the search or
+//! campaign settings, and the output [`Plan`] (format, `-o`, `--plot`,
+//! where the summary goes). Each command takes its own structure and shares
+//! this resolver with the others, never another command (ripgrep's
+//! low-level and high-level argument layers are the model).
+//!
+//! [`resolve`] reads the inputs (the vehicle file, `montecarlo`'s
+//! dispersions file); [`check`] resolves what needs no file against a
+//! given vehicle (the fuzz target `cli_args`).
+
+use crate::args::{
+    BudgetArgs, CampaignArgs, Command, CutoffArg, FlightArgs, FormatArg, GuidanceArg, Integrator, MissionArgs,
+    MonteCarloArgs, PayloadArgs, SearchArgs, Shard, SweepArgs, UpperArgs, WorkArgs,
+};
+use crate::export::report::Style;
+use crate::input::{self, Loaded, DISPERSIONS_FILE};
+use crate::message::{bad, bad_flag, cut_in, echo, BadInput};
+use anyhow::Result;
+use ascent_core::body::PRESETS;
+use ascent_core::estimate::budget::BudgetOptions;
+use ascent_core::integrate::Method;
+use ascent_core::mission::{
+    ClosedLoop, Cutoff, Guidance, KickTrigger, LaunchDirection, Mission, MissionError, Options, Target, Upper,
+};
+use ascent_core::studies::batch::{self, load_dispersions, Axis, FieldPath, Grid, MonteCarlo, Variants};
+use ascent_core::studies::payload::PayloadOptions;
+use ascent_core::studies::tune::TuneOptions;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+/// A command line, resolved: what each command takes.
+pub enum Resolved {
+    /// `ascent simulate`.
+    Simulate(Flying),
+    /// `ascent budget`.
+    Budget(Budget),
+    /// `ascent sweep`.
+    Sweep(Sweep),
+    /// `ascent montecarlo`.
+    MonteCarlo(Campaign<MonteCarlo>),
+    /// `ascent tune`.
+    Tune(Search<TuneOptions>),
+    /// `ascent payload`.
+    Payload(Search<PayloadOptions>),
+}
+
+/// Where a command's result goes and in which form, from `--json`,
+/// `--format`, `-o`, `--plot` (and `--summary-json`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Plan {
+    /// The format asked for, or the command's default.
+    pub format: FormatArg,
+    /// How the summary is written; `None`: the command writes no summary
+    /// (a sweep whose result is its CSV).
+    pub summary: Option<Style>,
+    /// The main output: `-o`, or stdout (`-`) where the format or the
+    /// command puts the rows there without `-o`.
+    pub output: Option<PathBuf>,
+    /// Whether [`Plan::output`] is stdout by the format or the command's
+    /// default rather than by `-o -`.
+    pub output_implied: bool,
+    /// `--plot`.
+    pub plot: Option<PathBuf>,
+    /// `montecarlo --summary-json`.
+    pub summary_json: Option<PathBuf>,
+}
+
+impl Plan {
+    /// How the summary is written (text for a command without one, which
+    /// does not ask).
+    pub fn style(&self) -> Style {
+        self.summary.unwrap_or(Style::Text)
+    }
+
+    /// Whether another output takes stdout: then the summary goes to stderr.
+    pub fn stdout_taken(&self) -> bool {
+        [&self.output, &self.plot, &self.summary_json].into_iter().any(|p| p.as_ref().is_some_and(|p| is_dash(p)))
+    }
+}
+
+fn is_dash(p: &Path) -> bool {
+    p.as_os_str() == "-"
+}
+
+/// The loaded vehicle, the mission as flown and the output plan.
+pub struct Setup {
+    /// The vehicle file, `--payload` applied.
+    pub loaded: Loaded,
+    /// The file's mission with every flag applied, validated.
+    pub mission: Mission,
+    /// Where the result goes.
+    pub plan: Plan,
+}
+
+/// The solver of a flight, and how the summary names it.
+#[derive(Debug, Clone)]
+pub struct Solver {
+    /// The options with telemetry sampled at `--sample-interval`.
+    pub sampled: Options,
+    /// The integrator's name (`dopri5`).
+    pub integrator: &'static str,
+    /// `--rtol`.
+    pub rtol: f64,
+    /// The tolerance as the summary shows it (`rtol 1e-9`, `step 0.1 s`).
+    pub tolerance: String,
+}
+
+impl Solver {
+    /// The options without telemetry.
+    pub fn unsampled(&self) -> Options {
+        Options { sample_interval_s: None, ..self.sampled }
+    }
+}
+
+/// A flying command (`simulate`; and `tune` and `payload` in [`Search`]).
+pub struct Flying {
+    /// Vehicle, mission, plan.
+    pub setup: Setup,
+    /// The solver.
+    pub solver: Solver,
+    /// The body flown around, as the vehicle file names it (`--body` or the file's).
+    pub body_name: String,
+    /// `--payload`, kg.
+    pub payload_kg: Option<f64>,
+}
+
+/// `tune` (with [`TuneOptions`]) or `payload` (with [`PayloadOptions`]).
+pub struct Search<O> {
+    /// The flight searched around.
+    pub flying: Flying,
+    /// The search's options, validated.
+    pub options: O,
+    /// `--dry-run`, `--quiet`.
+    pub work: WorkArgs,
+}
+
+/// `ascent budget`: a target's budget, or the split of a given Δv.
+pub enum Budget {
+    /// `--dv`: split this Δv between the stages.
+    Split {
+        /// The vehicle file.
+        loaded: Loaded,
+        /// Where the result goes.
+        plan: Plan,
+        /// `--dv`, m/s.
+        dv: f64,
+    },
+    /// The budget of the mission's target.
+    Target {
+        /// Vehicle, mission, plan.
+        setup: Setup,
+        /// `--transfer-to`, `--inclination`.
+        options: BudgetOptions,
+    },
+}
+
+/// A campaign (`sweep`, `montecarlo`) of variants `V`.
+pub struct Campaign<V> {
+    /// Vehicle, mission, plan.
+    pub setup: Setup,
+    /// The flights' variants.
+    pub variants: V,
+    /// The solver options (telemetry off), validated.
+    pub options: Options,
+    /// `--shard`.
+    pub shard: Option<Shard>,
+    /// Worker threads (`--threads`, default: the machine's cores).
+    pub threads: usize,
+    /// `--dry-run`, `--quiet`.
+    pub work: WorkArgs,
+    /// `montecarlo --seed` (0 for a sweep: not shown).
+    pub seed: u64,
+}
+
+impl<V: Variants> Campaign<V> {
+    /// The flights this process flies.
+    pub fn range(&self) -> Range<u64> {
+        let total = self.variants.len();
+        match self.shard {
+            // `parse_shard` checked K < N.
+            Some(s) => batch::shard(total, s.k, s.n).unwrap_or(0..0),
+            None => 0..total,
+        }
+    }
+}
+
+/// `ascent sweep`: the campaign over its grid, and the grid's axes.
+pub struct Sweep {
+    /// The campaign.
+    pub campaign: Campaign<Grid>,
+    /// The axes, in `--vary` order.
+    pub axes: Vec<Axis>,
+}
+
+/// What a command's format may be: the command's name, its default (CSV:
+/// the rows are the result, `sweep`), and whether it has rows to write as
+/// CSV at all.
+struct Formats {
+    command: &'static str,
+    default: FormatArg,
+    csv: bool,
+}
+
+const SIMULATE: Formats = Formats { command: "simulate", default: FormatArg::Text, csv: true };
+const BUDGET: Formats = Formats { command: "budget", default: FormatArg::Text, csv: false };
+const TUNE: Formats = Formats { command: "tune", default: FormatArg::Text, csv: false };
+const PAYLOAD: Formats = Formats { command: "payload", default: FormatArg::Text, csv: false };
+const SWEEP: Formats = Formats { command: "sweep", default: FormatArg::Csv, csv: true };
+const MONTECARLO: Formats = Formats { command: "montecarlo", default: FormatArg::Text, csv: true };
+
+fn format_name(f: FormatArg) -> &'static str {
+    match f {
+        FormatArg::Text => "text",
+        FormatArg::Json => "json",
+        FormatArg::Csv => "csv",
+    }
+}
+
+/// Whether errors are written as JSON: `--json` or `--format json`.
+pub fn json_errors(command: &Command) -> bool {
+    let m = match command {
+        Command::Simulate(a) => &a.flight.mission,
+        Command::Budget(a) => &a.mission,
+        Command::Sweep(a) => &a.campaign.mission,
+        Command::Montecarlo(a) => &a.campaign.mission,
+        Command::Tune(a) => &a.flight.mission,
+        Command::Payload(a) => &a.flight.mission,
+        Command::Completions { .. } | Command::Man => return false,
+    };
+    m.json || m.format == Some(FormatArg::Json)
+}
+
+/// The output plan: `--json` and `--format` in one place. `--json` is
+/// `--format json`; another `--format` beside it is refused. A format the
+/// command has no writer for is refused. CSV puts the rows on stdout, so it
+/// takes no `-o FILE` (save in a sweep, whose result the CSV is).
+fn plan(
+    m: &MissionArgs,
+    formats: &Formats,
+    output: Option<&PathBuf>,
+    plot: Option<&PathBuf>,
+    summary_json: Option<&PathBuf>,
+) -> Result<Plan> {
+    let format = match (m.json, m.format) {
+        (true, Some(f)) if f != FormatArg::Json => {
+            let f = format_name(f);
+            return bad_flag(
+                "--format",
+                f,
+                format!("--format {f} conflicts with --json (which is --format json): give one of them"),
+            );
+        }
+        (true, _) => FormatArg::Json,
+        (false, Some(f)) => f,
+        (false, None) => formats.default,
+    };
+    let command = formats.command;
+    if format == FormatArg::Csv && !formats.csv {
+        return bad_flag(
+            "--format",
+            "csv",
+            format!("--format csv: {command} has no rows to write as CSV; use --format text or --format json"),
+        );
+    }
+    let rows_are_result = formats.default == FormatArg::Csv;
+    let mut output_implied = false;
+    let output = match (format, output) {
+        (FormatArg::Csv, Some(p)) if !rows_are_result && !is_dash(p) => {
+            let shown = p.display().to_string();
+            return bad_flag(
+                "--output",
+                &shown,
+                format!(
+                    "--format csv writes the rows to stdout, and -o {} would take them: leave out one of them",
+                    echo(&shown)
+                ),
+            );
+        }
+        (FormatArg::Csv, None) => {
+            output_implied = true;
+            Some(PathBuf::from("-"))
+        }
+        (_, p) => p.cloned(),
+    };
+    if let Some(p) = plot {
+        if output_implied && is_dash(p) {
+            let why = if rows_are_result {
+                format!("{command} writes it there without -o")
+            } else {
+                "--format csv writes it there".to_string()
+            };
+            return bad_flag("--plot", "-", format!("--plot -: the CSV already goes to stdout ({why})"));
+        }
+    }
+    let summary = match format {
+        FormatArg::Json => Some(Style::Json),
+        FormatArg::Text => Some(Style::Text),
+        // The rows are the result; beside them a command with a summary
+        // writes its text (on stderr, stdout carrying the rows).
+        FormatArg::Csv => (!rows_are_result).then_some(Style::Text),
+    };
+    Ok(Plan { format, summary, output, output_implied, plot: plot.cloned(), summary_json: summary_json.cloned() })
+}
+
+/// Resolve a parsed command line: read its inputs and check every flag.
+/// `None` for the commands that take no vehicle (`completions`, `man`).
+pub fn resolve(command: &Command) -> Result<Option<Resolved>> {
+    Ok(Some(match command {
+        Command::Simulate(a) => Resolved::Simulate(flying(&a.flight, &SIMULATE, None)?),
+        Command::Budget(a) => Resolved::Budget(budget(a, None)?),
+        Command::Sweep(a) => Resolved::Sweep(sweep(a, None)?),
+        Command::Montecarlo(a) => Resolved::MonteCarlo(montecarlo(a)?),
+        Command::Tune(a) => Resolved::Tune(tune(&a.flight, &a.search, None)?),
+        Command::Payload(a) => Resolved::Payload(payload(a, None)?),
+        Command::Completions { .. } | Command::Man => return Ok(None),
+    }))
+}
+
+/// Resolve what needs no file against `embedded` instead of the vehicle
+/// the line names (nothing is read): the plan, the mission, the flight,
+/// search and campaign settings, a sweep's grid. For the fuzz target.
+pub fn check(command: &Command, embedded: &Loaded) -> Result<()> {
+    let given = || Ok(embedded.clone());
+    match command {
+        Command::Simulate(a) => flying(&a.flight, &SIMULATE, Some(&given)).map(drop),
+        Command::Budget(a) => budget(a, Some(&given)).map(drop),
+        Command::Sweep(a) => sweep(a, Some(&given)).map(drop),
+        Command::Montecarlo(a) => {
+            let c = &a.campaign;
+            let setup = setup(&c.mission, plan_of_campaign(c, &MONTECARLO, a)?, Some(&given))?;
+            campaign_options(c).map(|_| drop(setup))
+        }
+        Command::Tune(a) => tune(&a.flight, &a.search, Some(&given)).map(drop),
+        Command::Payload(a) => payload(a, Some(&given)).map(drop),
+        Command::Completions { .. } | Command::Man => Ok(()),
+    }
+}
+
+/// Where the vehicle comes from: the file the line names (`None`), or a
+/// given one ([`check`]).
+type Source<'a> = Option<&'a dyn Fn() -> Result<Loaded>>;
+
+/// The vehicle file (or `source`'s) with `--payload` applied.
+fn load(m: &MissionArgs, source: Source<'_>) -> Result<Loaded> {
+    let mut loaded = match source {
+        Some(given) => given()?,
+        None => input::load(m.vehicle.as_deref())?,
+    };
+    if let Some(p) = m.payload {
+        loaded.file.vehicle.payload_kg = p;
+        if let Err(e) = loaded.file.vehicle.validate() {
+            return bad_flag("--payload", p, format!("--payload {p} kg: {e}"));
+        }
+    }
+    Ok(loaded)
+}
+
+/// The plan, the vehicle, and the mission with the mission flags applied
+/// and validated.
+fn setup(m: &MissionArgs, plan: Plan, source: Source<'_>) -> Result<Setup> {
+    let loaded = load(m, source)?;
+    let mission = validated(mission_flags(m, &loaded)?, &loaded)?;
+    Ok(Setup { loaded, mission, plan })
+}
+
+/// The mission, validated: the one check of the mission as flown.
+fn validated(m: Mission, loaded: &Loaded) -> Result<Mission> {
+    if let Err(e) = m.validate() {
+        return bad(format!("{}: mission: {e}", loaded.source));
+    }
+    Ok(m)
+}
+
+/// The file's mission with the mission flags applied (not yet validated).
+fn mission_flags(a: &MissionArgs, loaded: &Loaded) -> Result<Mission> {
+    let f = &loaded.file;
+    let mut m = f.mission.clone();
+    let rotation = if a.rotation {
+        true
+    } else if a.no_rotation {
+        false
+    } else {
+        f.rotation
+    };
+    let name = a.body.clone().unwrap_or_else(|| f.body_name.clone());
+    match f.body(&name, rotation) {
+        Some(b) => m.body = b,
+        None => {
+            let mut known: Vec<String> = PRESETS.iter().map(|s| s.to_string()).collect();
+            if let Some(b) = &f.custom_body {
+                known.push(b.name.clone());
+            }
+            let known: Vec<String> = known.iter().map(echo).collect();
+            let message = format!("--body {}: unknown body (known: {})", echo(&name), known.join(", "));
+            return bad_flag("--body", &name, message);
+        }
+    }
+    if let Some(h) = a.target_altitude {
+        if a.target_apoapsis.is_some() || a.target_periapsis.is_some() {
+            return bad("--target-altitude cannot be combined with --target-apoapsis/--target-periapsis");
+        }
+        m.target = Target::circular(h);
+    }
+    if let Some(apo) = a.target_apoapsis {
+        m.target.apoapsis_altitude_m = apo;
+        if a.target_periapsis.is_none() && m.target.periapsis_altitude_m > apo {
+            m.target.periapsis_altitude_m = apo;
+        }
+    }
+    if let Some(p) = a.target_periapsis {
+        m.target.periapsis_altitude_m = p;
+    }
+    if a.drag {
+        m.drag = true;
+    } else if a.no_drag {
+        m.drag = false;
+    }
+    if let Some(lat) = a.latitude {
+        m.launch.latitude_rad = lat.to_radians();
+    }
+    if let Some(az) = a.azimuth {
+        if a.inclination.is_some() {
+            return bad("--azimuth cannot be combined with --inclination (the azimuth is solved from it)");
+        }
+        m.launch.azimuth_rad = az.to_radians();
+        // An azimuth on the command line replaces the file's inclination.
+        m.targeting.inclination_rad = None;
+    }
+    if let Some(i) = a.inclination {
+        m.targeting.inclination_rad = Some(i.to_radians());
+    }
+    if a.southerly {
+        m.targeting.direction = LaunchDirection::Southerly;
+    }
+    if let (Some(i), Err(e)) = (a.inclination, m.launch_azimuth()) {
+        let lat = m.launch.latitude_rad.to_degrees();
+        let message = if (0.0..=180.0).contains(&i) {
+            format!(
+                "--inclination {i:.2} deg cannot be reached by a direct launch from latitude {lat:.2} deg: \
+                 the inclination must be within {:.2} to {:.2} degrees",
+                lat.abs(),
+                180.0 - lat.abs()
+            )
+        } else {
+            format!("--inclination {i}: {}", e.reason())
+        };
+        return bad_flag("--inclination", i, message);
+    }
+    Ok(m)
+}
+
+/// The vacuum-phase guidance flags applied to `m`.
+fn upper_flags(a: &UpperArgs, m: &mut Mission) -> Result<()> {
+    match a.upper.as_deref() {
+        Some("seed") => {
+            if a.engage_altitude.is_some() {
+                return bad("--engage-altitude needs --upper closed-loop");
+            }
+            m.targeting.upper = Upper::Seed;
+        }
+        Some(_) if !matches!(m.targeting.upper, Upper::ClosedLoop(_)) => {
+            m.targeting.upper = Upper::ClosedLoop(ClosedLoop::default());
+        }
+        _ => {}
+    }
+    if a.coast {
+        match &mut m.targeting.upper {
+            Upper::ClosedLoop(c) => c.coast = true,
+            Upper::Seed => return bad("--coast needs --upper closed-loop"),
+        }
+    }
+    if let Some(h) = a.engage_altitude {
+        match &mut m.targeting.upper {
+            Upper::ClosedLoop(c) => c.engage_altitude_m = Some(h),
+            Upper::Seed => return bad("--engage-altitude needs --upper closed-loop"),
+        }
+    }
+    Ok(())
+}
+
+/// The flight flags (guidance, upper stage, cut-off, throttle) applied to `m`.
+fn flight_flags(a: &FlightArgs, m: &mut Mission) -> Result<()> {
+    match a.guidance {
+        Some(GuidanceArg::Exponential) if !matches!(m.guidance, Guidance::Exponential { .. }) => {
+            m.guidance = Guidance::default();
+        }
+        Some(GuidanceArg::GravityTurn) if !matches!(m.guidance, Guidance::GravityTurn { .. }) => {
+            m.guidance = Guidance::GravityTurn { trigger: KickTrigger::Speed(50.0), kick_angle_rad: 5f64.to_radians() };
+        }
+        _ => {}
+    }
+    if let Some(tau) = a.tau {
+        match &mut m.guidance {
+            Guidance::Exponential { tau_s } => *tau_s = tau,
+            _ => return bad("--tau applies to the exponential program (add --guidance exponential)"),
+        }
+    }
+    if a.kick_speed.is_some() || a.kick_angle.is_some() {
+        match &mut m.guidance {
+            Guidance::GravityTurn { trigger, kick_angle_rad } => {
+                if let Some(v) = a.kick_speed {
+                    *trigger = KickTrigger::Speed(v);
+                }
+                if let Some(a) = a.kick_angle {
+                    *kick_angle_rad = a.to_radians();
+                }
+            }
+            _ => return bad("--kick-speed/--kick-angle apply to the gravity turn (add --guidance gravity-turn)"),
+        }
+    }
+    upper_flags(&a.upper, m)?;
+    if let Some(c) = a.cutoff {
+        m.cutoff = match c {
+            CutoffArg::Keplerian => Cutoff::Keplerian,
+            CutoffArg::FlatField => Cutoff::FlatField,
+        };
+    }
+    if let Some(g) = a.max_accel {
+        m.throttle.max_acceleration_g = Some(g);
+    }
+    if let Some(q) = a.max_q {
+        m.throttle.max_dynamic_pressure_pa = Some(q);
+    }
+    Ok(())
+}
+
+/// The solver of `--integrator`, `--rtol`, `--step`, `--sample-interval`,
+/// `--max-time`, validated as flown with telemetry (the sample interval is
+/// checked whether or not a CSV is written).
+pub fn solver(a: &FlightArgs) -> Result<Solver> {
+    let sampled = Options {
+        method: match a.integrator {
+            Integrator::Dopri5 => Method::DormandPrince45,
+            Integrator::Rk4 => Method::Rk4 { step_s: a.step },
+            Integrator::Dop853 => Method::DormandPrince853,
+        },
+        rtol: a.rtol,
+        max_step_s: 100.0,
+        max_time_s: a.max_time,
+        sample_interval_s: Some(a.sample_interval),
+    };
+    if let Err(e) = sampled.validate() {
+        return bad(format!("option {e}"));
+    }
+    let integrator = match a.integrator {
+        Integrator::Dopri5 => "dopri5",
+        Integrator::Rk4 => "rk4",
+        Integrator::Dop853 => "dop853",
+    };
+    let tolerance =
+        if a.integrator == Integrator::Rk4 { format!("step {} s", a.step) } else { format!("rtol {:e}", a.rtol) };
+    Ok(Solver { sampled, integrator, rtol: a.rtol, tolerance })
+}
+
+/// A flying command's setup: the plan, the vehicle, the mission with the
+/// mission and flight flags applied and validated once, the solver.
+fn flying(a: &FlightArgs, formats: &Formats, source: Source<'_>) -> Result<Flying> {
+    let m = &a.mission;
+    let plan = plan(m, formats, a.output.as_ref(), a.plot.as_ref(), None)?;
+    let loaded = load(m, source)?;
+    let mut mission = mission_flags(m, &loaded)?;
+    flight_flags(a, &mut mission)?;
+    let mission = validated(mission, &loaded)?;
+    let solver = solver(a)?;
+    let body_name = m.body.clone().unwrap_or_else(|| loaded.file.body_name.clone());
+    Ok(Flying { setup: Setup { loaded, mission, plan }, solver, body_name, payload_kg: m.payload })
+}
+
+/// The tuning search's options, from the search flags.
+fn tune_options(s: &SearchArgs, solver: &Solver) -> TuneOptions {
+    TuneOptions {
+        tolerance_m: s.tolerance,
+        max_flights: s.max_flights,
+        reject_dynamic_pressure_pa: s.reject_q,
+        reject_acceleration_g: s.reject_accel,
+        solver: solver.unsampled(),
+    }
+}
+
+fn tune(a: &FlightArgs, s: &SearchArgs, source: Source<'_>) -> Result<Search<TuneOptions>> {
+    let flying = flying(a, &TUNE, source)?;
+    let options = tune_options(s, &flying.solver);
+    if let Err(e) = options.validate() {
+        search_option_error(&e)?;
+    }
+    Ok(Search { flying, options, work: s.work })
+}
+
+fn payload(a: &PayloadArgs, source: Source<'_>) -> Result<Search<PayloadOptions>> {
+    let flying = flying(&a.flight, &PAYLOAD, source)?;
+    let defaults = PayloadOptions::default();
+    let options = PayloadOptions {
+        resolution_kg: a.resolution.unwrap_or(defaults.resolution_kg),
+        relative_resolution: if a.resolution.is_some() { 0.0 } else { defaults.relative_resolution },
+        max_tunes: a.max_tunes,
+        tune: tune_options(&a.search, &flying.solver),
+        budget: defaults.budget,
+    };
+    if let Err(e) = options.validate() {
+        search_option_error(&e)?;
+    }
+    Ok(Search { flying, options, work: a.search.work })
+}
+
+/// A search option out of range (of `tune` or `payload`), named by its flag:
+/// exit 2 with the flag, the value and the reason.
+fn search_option_error(e: &MissionError) -> Result<()> {
+    let flag = match e {
+        MissionError::OutOfRange { field: "tolerance", .. } => "--tolerance",
+        MissionError::OutOfRange { field: "max_flights", .. } => "--max-flights",
+        MissionError::OutOfRange { field: "reject_q", .. } => "--reject-q",
+        MissionError::OutOfRange { field: "reject_accel", .. } => "--reject-accel",
+        MissionError::OutOfRange { field: "resolution", .. } => "--resolution",
+        MissionError::OutOfRange { field: "max_tunes", .. } => "--max-tunes",
+        _ => return bad(format!("option {e}")),
+    };
+    let value = e.value().map(ascent_core::file::fmt_num).unwrap_or_default();
+    bad_flag(flag, &value, format!("{flag} {value}: {}", e.reason()))
+}
+
+fn budget(a: &BudgetArgs, source: Source<'_>) -> Result<Budget> {
+    let plan = plan(&a.mission, &BUDGET, None, None, None)?;
+    let loaded = load(&a.mission, source)?;
+    if let Some(dv) = a.dv {
+        let m = &a.mission;
+        if m.target_altitude.is_some()
+            || m.target_apoapsis.is_some()
+            || m.target_periapsis.is_some()
+            || a.transfer_to.is_some()
+            || m.inclination.is_some()
+        {
+            return bad("--dv replaces the target: leave out --target-*, --transfer-to and --inclination");
+        }
+        return Ok(Budget::Split { loaded, plan, dv });
+    }
+    let mission = validated(mission_flags(&a.mission, &loaded)?, &loaded)?;
+    let options = BudgetOptions {
+        transfer_to_altitude_m: a.transfer_to,
+        inclination_rad: a.mission.inclination.map(f64::to_radians),
+    };
+    Ok(Budget::Target { setup: Setup { loaded, mission, plan }, options })
+}
+
+/// The campaign's solver options (telemetry off), validated.
+fn campaign_options(c: &CampaignArgs) -> Result<Options> {
+    let options = Options { rtol: c.rtol, max_time_s: c.max_time, sample_interval_s: None, ..Options::default() };
+    if let Err(e) = options.validate() {
+        return Err(BadInput { message: format!("option {e}"), ..BadInput::default() }.into());
+    }
+    Ok(options)
+}
+
+fn plan_of_campaign(c: &CampaignArgs, formats: &Formats, mc: &MonteCarloArgs) -> Result<Plan> {
+    plan(&c.mission, formats, c.output.as_ref(), c.plot.as_ref(), mc.summary_json.as_ref())
+}
+
+fn campaign<V>(c: &CampaignArgs, setup: Setup, variants: V, seed: u64) -> Result<Campaign<V>> {
+    let options = campaign_options(c)?;
+    let threads = c.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    Ok(Campaign { setup, variants, options, shard: c.shard, threads, work: c.work, seed })
+}
+
+fn sweep(a: &SweepArgs, source: Source<'_>) -> Result<Sweep> {
+    let c = &a.campaign;
+    let plan = plan(&c.mission, &SWEEP, c.output.as_ref(), c.plot.as_ref(), None)?;
+    let setup = setup(&c.mission, plan, source)?;
+    let mut fields = Vec::new();
+    let mut axes = Vec::new();
+    for v in &a.vary {
+        let (f, axis) = parse_vary(v, &setup.loaded, &setup.mission)?;
+        if fields.iter().any(|g: &FieldPath| g.as_str() == f.as_str()) {
+            return bad_flag("--vary", v, format!("--vary {}: {} is varied twice", echo(v), echo(&f)));
+        }
+        fields.push(f);
+        axes.push(axis);
+    }
+    let grid = Grid::new(fields, axes.clone()).map_err(|e| BadInput {
+        message: format!("--vary: {e}"),
+        field: Some("--vary".into()),
+        value: Some(echo(a.vary.join(" "))),
+        ..BadInput::default()
+    })?;
+    Ok(Sweep { campaign: campaign(c, setup, grid, 0)?, axes })
+}
+
+/// Parse one `--vary` against the vehicle and mission.
+fn parse_vary(text: &str, loaded: &Loaded, mission: &Mission) -> Result<(FieldPath, Axis)> {
+    fn bad<T>(text: &str, msg: String) -> Result<T> {
+        bad_flag("--vary", text, format!("--vary {}: {msg}", echo(text)))
+    }
+    let Some((path, spec)) = text.split_once('=') else {
+        return bad(text, "expected FIELD=START:STOP:N".into());
+    };
+    let parts: Vec<&str> = spec.split(':').collect();
+    let [start, stop, n] = parts[..] else {
+        return bad(text, "expected FIELD=START:STOP:N (three numbers after =, separated by :)".into());
+    };
+    let num = |s: &str, what: &str| -> Result<f64> {
+        match s.trim().parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            _ => bad(text, format!("{what} = {}: not a finite number (in the unit the key names)", echo(s))),
+        }
+    };
+    let (start, stop) = (num(start, "START")?, num(stop, "STOP")?);
+    let n: u64 = match n.trim().parse() {
+        Ok(n) if n >= 1 => n,
+        _ => return bad(text, format!("N = {}: must be a whole number of at least 1", echo(n))),
+    };
+    let field = match FieldPath::resolve(path.trim(), &loaded.file.vehicle, mission) {
+        Ok(f) => f,
+        Err(e) => return bad(text, e.to_string()),
+    };
+    Ok((field, Axis { start, stop, n }))
+}
+
+fn montecarlo(a: &MonteCarloArgs) -> Result<Campaign<MonteCarlo>> {
+    let c = &a.campaign;
+    let plan = plan_of_campaign(c, &MONTECARLO, a)?;
+    input::one_stdin(&[("VEHICLE", c.mission.vehicle.as_deref()), ("--dispersions", Some(&a.dispersions))])?;
+    let setup = setup(&c.mission, plan, None)?;
+    let (text, shown) = input::read_input(&a.dispersions, &DISPERSIONS_FILE)?;
+    // The loader's message may repeat a long value whole: cut here.
+    let dispersions = load_dispersions(&text, &setup.loaded.file.vehicle, &setup.mission).map_err(|e| BadInput {
+        message: match &e.value {
+            Some(v) => cut_in(&format!("{shown}: {e}"), v),
+            None => format!("{shown}: {e}"),
+        },
+        file: Some(shown.clone()),
+        line: e.line,
+        column: e.column,
+        field: e.field.clone(),
+        value: e.value.as_deref().map(echo),
+    })?;
+    let mc = MonteCarlo::new(dispersions, a.seed, a.flights)
+        .map_err(|e| BadInput { message: e.to_string(), ..BadInput::default() })?;
+    campaign(c, setup, mc, a.seed)
+}
