@@ -5,6 +5,7 @@ mod campaign_plot;
 mod docs_figures;
 mod errors;
 mod events;
+mod format;
 mod guidance;
 mod montecarlo;
 mod outputs;
