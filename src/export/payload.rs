@@ -114,6 +114,16 @@ pub fn text(source: &str, vehicle: &str, mission: &Mission, p: &PayloadSearch) -
         d.steering_loss_m_s,
         d.residual_m_s
     );
+    s.push_str(&estimate_text(p));
+    s.push_str(&tuning::text(&p.tuning));
+    s
+}
+
+/// The payload search's comparison with the budget's estimate: the
+/// estimate, and what the budget counts differently from the flight.
+fn estimate_text(p: &PayloadSearch) -> String {
+    let mut s = String::new();
+    let d = &p.delta_v;
     let e = &p.estimate;
     let _ = writeln!(s, "\nThe budget's estimate (`ascent budget`, textbook estimators):");
     match e.payload_kg {
@@ -180,6 +190,5 @@ pub fn text(source: &str, vehicle: &str, mission: &Mission, p: &PayloadSearch) -
         "  - the orbit: the burns onto the target ellipse are impulsive with the finite-thrust factor (S2-3.12); \
          the flight flies its program and its circularisation burn, judged within the tune's tolerance"
     );
-    s.push_str(&tuning::text(&p.tuning));
     s
 }

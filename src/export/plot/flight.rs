@@ -353,21 +353,10 @@ impl FlightPlot {
         let (y0, y1) = style::extent(pts.iter().map(|p| p.1).chain(under).chain([0.0]));
         let top_km = self.atmosphere_top_m.map(|t| t / 1000.0);
         let y1 = y1.max(top_km.unwrap_or(0.0));
-        let span = (x1 - x0).max(y1 - y0).max(1.0);
-        let (mut xa, mut xb) = (x0 - 0.05 * span, x1 + 0.05 * span);
-        let (mut ya, mut yb) = (y0.min(-0.02 * span), y1 + 0.12 * span);
-        // Equal scale on both axes: widen the range that is short for the area.
         let (margin, x_lab, y_lab) = (16u32, 56u32, 96u32);
         let (w, h) = area.dim_in_pixel();
         let (pw, ph) = (w.saturating_sub(2 * margin + y_lab) as f64, h.saturating_sub(2 * margin + x_lab + 40) as f64);
-        let (kx, ky) = ((xb - xa) / pw.max(1.0), (yb - ya) / ph.max(1.0));
-        if kx > ky {
-            let grow = (kx * ph - (yb - ya)) / 2.0;
-            (ya, yb) = (ya - grow, yb + grow);
-        } else {
-            let grow = (ky * pw - (xb - xa)) / 2.0;
-            (xa, xb) = (xa - grow, xb + grow);
-        }
+        let ((xa, xb), (ya, yb)) = equal_scale((x0, x1), (y0, y1), (pw, ph));
         let mut chart = ChartBuilder::on(area)
             .margin(margin)
             .caption("Trajectory, to scale (both axes km)", text(style::PANEL))
@@ -419,13 +408,7 @@ impl FlightPlot {
             };
             let p = place(s0, h0);
             let (a, b) = (place(sa, ha), place(sb, hb));
-            // Screen direction (y down) and its normal pointing up or left.
-            let (dx, dy) = ((b.0 - a.0) * px_per_km, -(b.1 - a.1) * px_per_km);
-            let len = dx.hypot(dy);
-            let (mut nx, mut ny) = if len > 1e-9 { (-dy / len, dx / len) } else { (0.0, -1.0) };
-            if ny > 0.3 || (ny.abs() <= 0.3 && nx > 0.0) {
-                (nx, ny) = (-nx, -ny);
-            }
+            let (nx, ny) = label_normal(a, b, px_per_km);
             let (ux, uy) = (p.0 * px_per_km, -p.1 * px_per_km);
             // Out to six label widths; past that the number is left off (the
             // dot stays; the list and the time panels have it).
@@ -453,6 +436,37 @@ impl FlightPlot {
             .draw()?;
         Ok(())
     }
+}
+
+/// The view of the trajectory, km: the extent `x` × `y` with a margin, then
+/// widened on the axis that is short for a plot area of `pixels` (width,
+/// height), so that both axes have the same scale.
+fn equal_scale(x: (f64, f64), y: (f64, f64), pixels: (f64, f64)) -> ((f64, f64), (f64, f64)) {
+    let ((x0, x1), (y0, y1), (pw, ph)) = (x, y, pixels);
+    let span = (x1 - x0).max(y1 - y0).max(1.0);
+    let (mut xa, mut xb) = (x0 - 0.05 * span, x1 + 0.05 * span);
+    let (mut ya, mut yb) = (y0.min(-0.02 * span), y1 + 0.12 * span);
+    let (kx, ky) = ((xb - xa) / pw.max(1.0), (yb - ya) / ph.max(1.0));
+    if kx > ky {
+        let grow = (kx * ph - (yb - ya)) / 2.0;
+        (ya, yb) = (ya - grow, yb + grow);
+    } else {
+        let grow = (ky * pw - (xb - xa)) / 2.0;
+        (xa, xb) = (xa - grow, xb + grow);
+    }
+    ((xa, xb), (ya, yb))
+}
+
+/// The screen direction (y down) of the path from `a` to `b` (km), and its
+/// unit normal pointing up, or left where the path climbs straight up.
+fn label_normal(a: (f64, f64), b: (f64, f64), px_per_km: f64) -> (f64, f64) {
+    let (dx, dy) = ((b.0 - a.0) * px_per_km, -(b.1 - a.1) * px_per_km);
+    let len = dx.hypot(dy);
+    let (mut nx, mut ny) = if len > 1e-9 { (-dy / len, dx / len) } else { (0.0, -1.0) };
+    if ny > 0.3 || (ny.abs() <= 0.3 && nx > 0.0) {
+        (nx, ny) = (-nx, -ny);
+    }
+    (nx, ny)
 }
 
 impl TelemetrySink for FlightPlot {

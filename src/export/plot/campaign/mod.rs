@@ -10,9 +10,12 @@
 //! bins everything after to a fixed grid (values beyond the range are
 //! counted and said on the page, never dropped silently).
 
+mod bins;
+
 use super::style::{self, anchored, text, BLUE, GREEN, GREY, INK, ORANGE, PURPLE, RED, SKY};
 use super::PlotError;
 use ascent_core::flight::Outcome;
+use bins::{at_least, Axis, Cell, Histogram, Scatter, Sweep};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
@@ -105,274 +108,6 @@ const KINDS: usize = 9;
 
 fn outcome_index(o: Ended) -> usize {
     OUTCOMES.iter().position(|(x, _, _)| *x == o).unwrap_or(0)
-}
-
-/// A binned axis: `n` equal bins over `lo..hi`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Axis {
-    lo: f64,
-    hi: f64,
-    n: usize,
-}
-
-impl Axis {
-    /// Bins over the finite `values`: for sweep parameters (`grid`), one bin
-    /// per distinct value centred on it when there are at most `max_bins`;
-    /// otherwise `max_bins` over the range widened by `pad` of it.
-    fn over(values: impl Iterator<Item = f64> + Clone, max_bins: usize, grid: bool, pad: f64) -> Axis {
-        let (mn, mx) = style::extent(values.clone());
-        if !(mn.is_finite() && mx.is_finite()) {
-            return Axis { lo: 0.0, hi: 1.0, n: max_bins.max(1) };
-        }
-        if grid {
-            let mut v: Vec<f64> = values.filter(|x| x.is_finite()).collect();
-            v.sort_by(f64::total_cmp);
-            v.dedup();
-            let k = v.len();
-            if k == 1 {
-                let w = if mn == 0.0 { 0.5 } else { mn.abs() * 0.05 };
-                return Axis { lo: mn - w, hi: mn + w, n: 1 };
-            }
-            if k <= max_bins {
-                let step = (mx - mn) / (k - 1) as f64;
-                return Axis { lo: mn - step / 2.0, hi: mx + step / 2.0, n: k };
-            }
-        }
-        let (lo, hi) = style::padded(mn, mx, pad);
-        Axis { lo, hi, n: max_bins.max(1) }
-    }
-
-    /// The axis widened about its middle to span at least `min`.
-    fn at_least(self, min: f64) -> Axis {
-        let (lo, hi) = at_least(self.lo, self.hi, min);
-        Axis { lo, hi, ..self }
-    }
-
-    /// The bin of `v`, `Err(false)` below the range, `Err(true)` above (NaN: below).
-    fn bin(&self, v: f64) -> Result<usize, bool> {
-        if v.is_nan() || v < self.lo {
-            return Err(false);
-        }
-        if v > self.hi {
-            return Err(true);
-        }
-        let i = ((v - self.lo) / (self.hi - self.lo) * self.n as f64).floor();
-        Ok((i as usize).min(self.n - 1))
-    }
-
-    fn edge(&self, i: usize) -> f64 {
-        self.lo + (self.hi - self.lo) * i as f64 / self.n as f64
-    }
-
-    fn centre(&self, i: usize) -> f64 {
-        self.lo + (self.hi - self.lo) * (i as f64 + 0.5) / self.n as f64
-    }
-}
-
-/// A streaming histogram: the first pass held, then fixed bins.
-#[derive(Debug, Clone, Default)]
-struct Histogram {
-    first: Vec<f64>,
-    fixed: Option<(Axis, Vec<u64>)>,
-    below: u64,
-    above: u64,
-    missing: u64,
-}
-
-impl Histogram {
-    fn push(&mut self, v: f64) {
-        if !v.is_finite() {
-            self.missing += 1;
-            return;
-        }
-        if let Some((axis, counts)) = &mut self.fixed {
-            match axis.bin(v) {
-                Ok(i) => counts[i] += 1,
-                Err(false) => self.below += 1,
-                Err(true) => self.above += 1,
-            }
-            return;
-        }
-        self.first.push(v);
-        if self.first.len() >= FIRST_PASS {
-            // Room for later values beyond the first pass's range.
-            let (axis, counts) = Self::bin_all(&self.first, 0.1);
-            self.fixed = Some((axis, counts));
-            self.first = Vec::new();
-        }
-    }
-
-    fn bin_all(values: &[f64], pad: f64) -> (Axis, Vec<u64>) {
-        let axis = Axis::over(values.iter().copied(), HISTOGRAM_BINS, false, pad);
-        let mut counts = vec![0; axis.n];
-        for v in values {
-            if let Ok(i) = axis.bin(*v) {
-                counts[i] += 1;
-            }
-        }
-        (axis, counts)
-    }
-
-    /// The bins to draw, and how many fell below and above them.
-    fn view(&self) -> (Axis, Vec<u64>, u64, u64) {
-        match &self.fixed {
-            Some((a, c)) => (*a, c.clone(), self.below, self.above),
-            None => {
-                let (a, c) = Self::bin_all(&self.first, 0.0);
-                (a, c, 0, 0)
-            }
-        }
-    }
-
-    /// Values counted (the tests check that none is lost).
-    #[cfg(test)]
-    fn count(&self) -> u64 {
-        match &self.fixed {
-            Some((_, c)) => c.iter().sum::<u64>() + self.below + self.above,
-            None => self.first.len() as u64,
-        }
-    }
-}
-
-/// Final periapsis against apoapsis (km), per outcome: points, then a density grid.
-#[derive(Debug, Clone, Default)]
-struct Scatter {
-    first: Vec<(f64, f64, u8)>,
-    grid: Option<(Axis, Axis, Vec<[u32; KINDS]>)>,
-    outside: u64,
-    open: u64,
-    /// The target (apoapsis, periapsis), km: inside the binned grid's range too.
-    target: Option<(f64, f64)>,
-}
-
-impl Scatter {
-    fn push(&mut self, apo_km: f64, peri_km: f64, outcome: usize) {
-        if !(apo_km.is_finite() && peri_km.is_finite()) {
-            self.open += 1;
-            return;
-        }
-        // With a target, the picture is of the orbits near it: a flight whose
-        // apsides are beyond SCATTER_WINDOW × the target's apoapsis altitude
-        // (an escape, a fall from the pad with a periapsis near the centre)
-        // is counted in the note, not drawn, so it cannot shrink the others
-        // to a dot.
-        if let Some((ta, _)) = self.target {
-            let w = SCATTER_WINDOW * ta.abs().max(SCATTER_MIN_SPAN_KM);
-            if apo_km.abs() > w || peri_km.abs() > w {
-                self.outside += 1;
-                return;
-            }
-        }
-        if let Some((ax, ay, cells)) = &mut self.grid {
-            match (ax.bin(apo_km), ay.bin(peri_km)) {
-                (Ok(i), Ok(j)) => {
-                    let c = &mut cells[j * ax.n + i][outcome];
-                    *c = c.saturating_add(1);
-                }
-                _ => self.outside += 1,
-            }
-            return;
-        }
-        self.first.push((apo_km, peri_km, outcome as u8));
-        if self.first.len() >= FIRST_PASS {
-            // The range holds the target, as the unbinned picture's does.
-            let t = self.target;
-            let xs = self.first.iter().map(|p| p.0).chain(t.map(|t| t.0));
-            let ys = self.first.iter().map(|p| p.1).chain(t.map(|t| t.1));
-            let ax = Axis::over(xs, SCATTER_GRID.0, false, 0.1).at_least(SCATTER_MIN_SPAN_KM);
-            let ay = Axis::over(ys, SCATTER_GRID.1, false, 0.1).at_least(SCATTER_MIN_SPAN_KM);
-            let mut cells = vec![[0u32; KINDS]; ax.n * ay.n];
-            for &(x, y, o) in &self.first {
-                if let (Ok(i), Ok(j)) = (ax.bin(x), ay.bin(y)) {
-                    cells[j * ax.n + i][usize::from(o)] += 1;
-                }
-            }
-            self.grid = Some((ax, ay, cells));
-            self.first = Vec::new();
-        }
-    }
-}
-
-/// Margin per sweep cell: sum, flights with a margin, flights without one.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-struct Cell {
-    sum: f64,
-    n: u64,
-    failed: u64,
-    min: f64,
-    max: f64,
-}
-
-impl Cell {
-    fn add(&mut self, m: f64) {
-        if m.is_finite() {
-            if self.n == 0 || m < self.min {
-                self.min = m;
-            }
-            if self.n == 0 || m > self.max {
-                self.max = m;
-            }
-            self.sum += m;
-            self.n += 1;
-        } else {
-            self.failed += 1;
-        }
-    }
-
-    fn mean(&self) -> Option<f64> {
-        (self.n > 0).then(|| self.sum / self.n as f64)
-    }
-}
-
-/// The margin against one or two parameters: the first pass, then a grid.
-#[derive(Debug, Clone, Default)]
-struct Sweep {
-    dims: usize,
-    first: Vec<([f64; 2], f64)>,
-    grid: Option<(Axis, Axis, Vec<Cell>)>,
-    outside: u64,
-}
-
-impl Sweep {
-    fn push(&mut self, p: [f64; 2], margin: f64) {
-        if let Some((ax, ay, cells)) = &mut self.grid {
-            match (ax.bin(p[0]), ay.bin(p[1])) {
-                (Ok(i), Ok(j)) => cells[j * ax.n + i].add(margin),
-                _ => self.outside += 1,
-            }
-            return;
-        }
-        self.first.push((p, margin));
-        if self.first.len() >= FIRST_PASS {
-            self.grid = Some(self.bin_all(0.1));
-            self.first = Vec::new();
-        }
-    }
-
-    fn bin_all(&self, pad: f64) -> (Axis, Axis, Vec<Cell>) {
-        let max = if self.dims == 1 { SWEEP_BINS_1D } else { SWEEP_BINS_2D };
-        let ax = Axis::over(self.first.iter().map(|q| q.0[0]), max, true, pad);
-        let ay = if self.dims == 1 {
-            Axis { lo: 0.0, hi: 1.0, n: 1 }
-        } else {
-            Axis::over(self.first.iter().map(|q| q.0[1]), max, true, pad)
-        };
-        let mut cells = vec![Cell::default(); ax.n * ay.n];
-        for (p, m) in &self.first {
-            let j = if self.dims == 1 { Ok(0) } else { ay.bin(p[1]) };
-            if let (Ok(i), Ok(j)) = (ax.bin(p[0]), j) {
-                cells[j * ax.n + i].add(*m);
-            }
-        }
-        (ax, ay, cells)
-    }
-
-    fn view(&self) -> (Axis, Axis, Vec<Cell>) {
-        match &self.grid {
-            Some((a, b, c)) => (*a, *b, c.clone()),
-            None => self.bin_all(0.0),
-        }
-    }
 }
 
 /// The campaign page, fed one flight at a time ([`push`](Self::push)) and
@@ -492,19 +227,66 @@ impl CampaignPlot {
         Ok(svg)
     }
 
-    fn scatter_panel(&self, area: &DrawingArea<SVGBackend, Shift>) -> Result<(), PlotError> {
+    /// The target (apoapsis, periapsis), km.
+    fn target_km(&self) -> Option<(f64, f64)> {
+        self.setup.target_m.map(|(a, p)| (a / 1000.0, p / 1000.0))
+    }
+
+    /// The scatter's ranges (apoapsis, periapsis), km: the binned grid's,
+    /// or the points' and the target's padded; each at least
+    /// [`SCATTER_MIN_SPAN_KM`] wide.
+    fn scatter_ranges(&self) -> ((f64, f64), (f64, f64)) {
         let s = &self.scatter;
-        let target = self.setup.target_m.map(|(a, p)| (a / 1000.0, p / 1000.0));
         let (xs, ys): (Vec<f64>, Vec<f64>) = match &s.grid {
             Some((ax, ay, _)) => (vec![ax.lo, ax.hi], vec![ay.lo, ay.hi]),
-            None => s.first.iter().map(|p| (p.0, p.1)).chain(target).unzip(),
+            None => s.first.iter().map(|p| (p.0, p.1)).chain(self.target_km()).unzip(),
         };
         let (x0, x1) = style::extent(xs);
         let (y0, y1) = style::extent(ys);
         let (x0, x1) = if s.grid.is_some() { (x0, x1) } else { style::padded(x0, x1, 0.06) };
         let (y0, y1) = if s.grid.is_some() { (y0, y1) } else { style::padded(y0, y1, 0.06) };
-        let (x0, x1) = at_least(x0, x1, SCATTER_MIN_SPAN_KM);
-        let (y0, y1) = at_least(y0, y1, SCATTER_MIN_SPAN_KM);
+        (at_least(x0, x1, SCATTER_MIN_SPAN_KM), at_least(y0, y1, SCATTER_MIN_SPAN_KM))
+    }
+
+    /// The corner of the scatter (over `ranges`) with the fewest flights
+    /// under it, where the legend goes.
+    fn scatter_legend_corner(&self, ranges: ((f64, f64), (f64, f64))) -> SeriesLabelPosition {
+        let s = &self.scatter;
+        let ((x0, x1), (y0, y1)) = ranges;
+        let corners = [
+            (SeriesLabelPosition::UpperLeft, (0.0, 0.45), (0.55, 1.0)),
+            (SeriesLabelPosition::LowerLeft, (0.0, 0.45), (0.0, 0.45)),
+            (SeriesLabelPosition::LowerRight, (0.55, 1.0), (0.0, 0.45)),
+            (SeriesLabelPosition::UpperRight, (0.55, 1.0), (0.55, 1.0)),
+        ];
+        let weight = |fx: (f64, f64), fy: (f64, f64)| -> u64 {
+            let inside = |x: f64, y: f64| {
+                let (u, v) = ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0));
+                (fx.0..=fx.1).contains(&u) && (fy.0..=fy.1).contains(&v)
+            };
+            match &s.grid {
+                None => s.first.iter().filter(|p| inside(p.0, p.1)).count() as u64,
+                Some((ax, ay, cells)) => (0..ay.n)
+                    .flat_map(|j| (0..ax.n).map(move |i| (i, j)))
+                    .filter(|&(i, j)| inside(ax.centre(i), ay.centre(j)))
+                    .map(|(i, j)| cells[j * ax.n + i].iter().map(|&n| u64::from(n)).sum::<u64>())
+                    .sum(),
+            }
+        };
+        let mut best = (u64::MAX, SeriesLabelPosition::UpperLeft);
+        for (pos, fx, fy) in corners {
+            let w = weight(fx, fy);
+            if w < best.0 {
+                best = (w, pos);
+            }
+        }
+        best.1
+    }
+
+    fn scatter_panel(&self, area: &DrawingArea<SVGBackend, Shift>) -> Result<(), PlotError> {
+        let s = &self.scatter;
+        let target = self.target_km();
+        let ((x0, x1), (y0, y1)) = self.scatter_ranges();
         let mut chart = ChartBuilder::on(area)
             .margin(14)
             .margin_right(28)
@@ -579,37 +361,10 @@ impl CampaignPlot {
                 .draw_series([EmptyElement::at((x0, y0))
                     + Text::new(note, (10, -6), anchored(style::TICK, HPos::Left, VPos::Bottom))])?;
         }
-        // The legend goes in the corner with the fewest flights under it.
-        let corners = [
-            (SeriesLabelPosition::UpperLeft, (0.0, 0.45), (0.55, 1.0)),
-            (SeriesLabelPosition::LowerLeft, (0.0, 0.45), (0.0, 0.45)),
-            (SeriesLabelPosition::LowerRight, (0.55, 1.0), (0.0, 0.45)),
-            (SeriesLabelPosition::UpperRight, (0.55, 1.0), (0.55, 1.0)),
-        ];
-        let weight = |fx: (f64, f64), fy: (f64, f64)| -> u64 {
-            let inside = |x: f64, y: f64| {
-                let (u, v) = ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0));
-                (fx.0..=fx.1).contains(&u) && (fy.0..=fy.1).contains(&v)
-            };
-            match &s.grid {
-                None => s.first.iter().filter(|p| inside(p.0, p.1)).count() as u64,
-                Some((ax, ay, cells)) => (0..ay.n)
-                    .flat_map(|j| (0..ax.n).map(move |i| (i, j)))
-                    .filter(|&(i, j)| inside(ax.centre(i), ay.centre(j)))
-                    .map(|(i, j)| cells[j * ax.n + i].iter().map(|&n| u64::from(n)).sum::<u64>())
-                    .sum(),
-            }
-        };
-        let mut best = (u64::MAX, SeriesLabelPosition::UpperLeft);
-        for (pos, fx, fy) in corners {
-            let w = weight(fx, fy);
-            if w < best.0 {
-                best = (w, pos);
-            }
-        }
+        let corner = self.scatter_legend_corner(((x0, x1), (y0, y1)));
         chart
             .configure_series_labels()
-            .position(best.1)
+            .position(corner)
             .label_font(text(style::TICK))
             .background_style(WHITE.mix(0.9))
             .border_style(GREY)
@@ -778,15 +533,6 @@ impl CampaignPlot {
         }
         Ok(())
     }
-}
-
-/// `lo..hi` widened about its middle to span at least `min`.
-fn at_least(lo: f64, hi: f64, min: f64) -> (f64, f64) {
-    if hi - lo >= min {
-        return (lo, hi);
-    }
-    let mid = 0.5 * (lo + hi);
-    (mid - 0.5 * min, mid + 0.5 * min)
 }
 
 /// "n below the range, n above, n <what>" for the values a picture does not show.
