@@ -2,12 +2,19 @@
 //! [`main`]; the fuzz target `cli_args` parses and resolves arbitrary
 //! argument lists through [`resolve_args`] without touching a file.
 //!
-//! A thin layer: it parses arguments, reads files, calls `ascent-core` and
-//! hands the results to a writer in `export`. Exit codes: 0 done, 2 bad input
-//! or usage, 141 stdout's reader went away (a broken pipe, quietly), 1
-//! anything else (a write error on stdout too, a closed stdout included).
-//! With `--json` (`--format json`), an error is one JSON object on stdout (see
-//! `export::json::ErrorObject`).
+//! A thin layer over `ascent-core`, in floors, each importing only the
+//! floors below it: this file (parse, dispatch, exit codes) → `command`
+//! (one module per command, none using another) → what several commands
+//! share (`fly`, `search`, `campaign`, `work`) → `resolve` (the raw flags
+//! of `args` checked once into one validated structure per command) →
+//! `args`, `input`, `units` and the writers of `export` (every result
+//! through `export::report`) → `output` (safe files and streams) →
+//! `message` (the leaf: bad input and the cut echo of a user's value).
+//!
+//! Exit codes: 0 done, 2 bad input or usage, 141 stdout's reader went away
+//! (a broken pipe, quietly), 1 anything else (a write error on stdout too,
+//! a closed stdout included). With `--json` (`--format json`), an error is
+//! one JSON object on stdout (see `export::json::ErrorObject`).
 
 mod args;
 mod campaign;
