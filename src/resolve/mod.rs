@@ -9,27 +9,31 @@
 //!
 //! [`resolve`] reads the inputs (the vehicle file, `montecarlo`'s
 //! dispersions file); [`check`] resolves what needs no file against a
-//! given vehicle (the fuzz target `cli_args`).
+//! given vehicle (the fuzz target `cli_args`). Its parts: `plan` (the
+//! output plan: `--json` and `--format` in one place) and `mission` (the
+//! flags applied to the file's mission).
+
+mod mission;
+mod plan;
+
+use mission::{flight_flags, mission_flags};
+pub use plan::{json_errors, Plan};
+use plan::{plan, Formats, BUDGET, MONTECARLO, PAYLOAD, SIMULATE, SWEEP, TUNE};
 
 use crate::args::{
-    BudgetArgs, CampaignArgs, Command, CutoffArg, FlightArgs, FormatArg, GuidanceArg, Integrator, MissionArgs,
-    MonteCarloArgs, PayloadArgs, SearchArgs, Shard, SweepArgs, UpperArgs, WorkArgs,
+    BudgetArgs, CampaignArgs, Command, FlightArgs, Integrator, MissionArgs, MonteCarloArgs, PayloadArgs, SearchArgs,
+    Shard, SweepArgs, WorkArgs,
 };
-use crate::export::report::Style;
 use crate::input::{self, Loaded, DISPERSIONS_FILE};
 use crate::message::{bad, bad_flag, cut_in, echo, BadInput};
 use anyhow::Result;
-use ascent_core::body::PRESETS;
 use ascent_core::estimate::budget::BudgetOptions;
 use ascent_core::integrate::Method;
-use ascent_core::mission::{
-    ClosedLoop, Cutoff, Guidance, KickTrigger, LaunchDirection, Mission, MissionError, Options, Target, Upper,
-};
+use ascent_core::mission::{Mission, MissionError, Options};
 use ascent_core::studies::batch::{self, load_dispersions, Axis, FieldPath, Grid, MonteCarlo, Variants};
 use ascent_core::studies::payload::PayloadOptions;
 use ascent_core::studies::tune::TuneOptions;
 use std::ops::Range;
-use std::path::{Path, PathBuf};
 
 /// A command line, resolved: what each command takes.
 pub enum Resolved {
@@ -45,44 +49,6 @@ pub enum Resolved {
     Tune(Search<TuneOptions>),
     /// `ascent payload`.
     Payload(Search<PayloadOptions>),
-}
-
-/// Where a command's result goes and in which form, from `--json`,
-/// `--format`, `-o`, `--plot` (and `--summary-json`).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Plan {
-    /// The format asked for, or the command's default.
-    pub format: FormatArg,
-    /// How the summary is written; `None`: the command writes no summary
-    /// (a sweep whose result is its CSV).
-    pub summary: Option<Style>,
-    /// The main output: `-o`, or stdout (`-`) where the format or the
-    /// command puts the rows there without `-o`.
-    pub output: Option<PathBuf>,
-    /// Whether [`Plan::output`] is stdout by the format or the command's
-    /// default rather than by `-o -`.
-    pub output_implied: bool,
-    /// `--plot`.
-    pub plot: Option<PathBuf>,
-    /// `montecarlo --summary-json`.
-    pub summary_json: Option<PathBuf>,
-}
-
-impl Plan {
-    /// How the summary is written (text for a command without one, which
-    /// does not ask).
-    pub fn style(&self) -> Style {
-        self.summary.unwrap_or(Style::Text)
-    }
-
-    /// Whether another output takes stdout: then the summary goes to stderr.
-    pub fn stdout_taken(&self) -> bool {
-        [&self.output, &self.plot, &self.summary_json].into_iter().any(|p| p.as_ref().is_some_and(|p| is_dash(p)))
-    }
-}
-
-fn is_dash(p: &Path) -> bool {
-    p.as_os_str() == "-"
 }
 
 /// The loaded vehicle, the mission as flown and the output plan.
@@ -195,116 +161,6 @@ pub struct Sweep {
     pub axes: Vec<Axis>,
 }
 
-/// What a command's format may be: the command's name, its default (CSV:
-/// the rows are the result, `sweep`), and whether it has rows to write as
-/// CSV at all.
-struct Formats {
-    command: &'static str,
-    default: FormatArg,
-    csv: bool,
-}
-
-const SIMULATE: Formats = Formats { command: "simulate", default: FormatArg::Text, csv: true };
-const BUDGET: Formats = Formats { command: "budget", default: FormatArg::Text, csv: false };
-const TUNE: Formats = Formats { command: "tune", default: FormatArg::Text, csv: false };
-const PAYLOAD: Formats = Formats { command: "payload", default: FormatArg::Text, csv: false };
-const SWEEP: Formats = Formats { command: "sweep", default: FormatArg::Csv, csv: true };
-const MONTECARLO: Formats = Formats { command: "montecarlo", default: FormatArg::Text, csv: true };
-
-fn format_name(f: FormatArg) -> &'static str {
-    match f {
-        FormatArg::Text => "text",
-        FormatArg::Json => "json",
-        FormatArg::Csv => "csv",
-    }
-}
-
-/// Whether errors are written as JSON: `--json` or `--format json`.
-pub fn json_errors(command: &Command) -> bool {
-    let m = match command {
-        Command::Simulate(a) => &a.flight.mission,
-        Command::Budget(a) => &a.mission,
-        Command::Sweep(a) => &a.campaign.mission,
-        Command::Montecarlo(a) => &a.campaign.mission,
-        Command::Tune(a) => &a.flight.mission,
-        Command::Payload(a) => &a.flight.mission,
-        Command::Completions { .. } | Command::Man => return false,
-    };
-    m.json || m.format == Some(FormatArg::Json)
-}
-
-/// The output plan: `--json` and `--format` in one place. `--json` is
-/// `--format json`; another `--format` beside it is refused. A format the
-/// command has no writer for is refused. CSV puts the rows on stdout, so it
-/// takes no `-o FILE` (save in a sweep, whose result the CSV is).
-fn plan(
-    m: &MissionArgs,
-    formats: &Formats,
-    output: Option<&PathBuf>,
-    plot: Option<&PathBuf>,
-    summary_json: Option<&PathBuf>,
-) -> Result<Plan> {
-    let format = match (m.json, m.format) {
-        (true, Some(f)) if f != FormatArg::Json => {
-            let f = format_name(f);
-            return bad_flag(
-                "--format",
-                f,
-                format!("--format {f} conflicts with --json (which is --format json): give one of them"),
-            );
-        }
-        (true, _) => FormatArg::Json,
-        (false, Some(f)) => f,
-        (false, None) => formats.default,
-    };
-    let command = formats.command;
-    if format == FormatArg::Csv && !formats.csv {
-        return bad_flag(
-            "--format",
-            "csv",
-            format!("--format csv: {command} has no rows to write as CSV; use --format text or --format json"),
-        );
-    }
-    let rows_are_result = formats.default == FormatArg::Csv;
-    let mut output_implied = false;
-    let output = match (format, output) {
-        (FormatArg::Csv, Some(p)) if !rows_are_result && !is_dash(p) => {
-            let shown = p.display().to_string();
-            return bad_flag(
-                "--output",
-                &shown,
-                format!(
-                    "--format csv writes the rows to stdout, and -o {} would take them: leave out one of them",
-                    echo(&shown)
-                ),
-            );
-        }
-        (FormatArg::Csv, None) => {
-            output_implied = true;
-            Some(PathBuf::from("-"))
-        }
-        (_, p) => p.cloned(),
-    };
-    if let Some(p) = plot {
-        if output_implied && is_dash(p) {
-            let why = if rows_are_result {
-                format!("{command} writes it there without -o")
-            } else {
-                "--format csv writes it there".to_string()
-            };
-            return bad_flag("--plot", "-", format!("--plot -: the CSV already goes to stdout ({why})"));
-        }
-    }
-    let summary = match format {
-        FormatArg::Json => Some(Style::Json),
-        FormatArg::Text => Some(Style::Text),
-        // The rows are the result; beside them a command with a summary
-        // writes its text (on stderr, stdout carrying the rows).
-        FormatArg::Csv => (!rows_are_result).then_some(Style::Text),
-    };
-    Ok(Plan { format, summary, output, output_implied, plot: plot.cloned(), summary_json: summary_json.cloned() })
-}
-
 /// Resolve a parsed command line: read its inputs and check every flag.
 /// `None` for the commands that take no vehicle (`completions`, `man`).
 pub fn resolve(command: &Command) -> Result<Option<Resolved>> {
@@ -372,159 +228,6 @@ fn validated(m: Mission, loaded: &Loaded) -> Result<Mission> {
         return bad(format!("{}: mission: {e}", loaded.source));
     }
     Ok(m)
-}
-
-/// The file's mission with the mission flags applied (not yet validated).
-fn mission_flags(a: &MissionArgs, loaded: &Loaded) -> Result<Mission> {
-    let f = &loaded.file;
-    let mut m = f.mission.clone();
-    let rotation = if a.rotation {
-        true
-    } else if a.no_rotation {
-        false
-    } else {
-        f.rotation
-    };
-    let name = a.body.clone().unwrap_or_else(|| f.body_name.clone());
-    match f.body(&name, rotation) {
-        Some(b) => m.body = b,
-        None => {
-            let mut known: Vec<String> = PRESETS.iter().map(|s| s.to_string()).collect();
-            if let Some(b) = &f.custom_body {
-                known.push(b.name.clone());
-            }
-            let known: Vec<String> = known.iter().map(echo).collect();
-            let message = format!("--body {}: unknown body (known: {})", echo(&name), known.join(", "));
-            return bad_flag("--body", &name, message);
-        }
-    }
-    if let Some(h) = a.target_altitude {
-        if a.target_apoapsis.is_some() || a.target_periapsis.is_some() {
-            return bad("--target-altitude cannot be combined with --target-apoapsis/--target-periapsis");
-        }
-        m.target = Target::circular(h);
-    }
-    if let Some(apo) = a.target_apoapsis {
-        m.target.apoapsis_altitude_m = apo;
-        if a.target_periapsis.is_none() && m.target.periapsis_altitude_m > apo {
-            m.target.periapsis_altitude_m = apo;
-        }
-    }
-    if let Some(p) = a.target_periapsis {
-        m.target.periapsis_altitude_m = p;
-    }
-    if a.drag {
-        m.drag = true;
-    } else if a.no_drag {
-        m.drag = false;
-    }
-    if let Some(lat) = a.latitude {
-        m.launch.latitude_rad = lat.to_radians();
-    }
-    if let Some(az) = a.azimuth {
-        if a.inclination.is_some() {
-            return bad("--azimuth cannot be combined with --inclination (the azimuth is solved from it)");
-        }
-        m.launch.azimuth_rad = az.to_radians();
-        // An azimuth on the command line replaces the file's inclination.
-        m.targeting.inclination_rad = None;
-    }
-    if let Some(i) = a.inclination {
-        m.targeting.inclination_rad = Some(i.to_radians());
-    }
-    if a.southerly {
-        m.targeting.direction = LaunchDirection::Southerly;
-    }
-    if let (Some(i), Err(e)) = (a.inclination, m.launch_azimuth()) {
-        let lat = m.launch.latitude_rad.to_degrees();
-        let message = if (0.0..=180.0).contains(&i) {
-            format!(
-                "--inclination {i:.2} deg cannot be reached by a direct launch from latitude {lat:.2} deg: \
-                 the inclination must be within {:.2} to {:.2} degrees",
-                lat.abs(),
-                180.0 - lat.abs()
-            )
-        } else {
-            format!("--inclination {i}: {}", e.reason())
-        };
-        return bad_flag("--inclination", i, message);
-    }
-    Ok(m)
-}
-
-/// The vacuum-phase guidance flags applied to `m`.
-fn upper_flags(a: &UpperArgs, m: &mut Mission) -> Result<()> {
-    match a.upper.as_deref() {
-        Some("seed") => {
-            if a.engage_altitude.is_some() {
-                return bad("--engage-altitude needs --upper closed-loop");
-            }
-            m.targeting.upper = Upper::Seed;
-        }
-        Some(_) if !matches!(m.targeting.upper, Upper::ClosedLoop(_)) => {
-            m.targeting.upper = Upper::ClosedLoop(ClosedLoop::default());
-        }
-        _ => {}
-    }
-    if a.coast {
-        match &mut m.targeting.upper {
-            Upper::ClosedLoop(c) => c.coast = true,
-            Upper::Seed => return bad("--coast needs --upper closed-loop"),
-        }
-    }
-    if let Some(h) = a.engage_altitude {
-        match &mut m.targeting.upper {
-            Upper::ClosedLoop(c) => c.engage_altitude_m = Some(h),
-            Upper::Seed => return bad("--engage-altitude needs --upper closed-loop"),
-        }
-    }
-    Ok(())
-}
-
-/// The flight flags (guidance, upper stage, cut-off, throttle) applied to `m`.
-fn flight_flags(a: &FlightArgs, m: &mut Mission) -> Result<()> {
-    match a.guidance {
-        Some(GuidanceArg::Exponential) if !matches!(m.guidance, Guidance::Exponential { .. }) => {
-            m.guidance = Guidance::default();
-        }
-        Some(GuidanceArg::GravityTurn) if !matches!(m.guidance, Guidance::GravityTurn { .. }) => {
-            m.guidance = Guidance::GravityTurn { trigger: KickTrigger::Speed(50.0), kick_angle_rad: 5f64.to_radians() };
-        }
-        _ => {}
-    }
-    if let Some(tau) = a.tau {
-        match &mut m.guidance {
-            Guidance::Exponential { tau_s } => *tau_s = tau,
-            _ => return bad("--tau applies to the exponential program (add --guidance exponential)"),
-        }
-    }
-    if a.kick_speed.is_some() || a.kick_angle.is_some() {
-        match &mut m.guidance {
-            Guidance::GravityTurn { trigger, kick_angle_rad } => {
-                if let Some(v) = a.kick_speed {
-                    *trigger = KickTrigger::Speed(v);
-                }
-                if let Some(a) = a.kick_angle {
-                    *kick_angle_rad = a.to_radians();
-                }
-            }
-            _ => return bad("--kick-speed/--kick-angle apply to the gravity turn (add --guidance gravity-turn)"),
-        }
-    }
-    upper_flags(&a.upper, m)?;
-    if let Some(c) = a.cutoff {
-        m.cutoff = match c {
-            CutoffArg::Keplerian => Cutoff::Keplerian,
-            CutoffArg::FlatField => Cutoff::FlatField,
-        };
-    }
-    if let Some(g) = a.max_accel {
-        m.throttle.max_acceleration_g = Some(g);
-    }
-    if let Some(q) = a.max_q {
-        m.throttle.max_dynamic_pressure_pa = Some(q);
-    }
-    Ok(())
 }
 
 /// The solver of `--integrator`, `--rtol`, `--step`, `--sample-interval`,
