@@ -160,7 +160,7 @@ def main():
               "`tests/cli/errors.rs` checks for both commands that stderr is exactly "
               "`error: FILE: MESSAGE`, the exit code is 2, stdout is empty and no file is written.")
     md.append("- **A vehicle too heavy to lift off** is an outcome (`no-lift-off`, exit 0), not an error.")
-    md.append("- **Outputs** are written to a temporary file and renamed (`src/output.rs`); a closed stdout "
+    md.append("- **Outputs** are written to a temporary file and renamed (`src/output/`); a closed stdout "
               "pipe exits quietly (`simulate::a_closed_pipe_is_not_an_error`).")
     md.append(f"- **Property tests** (`crates/ascent-core/tests/properties.rs`, proptest): {', '.join(prop_tests)}. "
               f"Result: {'; '.join(prop_result) or 'not run'}.")

@@ -25,3 +25,29 @@ pub fn run(resolved: &Resolved) -> Result<()> {
         Resolved::Payload(r) => payload::run(r),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    /// Each command's source, by name.
+    const SOURCES: [(&str, &str); 6] = [
+        ("budget", include_str!("budget.rs")),
+        ("montecarlo", include_str!("montecarlo.rs")),
+        ("payload", include_str!("payload.rs")),
+        ("simulate", include_str!("simulate.rs")),
+        ("sweep", include_str!("sweep.rs")),
+        ("tune", include_str!("tune.rs")),
+    ];
+
+    #[test]
+    fn no_command_uses_another() {
+        for (name, text) in SOURCES {
+            for (other, _) in SOURCES {
+                for path in [format!("crate::command::{other}"), format!("super::{other}")] {
+                    assert!(!text.contains(&path), "command/{name}.rs uses {path}: share through the floors below");
+                }
+            }
+            assert!(!text.contains("use super::"), "command/{name}.rs reaches into command/");
+            assert!(!text.contains("crate::args::"), "command/{name}.rs reads raw flags: take the resolved structure");
+        }
+    }
+}

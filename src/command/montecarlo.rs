@@ -9,13 +9,13 @@ use crate::export::campaign::CampaignSummary;
 use crate::export::report::{self, MonteCarloReport, Style};
 use crate::fly::print_summary;
 use crate::output;
-use crate::resolve::Campaign;
+use crate::resolve::Dispersed;
 use anyhow::{Context, Result};
-use ascent_core::studies::batch::MonteCarlo;
 use std::io::Write;
 
 /// Run `ascent montecarlo`.
-pub fn run(c: &Campaign<MonteCarlo>) -> Result<()> {
+pub fn run(r: &Dispersed) -> Result<()> {
+    let c = &r.campaign;
     let plan = &c.setup.plan;
     // Every output claimed (checked against the inputs and each other)
     // before any is created; the JSON summary's opened before any flight.
@@ -29,7 +29,7 @@ pub fn run(c: &Campaign<MonteCarlo>) -> Result<()> {
     };
     let mut summary = CampaignSummary::default();
     let range = fly(c, plot::Campaign::MonteCarlo, &mut |row| summary.observe(row)).context("Monte Carlo failed")?;
-    let r = MonteCarloReport { summary: &summary, source: &c.setup.loaded.source, seed: c.seed, range };
+    let r = MonteCarloReport { summary: &summary, source: &c.setup.loaded.source, seed: r.seed, range };
     if let Some(mut out) = json_out {
         let shown = out.path().display().to_string();
         let text = report::render(&r, Style::Json)?;

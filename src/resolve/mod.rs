@@ -44,7 +44,7 @@ pub enum Resolved {
     /// `ascent sweep`.
     Sweep(Sweep),
     /// `ascent montecarlo`.
-    MonteCarlo(Campaign<MonteCarlo>),
+    MonteCarlo(Dispersed),
     /// `ascent tune`.
     Tune(Search<TuneOptions>),
     /// `ascent payload`.
@@ -137,8 +137,6 @@ pub struct Campaign<V> {
     pub threads: usize,
     /// `--dry-run`, `--quiet`.
     pub work: WorkArgs,
-    /// `montecarlo --seed` (0 for a sweep: not shown).
-    pub seed: u64,
 }
 
 impl<V: Variants> Campaign<V> {
@@ -151,6 +149,14 @@ impl<V: Variants> Campaign<V> {
             None => 0..total,
         }
     }
+}
+
+/// `ascent montecarlo`: the campaign over its dispersed draws, and their seed.
+pub struct Dispersed {
+    /// The campaign.
+    pub campaign: Campaign<MonteCarlo>,
+    /// `--seed`.
+    pub seed: u64,
 }
 
 /// `ascent sweep`: the campaign over its grid, and the grid's axes.
@@ -360,10 +366,10 @@ fn plan_of_campaign(c: &CampaignArgs, formats: &Formats, mc: &MonteCarloArgs) ->
     plan(&c.mission, formats, c.output.as_ref(), c.plot.as_ref(), mc.summary_json.as_ref())
 }
 
-fn campaign<V>(c: &CampaignArgs, setup: Setup, variants: V, seed: u64) -> Result<Campaign<V>> {
+fn campaign<V>(c: &CampaignArgs, setup: Setup, variants: V) -> Result<Campaign<V>> {
     let options = campaign_options(c)?;
     let threads = c.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    Ok(Campaign { setup, variants, options, shard: c.shard, threads, work: c.work, seed })
+    Ok(Campaign { setup, variants, options, shard: c.shard, threads, work: c.work })
 }
 
 fn sweep(a: &SweepArgs, source: Source<'_>) -> Result<Sweep> {
@@ -386,7 +392,7 @@ fn sweep(a: &SweepArgs, source: Source<'_>) -> Result<Sweep> {
         value: Some(echo(a.vary.join(" "))),
         ..BadInput::default()
     })?;
-    Ok(Sweep { campaign: campaign(c, setup, grid, 0)?, axes })
+    Ok(Sweep { campaign: campaign(c, setup, grid)?, axes })
 }
 
 /// Parse one `--vary` against the vehicle and mission.
@@ -419,7 +425,7 @@ fn parse_vary(text: &str, loaded: &Loaded, mission: &Mission) -> Result<(FieldPa
     Ok((field, Axis { start, stop, n }))
 }
 
-fn montecarlo(a: &MonteCarloArgs) -> Result<Campaign<MonteCarlo>> {
+fn montecarlo(a: &MonteCarloArgs) -> Result<Dispersed> {
     let c = &a.campaign;
     let plan = plan_of_campaign(c, &MONTECARLO, a)?;
     input::one_stdin(&[("VEHICLE", c.mission.vehicle.as_deref()), ("--dispersions", Some(&a.dispersions))])?;
@@ -439,5 +445,5 @@ fn montecarlo(a: &MonteCarloArgs) -> Result<Campaign<MonteCarlo>> {
     })?;
     let mc = MonteCarlo::new(dispersions, a.seed, a.flights)
         .map_err(|e| BadInput { message: e.to_string(), ..BadInput::default() })?;
-    campaign(c, setup, mc, a.seed)
+    Ok(Dispersed { campaign: campaign(c, setup, mc)?, seed: a.seed })
 }
