@@ -5,16 +5,17 @@
 use crate::export::report::{self, BudgetReport, SplitReport};
 use crate::message::{bad, bad_flag};
 use crate::output;
-use crate::resolve::Budget;
+use crate::resolve::{Budget, Budgeted};
 use anyhow::Result;
 use ascent_core::estimate::budget::{self, FiniteThrustBurn, ImpulsiveBurn};
 use ascent_core::estimate::EstimateError;
 
 /// Run `ascent budget`.
 pub fn run(r: &Budget) -> Result<()> {
-    let text = match r {
-        Budget::Split { loaded, plan, dv } => {
-            let (vehicle, dv) = (&loaded.file.vehicle, *dv);
+    let (loaded, vehicle) = (&r.loaded, &r.loaded.file.vehicle);
+    let text = match &r.what {
+        Budgeted::Split(dv) => {
+            let dv = *dv;
             let split = match budget::split_for_dv(vehicle, dv) {
                 Ok(s) => s,
                 Err(EstimateError::BeyondLimit { limit, .. }) => {
@@ -32,12 +33,10 @@ pub fn run(r: &Budget) -> Result<()> {
                 }
                 Err(e) => return bad(format!("{}: --dv: {e}", loaded.source)),
             };
-            let r = SplitReport { source: &loaded.source, vehicle: &vehicle.name, split: &split };
-            report::render(&r, plan.style())?
+            let split = SplitReport { source: &loaded.source, vehicle: &vehicle.name, split: &split };
+            report::render(&split, r.plan.style())?
         }
-        Budget::Target { setup, options } => {
-            let (loaded, mission) = (&setup.loaded, &setup.mission);
-            let vehicle = &loaded.file.vehicle;
+        Budgeted::Target { mission, options } => {
             let b = match budget::budget(vehicle, mission, options) {
                 Ok(b) => b,
                 Err(e @ EstimateError::NoConvergence { .. }) => anyhow::bail!("budget: {e}"),
@@ -53,14 +52,14 @@ pub fn run(r: &Budget) -> Result<()> {
                 Err(e) => return bad(format!("{}: budget: {e}", loaded.source)),
             };
             let burn_label = |f: &FiniteThrustBurn| short_burn(f.kind).to_string();
-            let r = BudgetReport {
+            let budget = BudgetReport {
                 source: &loaded.source,
                 stages: vehicle.stages.len(),
                 mission,
                 budget: &b,
                 burn_label: &burn_label,
             };
-            report::render(&r, setup.plan.style())?
+            report::render(&budget, r.plan.style())?
         }
     };
     output::write_stdout(text.as_bytes())

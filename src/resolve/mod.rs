@@ -103,21 +103,25 @@ pub struct Search<O> {
     pub work: WorkArgs,
 }
 
-/// `ascent budget`: a target's budget, or the split of a given Δv.
-pub enum Budget {
-    /// `--dv`: split this Δv between the stages.
-    Split {
-        /// The vehicle file.
-        loaded: Loaded,
-        /// Where the result goes.
-        plan: Plan,
-        /// `--dv`, m/s.
-        dv: f64,
-    },
+/// `ascent budget`: the vehicle, the plan, and what is budgeted.
+pub struct Budget {
+    /// The vehicle file.
+    pub loaded: Loaded,
+    /// Where the result goes.
+    pub plan: Plan,
+    /// A target's budget, or the split of a given Δv.
+    pub what: Budgeted,
+}
+
+/// What `ascent budget` budgets.
+pub enum Budgeted {
+    /// `--dv`: split this Δv (m/s) between the stages.
+    Split(f64),
     /// The budget of the mission's target.
     Target {
-        /// Vehicle, mission, plan.
-        setup: Setup,
+        /// The file's mission with every flag applied, validated (boxed:
+        /// a mission is large beside a Δv).
+        mission: Box<Mission>,
         /// `--transfer-to`, `--inclination`.
         options: BudgetOptions,
     },
@@ -343,14 +347,14 @@ fn budget(a: &BudgetArgs, source: Source<'_>) -> Result<Budget> {
         {
             return bad("--dv replaces the target: leave out --target-*, --transfer-to and --inclination");
         }
-        return Ok(Budget::Split { loaded, plan, dv });
+        return Ok(Budget { loaded, plan, what: Budgeted::Split(dv) });
     }
     let mission = validated(mission_flags(&a.mission, &loaded)?, &loaded)?;
     let options = BudgetOptions {
         transfer_to_altitude_m: a.transfer_to,
         inclination_rad: a.mission.inclination.map(f64::to_radians),
     };
-    Ok(Budget::Target { setup: Setup { loaded, mission, plan }, options })
+    Ok(Budget { loaded, plan, what: Budgeted::Target { mission: Box::new(mission), options } })
 }
 
 /// The campaign's solver options (telemetry off), validated.
