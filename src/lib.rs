@@ -43,7 +43,7 @@ pub fn command() -> clap::Command {
 }
 
 /// Parse an argument list (without the program's name) as the command line
-/// does, then resolve what needs no file ([`resolve::check`]): the output
+/// does, then resolve what needs no file (`resolve::check`): the output
 /// plan, the mission flags against the embedded default vehicle (a vehicle
 /// path named on the line is not read), the flight, search and campaign
 /// settings. Nothing is read, written or flown. `Err` is the message the

@@ -1,6 +1,7 @@
 //! Campaign outputs (`ascent sweep`, `ascent montecarlo`): the per-flight
 //! CSV, streamed row by row from the core's [`CampaignRow`]s, the Monte
-//! Carlo summary (text and JSON), and the progress bar.
+//! Carlo and sweep summaries (text and JSON), the progress bar and the work
+//! estimate's text.
 //!
 //! The CSV's columns are a contract (add, never rename): `index`, one column
 //! per varied or dispersed field (its key path, in the key's unit),

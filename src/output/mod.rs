@@ -431,7 +431,7 @@ fn forget_temp(tmp: &Path, remove: bool) {
 
 /// Point closed standard descriptors (fds 0, 1, 2) at `/dev/null`, noting
 /// which were closed, so that no file opened later becomes one of them. The
-/// binary runs it before `main`; [`init`] runs it again (idempotent).
+/// binary runs it before `main`; `init` (first thing in `main`) runs it again (idempotent).
 pub extern "C" fn standard_fds() {
     sys::standard_fds();
 }

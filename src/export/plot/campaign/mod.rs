@@ -8,7 +8,8 @@
 //! Memory is flat in the number of flights: each picture keeps the first
 //! [`FIRST_PASS`] values as they are, then fixes its range from them and
 //! bins everything after to a fixed grid (values beyond the range are
-//! counted and said on the page, never dropped silently).
+//! counted and said on the page, never dropped silently): the binned data
+//! are in `bins`, the panels here.
 
 mod bins;
 
