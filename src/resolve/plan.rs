@@ -20,9 +20,6 @@ pub struct Plan {
     /// The main output: `-o`, or stdout (`-`) where the format or the
     /// command puts the rows there without `-o`.
     pub output: Option<PathBuf>,
-    /// Whether [`Plan::output`] is stdout by the format or the command's
-    /// default rather than by `-o -`.
-    pub output_implied: bool,
     /// `--plot`.
     pub plot: Option<PathBuf>,
     /// `montecarlo --summary-json`.
@@ -153,5 +150,69 @@ pub(super) fn plan(
         // writes its text (on stderr, stdout carrying the rows).
         FormatArg::Csv => (!rows_are_result).then_some(Style::Text),
     };
-    Ok(Plan { format, summary, output, output_implied, plot: plot.cloned(), summary_json: summary_json.cloned() })
+    Ok(Plan { format, summary, output, plot: plot.cloned(), summary_json: summary_json.cloned() })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        mission: MissionArgs,
+    }
+
+    /// The plan of `args` for a command of `formats`, with `-o` `output`.
+    fn plan_of(formats: &Formats, args: &[&str], output: Option<&str>) -> Result<Plan> {
+        let m = Cli::try_parse_from([&["ascent"][..], args].concat()).unwrap().mission;
+        plan(&m, formats, output.map(PathBuf::from).as_ref(), None, None)
+    }
+
+    fn refusal(r: Result<Plan>) -> String {
+        let e = r.expect_err("refused");
+        let b = e.downcast_ref::<crate::message::BadInput>().expect("exit 2");
+        assert_eq!(b.field.as_deref(), Some("--format"));
+        b.message.clone()
+    }
+
+    #[test]
+    fn json_is_format_json_and_the_default_is_the_commands() {
+        for f in [&SIMULATE, &BUDGET, &TUNE, &PAYLOAD, &SWEEP, &MONTECARLO] {
+            let json = plan_of(f, &["--json"], None).unwrap();
+            assert_eq!(json, plan_of(f, &["--format", "json"], None).unwrap(), "{}", f.command);
+            assert_eq!(json, plan_of(f, &["--json", "--format=json"], None).unwrap(), "{}", f.command);
+            assert_eq!(json.summary, Some(Style::Json));
+            assert_eq!(plan_of(f, &[], None).unwrap().format, f.default, "{}", f.command);
+        }
+        // A sweep's default: the rows on stdout, no summary.
+        let sweep = plan_of(&SWEEP, &[], None).unwrap();
+        assert_eq!((sweep.summary, sweep.output.as_deref()), (None, Some(Path::new("-"))));
+        // With a summary its rows go to -o only.
+        assert_eq!(plan_of(&SWEEP, &["--format", "text"], None).unwrap().output, None);
+    }
+
+    #[test]
+    fn conflicts_and_formats_without_a_writer_are_refused() {
+        let m = refusal(plan_of(&SIMULATE, &["--json", "--format", "text"], None));
+        assert!(m.contains("--format text conflicts with --json"), "{m}");
+        for f in [&BUDGET, &TUNE, &PAYLOAD] {
+            let m = refusal(plan_of(f, &["--format", "csv"], None));
+            assert!(m.starts_with(&format!("--format csv: {} has no rows", f.command)), "{m}");
+        }
+        let e = plan_of(&MONTECARLO, &["--format", "csv"], Some("rows.csv")).expect_err("two places for the rows");
+        assert!(e.to_string().contains("--format csv writes the rows to stdout"), "{e}");
+        // `-o -` beside it says the same thing twice; a sweep's -o FILE is its CSV's place.
+        assert!(plan_of(&MONTECARLO, &["--format", "csv"], Some("-")).is_ok());
+        assert_eq!(plan_of(&SWEEP, &["--format", "csv"], Some("r.csv")).unwrap().output, Some("r.csv".into()));
+    }
+
+    #[test]
+    fn csv_beside_a_summary_sends_the_summary_to_stderr() {
+        let p = plan_of(&MONTECARLO, &["--format", "csv"], None).unwrap();
+        assert_eq!((p.summary, p.stdout_taken()), (Some(Style::Text), true));
+        let p = plan_of(&SIMULATE, &[], None).unwrap();
+        assert_eq!((p.summary, p.stdout_taken()), (Some(Style::Text), false));
+    }
 }
