@@ -196,8 +196,8 @@ pub fn check(command: &Command, embedded: &Loaded) -> Result<()> {
         Command::Sweep(a) => sweep(a, Some(&given)).map(drop),
         Command::Montecarlo(a) => {
             let c = &a.campaign;
-            let setup = setup(&c.mission, plan_of_campaign(c, &MONTECARLO, a)?, Some(&given))?;
-            campaign_options(c).map(|_| drop(setup))
+            setup(&c.mission, plan_of_campaign(c, &MONTECARLO, a)?, Some(&given))?;
+            campaign_options(c).map(drop)
         }
         Command::Tune(a) => tune(&a.flight, &a.search, Some(&given)).map(drop),
         Command::Payload(a) => payload(a, Some(&given)).map(drop),
