@@ -11,15 +11,13 @@
 //! by atol + rtol·max(|y₀|, |y₁|), which behaves like an order-8 estimate
 //! (exponent 1/8 in the step control).
 //!
-//! Events, kinks and the observer work as in `dopri5.rs`, on the order-7
-//! interpolant.
+//! A tableau of the embedded driver in `embedded.rs`: events, kinks and the
+//! observer work as for `dopri5.rs`, on the order-7 interpolant.
 
-use super::control::Controller;
-use super::dense::{Interpolant, ROWS};
+use super::dense::Interpolant;
 use super::dop853_coefficients::{A, C, D, E3, E5, STAGES, STAGES_DENSE};
-use super::dopri5::{initial_step, validate};
-use super::events::{finish_step, EventState, LazyDense, Next};
-use super::{all_finite, Dense, IntegrateError, Observer, Problem, Settings, Stats, Stop};
+use super::embedded::Tableau;
+use super::{Dense, Problem, Settings, Stats};
 
 /// y + h·Σ_{j<s} a_sj·k_j into `out` (the stage's argument).
 #[inline]
@@ -61,126 +59,106 @@ fn error_norm<const N: usize>(
     h.abs() * e5 / (deno * N as f64).sqrt()
 }
 
-pub(super) fn dop853<const N: usize, P: Problem<N>>(
-    p: &P,
-    t0: f64,
-    y0: &[f64; N],
-    t_end: f64,
-    s: &Settings<N>,
-    stats: &mut Stats,
-    observer: &mut dyn Observer<N>,
-) -> Result<Stop<N>, IntegrateError> {
-    validate(s)?;
-    let mut t = t0;
-    let mut y = *y0;
-    let mut k = [[0.0; N]; STAGES_DENSE];
-    p.rhs(t, &y, &mut k[0]);
-    stats.rhs_evaluations += 1;
-    let mut ev = EventState::new(p, t, &y, &k[0], super::event_time_tolerance(s.rtol), stats);
-    let mut h = if s.initial_step_s > 0.0 {
-        s.initial_step_s.min(s.max_step_s)
-    } else {
-        initial_step(p, t, t_end - t, &y, &k[0], s, stats, 8.0)
-    };
+/// The DOP853 tableau.
+pub(super) struct Dop853;
+
+/// The stages of a step, the FSAL one and the dense output's three extra
+/// ones, and the scratch space of a stage argument.
+pub(super) struct Stages<const N: usize> {
+    k: [[f64; N]; STAGES_DENSE],
+    yt: [f64; N],
+}
+
+impl<const N: usize> Tableau<N> for Dop853 {
+    const ORDER: f64 = 8.0;
     // Hairer's DOP853 bounds: the step may shrink to a sixth or grow threefold.
-    let mut control = Controller::new(8.0, 1.0 / 6.0, 3.0);
-    let mut yt = [0.0; N];
-    let mut y1 = [0.0; N];
-    let mut steps: u64 = 0;
-    let mut redo = 0u32;
-    let mut dense_buffer = Dense { t0: t, h: 0.0, t_stop: t, kind: Interpolant::Dop853, c: [[0.0; N]; ROWS] };
-    loop {
-        if steps >= s.max_steps {
-            return Err(IntegrateError::TooManySteps { t_s: t, max_steps: s.max_steps });
-        }
-        steps += 1;
-        let last = t + h * 1.0001 >= t_end;
-        if last {
-            h = t_end - t;
-        }
-        if h <= 8.0 * f64::EPSILON * t.abs().max(1.0) && !last {
-            return Err(IntegrateError::StepSizeUnderflow { t_s: t });
-        }
-        let t_new = if last { t_end } else { t + h };
+    const MIN_FACTOR: f64 = 1.0 / 6.0;
+    const MAX_FACTOR: f64 = 3.0;
+    const KIND: Interpolant = Interpolant::Dop853;
+    type Stages = Stages<N>;
+
+    fn stages() -> Stages<N> {
+        Stages { k: [[0.0; N]; STAGES_DENSE], yt: [0.0; N] }
+    }
+
+    #[inline(always)]
+    fn first(k: &Stages<N>) -> &[f64; N] {
+        &k.k[0]
+    }
+
+    #[inline(always)]
+    fn first_mut(k: &mut Stages<N>) -> &mut [f64; N] {
+        &mut k.k[0]
+    }
+
+    #[inline(always)]
+    fn trial<P: Problem<N>>(
+        p: &P,
+        (t, h, t_new): (f64, f64, f64),
+        y: &[f64; N],
+        k: &mut Stages<N>,
+        y1: &mut [f64; N],
+        _: &mut [f64; N],
+        s: &Settings<N>,
+        stats: &mut Stats,
+    ) -> f64 {
+        let (k, yt) = (&mut k.k, &mut k.yt);
         for st in 1..STAGES {
-            stage_argument(&y, h, &k, st, &mut yt);
+            stage_argument(y, h, k, st, yt);
             let ts = if st == STAGES - 1 { t_new } else { t + C[st] * h };
-            p.rhs(ts, &yt, &mut k[st]);
+            p.rhs(ts, yt, &mut k[st]);
         }
         // The order-8 solution (row 12 of A holds its weights).
-        stage_argument(&y, h, &k, STAGES, &mut y1);
+        stage_argument(y, h, k, STAGES, y1);
         stats.rhs_evaluations += STAGES as u64 - 1;
-        let en = error_norm(&y, &y1, &k, h, s.rtol, &s.atol);
-        if !en.is_finite() || !all_finite(&y1) {
-            stats.rejected_steps += 1;
-            h = control.failed(h);
-            if h <= 8.0 * f64::EPSILON * t.abs().max(1.0) {
-                return Err(IntegrateError::NonFinite { t_s: t });
-            }
-            continue;
-        }
-        if en > 1.0 {
-            stats.rejected_steps += 1;
-            h = control.rejected(h, en);
-            continue;
-        }
-        stats.accepted_steps += 1;
-        // The FSAL stage (the next step's first); the three extra stages of
-        // the dense output only if an event or the observer needs it.
-        let mut f_new = [0.0; N];
-        p.rhs(t_new, &y1, &mut f_new);
-        k[STAGES] = f_new;
+        error_norm(y, y1, k, h, s.rtol, &s.atol)
+    }
+
+    #[inline(always)]
+    fn fsal<P: Problem<N>>(p: &P, t_new: f64, y1: &[f64; N], k: &mut Stages<N>, f1: &mut [f64; N], stats: &mut Stats) {
+        p.rhs(t_new, y1, f1);
+        k.k[STAGES] = *f1;
         stats.rhs_evaluations += 1;
-        let h_next = control.accepted(h, en).min(s.max_step_s);
-        let (ya, yb, kk) = (&y, &y1, &mut k);
-        let mut complete = |dense: &mut Dense<N>, stats: &mut Stats| {
-            let mut yt = [0.0; N];
-            for st in STAGES + 1..STAGES_DENSE {
-                stage_argument(ya, h, kk, st, &mut yt);
-                p.rhs(t + C[st] * h, &yt, &mut kk[st]);
-            }
-            stats.rhs_evaluations += (STAGES_DENSE - STAGES - 1) as u64;
-            for i in 0..N {
-                let dy = yb[i] - ya[i];
-                let bspl = h * kk[0][i] - dy;
-                dense.c[0][i] = ya[i];
-                dense.c[1][i] = dy;
-                dense.c[2][i] = bspl;
-                dense.c[3][i] = dy - h * kk[STAGES][i] - bspl;
-                for (r, d) in D.iter().enumerate() {
-                    let mut acc = 0.0;
-                    for j in 0..STAGES_DENSE {
-                        acc += d[j] * kk[j][i];
-                    }
-                    dense.c[4 + r][i] = h * acc;
+    }
+
+    /// The three extra stages of the order-7 interpolant, then its rows.
+    #[inline(always)]
+    fn complete<P: Problem<N>>(
+        p: &P,
+        (t, h): (f64, f64),
+        ya: &[f64; N],
+        yb: &[f64; N],
+        _: &[f64; N],
+        k: &mut Stages<N>,
+        dense: &mut Dense<N>,
+        stats: &mut Stats,
+    ) {
+        let kk = &mut k.k;
+        let mut yt = [0.0; N];
+        for st in STAGES + 1..STAGES_DENSE {
+            stage_argument(ya, h, kk, st, &mut yt);
+            p.rhs(t + C[st] * h, &yt, &mut kk[st]);
+        }
+        stats.rhs_evaluations += (STAGES_DENSE - STAGES - 1) as u64;
+        for i in 0..N {
+            let dy = yb[i] - ya[i];
+            let bspl = h * kk[0][i] - dy;
+            dense.c[0][i] = ya[i];
+            dense.c[1][i] = dy;
+            dense.c[2][i] = bspl;
+            dense.c[3][i] = dy - h * kk[STAGES][i] - bspl;
+            for (r, d) in D.iter().enumerate() {
+                let mut acc = 0.0;
+                for j in 0..STAGES_DENSE {
+                    acc += d[j] * kk[j][i];
                 }
+                dense.c[4 + r][i] = h * acc;
             }
-        };
-        let mut dense = LazyDense::new(&mut dense_buffer, (t, h, t_new), Interpolant::Dop853, &mut complete);
-        match finish_step(
-            p,
-            &mut ev,
-            &mut dense,
-            (&y1, &f_new),
-            (t, h, h_next),
-            &mut redo,
-            &mut control,
-            stats,
-            observer,
-        )? {
-            Next::Redo(short) => {
-                h = short;
-                continue;
-            }
-            Next::Stop(stop) => return Ok(stop),
-            Next::Advance => {}
         }
-        t = t_new;
-        y = y1;
-        k[0] = f_new;
-        if last {
-            return Ok(Stop { t, y, event: None, next_step_s: h_next });
-        }
-        h = h_next;
+    }
+
+    #[inline(always)]
+    fn advance(k: &mut Stages<N>, f1: &[f64; N]) {
+        k.k[0] = *f1;
     }
 }

@@ -31,6 +31,7 @@ mod dense;
 mod dop853;
 mod dop853_coefficients;
 mod dopri5;
+mod embedded;
 mod events;
 mod rk4;
 
@@ -342,8 +343,12 @@ pub fn solve_observed<const N: usize, P: Problem<N>>(
         return Ok(Stop { t: t0, y: *y0, event: None, next_step_s: settings.initial_step_s });
     }
     match settings.method {
-        Method::DormandPrince45 => dopri5::dopri5(problem, t0, y0, t_end, settings, stats, observer),
-        Method::DormandPrince853 => dop853::dop853(problem, t0, y0, t_end, settings, stats, observer),
+        Method::DormandPrince45 => {
+            embedded::solve_embedded::<dopri5::Dopri5, N, P>(problem, t0, y0, t_end, settings, stats, observer)
+        }
+        Method::DormandPrince853 => {
+            embedded::solve_embedded::<dop853::Dop853, N, P>(problem, t0, y0, t_end, settings, stats, observer)
+        }
         Method::Rk4 { step_s } => {
             if !(step_s.is_finite() && step_s > 0.0) {
                 return Err(IntegrateError::BadSettings { what: "rk4 step_s", value: step_s });
