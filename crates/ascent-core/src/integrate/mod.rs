@@ -19,9 +19,11 @@
 //! located before it, and the earliest wins. A problem may have any number
 //! of event functions.
 //!
-//! This file holds the interface: the [`Problem`] trait, [`Settings`],
-//! [`Stats`], [`Stop`], [`IntegrateError`] and [`solve`]; the interpolant
-//! [`Dense`] is in `dense.rs`.
+//! This file holds [`solve`] and the event-time tolerance; the interface a
+//! caller implements ([`Problem`], [`Observer`]) is in `problem.rs`, what
+//! goes in and comes out ([`Method`], [`Settings`], [`Stats`], [`Stop`],
+//! [`IntegrateError`]) in `settings.rs`, the interpolant [`Dense`] in
+//! `dense.rs`, the one adaptive driver in `embedded.rs`.
 //!
 //! States are fixed-size arrays `[f64; N]`; the only allocation is the event
 //! bookkeeping, sized once per [`solve`] call from [`Problem::event_count`].
@@ -33,13 +35,14 @@ mod dop853_coefficients;
 mod dopri5;
 mod embedded;
 mod events;
+mod problem;
 mod rk4;
+mod settings;
 
 pub use dense::Dense;
+pub use problem::{Direction, Observer, Problem, Unobserved};
 pub use rk4::RK4_STABILITY_LIMIT;
-
-use serde::Serialize;
-use thiserror::Error;
+pub use settings::{IntegrateError, Method, Settings, Stats, Stop};
 
 /// The old cap on event functions per problem. The integrator no longer has
 /// a cap: it sizes its event bookkeeping from [`Problem::event_count`].
@@ -61,196 +64,6 @@ pub fn event_time_tolerance(rtol: f64) -> f64 {
     EVENT_TIME_TOLERANCE_S.min(0.1 * rtol)
 }
 
-/// Which zero crossings of an event function count.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Direction {
-    /// From negative to non-negative.
-    Rising,
-    /// From positive to non-positive.
-    Falling,
-    /// Either way.
-    Either,
-}
-
-/// A system of ODEs y' = f(t, y) with event functions.
-pub trait Problem<const N: usize> {
-    /// The derivative f(t, y), written into `dy`.
-    fn rhs(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
-    /// Number of event functions (any number; asked once per [`solve`] call).
-    fn event_count(&self) -> usize {
-        0
-    }
-    /// Event function `index` at (t, y).
-    fn event(&self, _index: usize, _t: f64, _y: &[f64; N]) -> f64 {
-        1.0
-    }
-    /// Event function `index` at (t, y) where the derivative f(t, y) = `dy`
-    /// is already known: the start and the end of every step (the first
-    /// stage, and the last with FSAL), where each event is checked. It must
-    /// return what [`Problem::event`] returns there; a problem whose event
-    /// is a rate of change (an extremum) can read it from `dy` instead of
-    /// working out the derivative again. The default ignores `dy`.
-    fn event_with_derivative(&self, index: usize, t: f64, y: &[f64; N], _dy: &[f64; N]) -> f64 {
-        self.event(index, t, y)
-    }
-    /// The rate of change dg/dt of event `index` at (t, y) where f(t, y) =
-    /// `dy`, or a positive multiple close to it (its sign decides, its size
-    /// only screens out turns far from zero), if the problem knows it
-    /// (`None`: unknown, the default). With it,
-    /// a step whose ends are both on the near side of an event but whose
-    /// slopes say the function turned inside it (a dip toward the ground
-    /// and back between two step ends) is searched for a crossing hidden
-    /// between them.
-    fn event_slope(&self, _index: usize, _t: f64, _y: &[f64; N], _dy: &[f64; N]) -> Option<f64> {
-        None
-    }
-    /// Every event function and its slope at (t, y) where f(t, y) = `dy`,
-    /// into `g` and `slopes` (NaN where unknown), as
-    /// [`Problem::event_with_derivative`] and [`Problem::event_slope`] give
-    /// them one by one (the default). A problem may work out what its events
-    /// share (the position's norm, say) once instead of once per event; the
-    /// values must be the same.
-    fn events_at(&self, t: f64, y: &[f64; N], dy: &[f64; N], g: &mut [f64], slopes: &mut [f64]) {
-        for (i, (gi, si)) in g.iter_mut().zip(slopes.iter_mut()).enumerate() {
-            *gi = self.event_with_derivative(i, t, y, dy);
-            *si = self.event_slope(i, t, y, dy).unwrap_or(f64::NAN);
-        }
-    }
-    /// Which crossings of event `index` stop the solution.
-    fn event_direction(&self, _index: usize) -> Direction {
-        Direction::Either
-    }
-    /// Whether the right-hand side is not smooth where event `index` crosses
-    /// (a throttle limit engaging, the top of the atmosphere): an adaptive
-    /// step that finds such a crossing inside itself is redone to end just
-    /// past it, so nothing is interpolated across the kink.
-    fn event_is_kink(&self, _index: usize) -> bool {
-        false
-    }
-}
-
-/// The integration method.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Method {
-    /// Adaptive Dormand–Prince 5(4).
-    DormandPrince45,
-    /// Adaptive Dormand–Prince 8(5,3), DOP853: fewer right-hand-side
-    /// evaluations than 5(4) at tight tolerances.
-    #[serde(rename = "dop853")]
-    DormandPrince853,
-    /// Classical Runge–Kutta 4 with a fixed step, s.
-    Rk4 {
-        /// The step, s.
-        step_s: f64,
-    },
-}
-
-/// Solver settings.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Settings<const N: usize> {
-    /// The method.
-    pub method: Method,
-    /// Relative tolerance (adaptive method).
-    pub rtol: f64,
-    /// Absolute tolerance per component (adaptive method).
-    pub atol: [f64; N],
-    /// Largest step, s.
-    pub max_step_s: f64,
-    /// First step to try, s; 0 lets the solver choose.
-    pub initial_step_s: f64,
-    /// Largest number of steps (accepted + rejected) in one call.
-    pub max_steps: u64,
-}
-
-/// Work counters of a solution.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
-pub struct Stats {
-    /// Evaluations of the right-hand side (including those for events).
-    pub rhs_evaluations: u64,
-    /// Accepted steps.
-    pub accepted_steps: u64,
-    /// Rejected steps.
-    pub rejected_steps: u64,
-    /// Evaluations of event functions.
-    pub event_evaluations: u64,
-}
-
-impl std::ops::AddAssign for Stats {
-    fn add_assign(&mut self, o: Stats) {
-        self.rhs_evaluations += o.rhs_evaluations;
-        self.accepted_steps += o.accepted_steps;
-        self.rejected_steps += o.rejected_steps;
-        self.event_evaluations += o.event_evaluations;
-    }
-}
-
-/// Why a solution could not go on.
-#[derive(Debug, Clone, Copy, PartialEq, Error)]
-pub enum IntegrateError {
-    /// The step size fell below what double precision can resolve.
-    #[error("step size underflow at t = {t_s} s")]
-    StepSizeUnderflow {
-        /// Time reached.
-        t_s: f64,
-    },
-    /// More steps than `max_steps`.
-    #[error("more than {max_steps} steps before t = {t_s} s")]
-    TooManySteps {
-        /// Time reached.
-        t_s: f64,
-        /// The limit.
-        max_steps: u64,
-    },
-    /// The derivative or state became NaN or infinite.
-    #[error("the state became non-finite at t = {t_s} s")]
-    NonFinite {
-        /// Time reached.
-        t_s: f64,
-    },
-    /// An event function returned NaN while its crossing was being located.
-    #[error("event function {index} is NaN inside the step from t = {t_s} s")]
-    EventNotFinite {
-        /// The event.
-        index: usize,
-        /// Start of the step, s.
-        t_s: f64,
-    },
-    /// A fixed step too large for the dynamics (h·λ beyond RK4's stability interval).
-    #[error(
-        "RK4 step {step_s} s is unstable at t = {t_s} s (h·λ = {h_lambda:.2} > 2.5): use a smaller --step or dopri5"
-    )]
-    Unstable {
-        /// Time reached.
-        t_s: f64,
-        /// The step.
-        step_s: f64,
-        /// Step times the estimated Lipschitz constant.
-        h_lambda: f64,
-    },
-    /// Settings out of range.
-    #[error("invalid solver setting {what} = {value}")]
-    BadSettings {
-        /// Which setting.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-    },
-}
-
-/// How a call to [`solve`] ended.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Stop<const N: usize> {
-    /// Time at the stop, s.
-    pub t: f64,
-    /// State at the stop.
-    pub y: [f64; N],
-    /// The event that stopped it, or `None` at the end time.
-    pub event: Option<usize>,
-    /// Step size to continue with, s.
-    pub next_step_s: f64,
-}
-
 /// y + h·Σ a_j·k_j into `out`, summed in the order given. The number of
 /// terms is a constant, so the sum unrolls and the loop over components
 /// vectorises (it was a loop over a slice of terms, not inlined: 5–7 % of a
@@ -268,41 +81,6 @@ fn lin<const N: usize, const M: usize>(y: &[f64; N], h: f64, terms: [(f64, &[f64
 
 fn all_finite<const N: usize>(y: &[f64; N]) -> bool {
     y.iter().all(|v| v.is_finite())
-}
-
-/// What looks at a solution's accepted steps (telemetry, say).
-///
-/// Any `FnMut(&Dense<N>)` closure is one that wants every step. An observer
-/// that only needs some steps says so in [`Observer::wants`]: a method whose
-/// interpolant costs extra right-hand-side evaluations (DOP853's three per
-/// step) then builds it only for the steps wanted and for those an event is
-/// located in.
-pub trait Observer<const N: usize> {
-    /// Whether the accepted step over [t0, t1] is to be shown to
-    /// [`Observer::step`] (asked once per accepted step, before it).
-    fn wants(&mut self, _t0: f64, _t1: f64) -> bool {
-        true
-    }
-    /// An accepted step's interpolant (cut at the event that ends the
-    /// solution, if one does).
-    fn step(&mut self, dense: &Dense<N>);
-}
-
-impl<const N: usize, F: FnMut(&Dense<N>)> Observer<N> for F {
-    fn step(&mut self, dense: &Dense<N>) {
-        self(dense)
-    }
-}
-
-/// An observer that looks at nothing: the cheapest solution.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Unobserved;
-
-impl<const N: usize> Observer<N> for Unobserved {
-    fn wants(&mut self, _t0: f64, _t1: f64) -> bool {
-        false
-    }
-    fn step(&mut self, _dense: &Dense<N>) {}
 }
 
 /// Integrate `problem` from (t0, y0) toward `t_end` (> t0), stopping at the
