@@ -26,7 +26,6 @@ pub mod atmosphere;
 pub mod body;
 pub mod dynamics;
 pub mod estimate;
-pub mod experiments;
 pub mod file;
 pub mod flight;
 pub mod guidance;

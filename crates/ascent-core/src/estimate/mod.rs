@@ -15,7 +15,7 @@
 //!   Tsiolkovsky number Z (S2-1.10, 1.16), propellant mass, thrust and mass
 //!   flow (S2-1.11, 1.13), combined specific impulse of several flows
 //!   (S2-1.14), burn time.
-//! * [`twobody`] — circular, parabolic and hyperbolic-excess speeds
+//! * [`crate::orbit`] (once `estimate::twobody`) — circular, parabolic and hyperbolic-excess speeds
 //!   (S2-2.35, 2.38, 2.43), conic geometry from apsides (S2-2.25…2.27),
 //!   speeds on a conic (S2-2.28…2.30), period (S2-2.50), Kepler's equation
 //!   for elliptic (S2-2.46…2.49), hyperbolic (S2-2.51…2.54) and parabolic
@@ -59,7 +59,6 @@ pub mod impulsive;
 pub mod multistage;
 pub mod rotation;
 pub mod tsiolkovsky;
-pub mod twobody;
 
 /// Gravitational constant as given in the book, m³·s⁻²·kg⁻¹ (S2-2.2).
 pub const GRAVITATIONAL_CONSTANT_BOOK: f64 = 6.672e-11;

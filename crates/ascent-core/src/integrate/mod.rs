@@ -44,11 +44,6 @@ pub use problem::{Direction, Observer, Problem, Unobserved};
 pub use rk4::RK4_STABILITY_LIMIT;
 pub use settings::{IntegrateError, Method, Settings, Stats, Stop};
 
-/// The old cap on event functions per problem. The integrator no longer has
-/// a cap: it sizes its event bookkeeping from [`Problem::event_count`].
-#[deprecated(note = "the integrator handles any number of events; size event lists from the problem instead")]
-pub const MAX_EVENTS: usize = 16;
-
 /// Absolute tolerance on located event times, s (plus a few ulps of t), at
 /// relative tolerances of 1e-9 and looser; tighter solutions locate their
 /// events to [`event_time_tolerance`].
