@@ -498,90 +498,139 @@ pub fn run(
     while start < range.end {
         let count = ((range.end - start) as usize).min(slots.len());
         let active = &mut slots[..count];
-        if threads == 1 || count <= CHUNK {
-            // Each row is handed as soon as it is flown: a consumer that
-            // stops (a closed pipe) stops the next flight.
-            for (i, slot) in active.iter_mut().enumerate() {
-                works[0].fly(&job, start + i as u64, slot);
-                handed += 1;
-                if hand(start + i as u64, slot, consume).is_break() {
-                    return Ok(handed);
-                }
-            }
+        let flow = if threads == 1 || count <= CHUNK {
+            fly_in_turn(&mut works[0], &job, start, active, consume, &mut handed)
         } else {
-            // Workers take chunks and send each back when flown; this thread
-            // hands the rows on in index order as their chunks arrive. A
-            // worker takes chunk c only while c < handed + LOOKAHEAD × threads
-            // (whole chunks handed on), so whatever the scheduler does, at most
-            // that many chunks are flown ahead of the consumer, and none once
-            // it stops (a closed pipe): the flights flown after it are bounded,
-            // not a race between this thread and the workers.
-            let window = LOOKAHEAD * threads;
-            let n_chunks = count.div_ceil(CHUNK);
-            let queue = Mutex::new(Queue { chunks: active.chunks_mut(CHUNK).enumerate(), handed: 0, stop: false });
-            let moved = Condvar::new();
-            let (tx, rx) = mpsc::channel::<(usize, &mut [Slot])>();
-            let mut stopped = false;
-            std::thread::scope(|scope| {
-                for w in works.iter_mut() {
-                    let (queue, moved, job, tx) = (&queue, &moved, &job, tx.clone());
-                    scope.spawn(move || loop {
-                        let next = {
-                            let mut q = queue.lock().unwrap_or_else(|e| e.into_inner());
-                            loop {
-                                if q.stop {
-                                    break None;
-                                }
-                                let taken = n_chunks - q.chunks.len();
-                                if taken < q.handed + window {
-                                    break q.chunks.next();
-                                }
-                                q = moved.wait(q).unwrap_or_else(|e| e.into_inner());
-                            }
-                        };
-                        let Some((c, chunk)) = next else { break };
-                        for (i, slot) in chunk.iter_mut().enumerate() {
-                            w.fly(job, start + (c * CHUNK + i) as u64, slot);
-                        }
-                        if tx.send((c, chunk)).is_err() {
-                            break;
-                        }
-                    });
-                }
-                drop(tx);
-                let release = |stop: bool, handed: usize| {
-                    let mut q = queue.lock().unwrap_or_else(|e| e.into_inner());
-                    q.stop |= stop;
-                    q.handed = handed;
-                    moved.notify_all();
-                };
-                let mut arrived: Vec<Option<&mut [Slot]>> = (0..n_chunks).map(|_| None).collect();
-                let mut next = 0;
-                'chunks: while next < n_chunks {
-                    // Every worker gone (a panic, re-raised by the scope): stop waiting.
-                    let Ok((c, chunk)) = rx.recv() else { break };
-                    arrived[c] = Some(chunk);
-                    while let Some(chunk) = arrived.get_mut(next).and_then(Option::take) {
-                        for (i, slot) in chunk.iter().enumerate() {
-                            handed += 1;
-                            if hand(start + (next * CHUNK + i) as u64, slot, consume).is_break() {
-                                stopped = true;
-                                break 'chunks;
-                            }
-                        }
-                        next += 1;
-                        release(false, next);
-                    }
-                }
-                // Stopped, done, or every worker gone: wake any that waits.
-                release(true, next);
-                drop(rx);
-            });
-            if stopped {
-                return Ok(handed);
-            }
+            fly_in_parallel(&mut works, &job, start, active, consume, &mut handed)
+        };
+        if flow.is_break() {
+            return Ok(handed);
         }
         start += count as u64;
     }
     Ok(handed)
+}
+
+/// The consumer of [`run`]'s rows.
+type Consume<'c> = &'c mut dyn FnMut(&CampaignRow<'_>) -> ControlFlow<()>;
+
+/// Fly the wave `active` (flights `start`..) on this thread. Each row is
+/// handed as soon as it is flown: a consumer that stops (a closed pipe)
+/// stops the next flight.
+fn fly_in_turn(
+    work: &mut Work,
+    job: &Job<'_>,
+    start: u64,
+    active: &mut [Slot],
+    consume: Consume<'_>,
+    handed: &mut u64,
+) -> ControlFlow<()> {
+    for (i, slot) in active.iter_mut().enumerate() {
+        work.fly(job, start + i as u64, slot);
+        *handed += 1;
+        if hand(start + i as u64, slot, consume).is_break() {
+            return ControlFlow::Break(());
+        }
+    }
+    ControlFlow::Continue(())
+}
+
+/// The chunks of a wave, numbered, as the workers take them.
+type Chunks<'s> = std::iter::Enumerate<std::slice::ChunksMut<'s, Slot>>;
+
+/// Fly the wave `active` (flights `start`..) on one worker per `works`.
+/// Workers take chunks and send each back when flown; this thread hands the
+/// rows on in index order as their chunks arrive. A worker takes chunk c
+/// only while c < handed + LOOKAHEAD × threads (whole chunks handed on), so
+/// whatever the scheduler does, at most that many chunks are flown ahead of
+/// the consumer, and none once it stops (a closed pipe): the flights flown
+/// after it are bounded, not a race between this thread and the workers.
+fn fly_in_parallel(
+    works: &mut [Work],
+    job: &Job<'_>,
+    start: u64,
+    active: &mut [Slot],
+    consume: Consume<'_>,
+    handed: &mut u64,
+) -> ControlFlow<()> {
+    let window = LOOKAHEAD * works.len();
+    let n_chunks = active.len().div_ceil(CHUNK);
+    let queue = Mutex::new(Queue { chunks: active.chunks_mut(CHUNK).enumerate(), handed: 0, stop: false });
+    let moved = Condvar::new();
+    let (tx, rx) = mpsc::channel::<(usize, &mut [Slot])>();
+    let mut stopped = false;
+    std::thread::scope(|scope| {
+        for w in works.iter_mut() {
+            let (queue, moved, tx) = (&queue, &moved, tx.clone());
+            scope.spawn(move || worker(w, job, start, (queue, moved), (n_chunks, window), tx));
+        }
+        drop(tx);
+        let release = |stop: bool, handed: usize| {
+            let mut q = queue.lock().unwrap_or_else(|e| e.into_inner());
+            q.stop |= stop;
+            q.handed = handed;
+            moved.notify_all();
+        };
+        let mut arrived: Vec<Option<&mut [Slot]>> = (0..n_chunks).map(|_| None).collect();
+        let mut next = 0;
+        'chunks: while next < n_chunks {
+            // Every worker gone (a panic, re-raised by the scope): stop waiting.
+            let Ok((c, chunk)) = rx.recv() else { break };
+            arrived[c] = Some(chunk);
+            while let Some(chunk) = arrived.get_mut(next).and_then(Option::take) {
+                for (i, slot) in chunk.iter().enumerate() {
+                    *handed += 1;
+                    if hand(start + (next * CHUNK + i) as u64, slot, consume).is_break() {
+                        stopped = true;
+                        break 'chunks;
+                    }
+                }
+                next += 1;
+                release(false, next);
+            }
+        }
+        // Stopped, done, or every worker gone: wake any that waits.
+        release(true, next);
+        drop(rx);
+    });
+    if stopped {
+        ControlFlow::Break(())
+    } else {
+        ControlFlow::Continue(())
+    }
+}
+
+/// One worker of [`fly_in_parallel`]: take the next chunk while it is
+/// inside the window of `window` chunks past those handed on (of
+/// `n_chunks`), fly it, send it back; stop when told or when none is left.
+fn worker<'s>(
+    w: &mut Work,
+    job: &Job<'_>,
+    start: u64,
+    (queue, moved): (&Mutex<Queue<Chunks<'s>>>, &Condvar),
+    (n_chunks, window): (usize, usize),
+    tx: mpsc::Sender<(usize, &'s mut [Slot])>,
+) {
+    loop {
+        let next = {
+            let mut q = queue.lock().unwrap_or_else(|e| e.into_inner());
+            loop {
+                if q.stop {
+                    break None;
+                }
+                let taken = n_chunks - q.chunks.len();
+                if taken < q.handed + window {
+                    break q.chunks.next();
+                }
+                q = moved.wait(q).unwrap_or_else(|e| e.into_inner());
+            }
+        };
+        let Some((c, chunk)) = next else { break };
+        for (i, slot) in chunk.iter_mut().enumerate() {
+            w.fly(job, start + (c * CHUNK + i) as u64, slot);
+        }
+        if tx.send((c, chunk)).is_err() {
+            break;
+        }
+    }
 }

@@ -359,6 +359,21 @@ pub fn payload(vehicle: &Vehicle, mission: &Mission, options: &PayloadOptions) -
     payload_by(vehicle, mission, options, crate::flight::simulate_with)
 }
 
+/// A payload that reached the target: its mass, its margin (kg, the guide
+/// to the edge) and its tune.
+type Reached = (f64, Option<f64>, Tuning);
+/// A payload that did not: its mass and its margin (negative: short).
+type Missed = (f64, Option<f64>);
+
+/// What the bracketing found: the heaviest payload reached (with its tune)
+/// and the lightest missed; when even the empty vehicle misses, or the tunes
+/// run out first, the best failed tune.
+struct Bracketed {
+    lo: Option<Reached>,
+    hi: Option<Missed>,
+    empty_fail: Option<Tuning>,
+}
+
 /// [`payload`], every tune's candidates flown by `fly`.
 fn payload_by(
     vehicle: &Vehicle,
@@ -380,58 +395,84 @@ fn payload_by(
         .find(|p| p.is_finite() && *p > 0.0)
         .unwrap_or(1.0);
     let mut s = Search { vehicle, mission, options, probes: Vec::new(), flights: 0, fly };
+    let Bracketed { lo, hi, empty_fail } = bracket(&mut s, start)?;
+    let (lo, hi) = refine(&mut s, lo, hi)?;
+    conclude(s, (lo, hi, empty_fail), estimate_kg, &estimated)
+}
 
-    // Bracket: lo reached (with its tune), hi failed.
+/// Bracket the edge from the first probe at `start`: lo reached (with its
+/// tune), hi failed.
+fn bracket(s: &mut Search, start: f64) -> Result<Bracketed, PayloadError> {
     let first = s.probe(start)?;
-    let mut lo: Option<(f64, Option<f64>, Tuning)> = None;
-    let mut hi: Option<(f64, Option<f64>)> = None;
-    let mut empty_fail: Option<Tuning> = None;
-    let mut step = (FIRST_STEP * start).max(options.width_kg(start));
+    let step = (FIRST_STEP * start).max(s.options.width_kg(start));
     if first.probe.reached {
-        let guide = first.probe.margin_kg.unwrap_or(0.0) * GUIDE_OVERSHOOT;
-        step = step.max(guide);
-        lo = first.tuning.map(|t| (start, first.probe.margin_kg, t));
-        while hi.is_none() && !s.exhausted() {
-            let Some((p_lo, _, _)) = &lo else { break };
-            let p = p_lo + step;
-            let t = s.probe(p)?;
-            if t.probe.reached {
-                lo = t.tuning.map(|tu| (p, t.probe.margin_kg, tu)).or(lo);
-                step *= 2.0;
-            } else {
-                hi = Some((p, t.probe.margin_kg));
-            }
-        }
+        bracket_up(s, start, first, step)
     } else {
-        let guide = first.probe.margin_kg.map_or(0.0, |m| -m) * GUIDE_OVERSHOOT;
-        step = step.max(guide);
-        hi = Some((start, first.probe.margin_kg));
-        let mut fallback = first.tuning;
-        while lo.is_none() && !s.exhausted() {
-            let Some((p_hi, _)) = hi else { break };
-            let p = if p_hi - step <= 0.0 { 0.0 } else { p_hi - step };
-            let t = s.probe(p)?;
-            if t.probe.reached {
-                lo = t.tuning.map(|tu| (p, t.probe.margin_kg, tu));
-            } else {
-                hi = Some((p, t.probe.margin_kg));
-                if t.tuning.is_some() {
-                    fallback = t.tuning;
-                }
-                if p == 0.0 {
-                    empty_fail = fallback.take();
-                    break;
-                }
-                step *= 2.0;
-            }
-        }
-        if lo.is_none() && empty_fail.is_none() {
-            // Out of tunes before reaching zero: report the best failed tune.
-            empty_fail = fallback;
+        bracket_down(s, start, first, step)
+    }
+}
+
+/// The first probe reached: step up, doubling, until one misses.
+fn bracket_up(s: &mut Search, start: f64, first: Tuned, mut step: f64) -> Result<Bracketed, PayloadError> {
+    let guide = first.probe.margin_kg.unwrap_or(0.0) * GUIDE_OVERSHOOT;
+    step = step.max(guide);
+    let mut lo: Option<Reached> = first.tuning.map(|t| (start, first.probe.margin_kg, t));
+    let mut hi: Option<Missed> = None;
+    while hi.is_none() && !s.exhausted() {
+        let Some((p_lo, _, _)) = &lo else { break };
+        let p = p_lo + step;
+        let t = s.probe(p)?;
+        if t.probe.reached {
+            lo = t.tuning.map(|tu| (p, t.probe.margin_kg, tu)).or(lo);
+            step *= 2.0;
+        } else {
+            hi = Some((p, t.probe.margin_kg));
         }
     }
+    Ok(Bracketed { lo, hi, empty_fail: None })
+}
 
-    // Refine: regula falsi on the margins, bisection when one end sticks.
+/// The first probe missed: step down, doubling, until one reaches or the
+/// payload is zero.
+fn bracket_down(s: &mut Search, start: f64, first: Tuned, mut step: f64) -> Result<Bracketed, PayloadError> {
+    let guide = first.probe.margin_kg.map_or(0.0, |m| -m) * GUIDE_OVERSHOOT;
+    step = step.max(guide);
+    let mut lo: Option<Reached> = None;
+    let mut hi: Option<Missed> = Some((start, first.probe.margin_kg));
+    let mut empty_fail: Option<Tuning> = None;
+    let mut fallback = first.tuning;
+    while lo.is_none() && !s.exhausted() {
+        let Some((p_hi, _)) = hi else { break };
+        let p = if p_hi - step <= 0.0 { 0.0 } else { p_hi - step };
+        let t = s.probe(p)?;
+        if t.probe.reached {
+            lo = t.tuning.map(|tu| (p, t.probe.margin_kg, tu));
+        } else {
+            hi = Some((p, t.probe.margin_kg));
+            if t.tuning.is_some() {
+                fallback = t.tuning;
+            }
+            if p == 0.0 {
+                empty_fail = fallback.take();
+                break;
+            }
+            step *= 2.0;
+        }
+    }
+    if lo.is_none() && empty_fail.is_none() {
+        // Out of tunes before reaching zero: report the best failed tune.
+        empty_fail = fallback;
+    }
+    Ok(Bracketed { lo, hi, empty_fail })
+}
+
+/// Refine the bracket: regula falsi on the margins, bisection when one end sticks.
+fn refine(
+    s: &mut Search,
+    mut lo: Option<Reached>,
+    mut hi: Option<Missed>,
+) -> Result<(Option<Reached>, Option<Missed>), PayloadError> {
+    let options = s.options;
     let mut last_side: Option<bool> = None;
     let mut bisect_next = false;
     while let (Some((p_lo, g_lo, _)), Some((p_hi, g_hi))) = (&lo, hi) {
@@ -465,7 +506,17 @@ fn payload_by(
             _ => hi = Some((p, t.probe.margin_kg)),
         }
     }
+    Ok((lo, hi))
+}
 
+/// The search's answer from its final bracket.
+fn conclude(
+    s: Search,
+    (lo, hi, empty_fail): (Option<Reached>, Option<Missed>, Option<Tuning>),
+    estimate_kg: Option<f64>,
+    estimated: &Result<budget::Budget, crate::estimate::EstimateError>,
+) -> Result<PayloadSearch, PayloadError> {
+    let (vehicle, mission, options) = (s.vehicle, s.mission, s.options);
     let tunes = s.probes.len();
     let flights_flown = s.flights;
     let probes = s.probes;
@@ -498,7 +549,7 @@ fn payload_by(
     } else {
         Margin { propellant_left_kg: 0.0, dv_to_spare_m_s: 0.0, payload_equivalent_kg: 0.0 }
     };
-    let estimate = compare(&flown, mission, options, estimate_kg, &estimated, payload_kg);
+    let estimate = compare(&flown, mission, options, estimate_kg, estimated, payload_kg);
     Ok(PayloadSearch {
         reached,
         payload_kg,

@@ -99,6 +99,71 @@ impl Problem<STATE_LEN> for StopAtCircularSpeed<'_, '_> {
 ///
 /// Units: m³/s², m → see [`GravityTurnRun`].
 pub fn gravity_turn(mu: f64, r0: f64, w_s: f64, rtol: f64) -> Result<GravityTurnRun, ExperimentError> {
+    check_inputs(mu, r0, w_s, rtol)?;
+    let turn = Turn::new(mu, r0, w_s, rtol);
+    let mut stats = Stats::default();
+    // f(ln tilt) = flight-path angle when circular speed is reached: positive
+    // when too steep, negative when the path turned over too early. (Asking
+    // instead for the speed where the path turns horizontal is ill-posed: near
+    // the solution a path that is a hair too steep never turns horizontal.)
+    let value = |s: &Shot| match *s {
+        Shot::Circular(gamma, ..) => gamma,
+        Shot::Impact => -FRAC_PI_2,
+        Shot::TooSteep => FRAC_PI_2,
+    };
+    let lo = -690.0; // tilt 1e-300 rad: stays vertical
+    let hi = (1.5f64).ln(); // 86° from the vertical: turns over at once
+    let f_lo = value(&turn.shoot(lo, &mut stats)?);
+    let f_hi = value(&turn.shoot(hi, &mut stats)?);
+
+    if !(f_lo > 0.0 && f_hi < 0.0) {
+        return Err(ExperimentError::NoSolution { w_s });
+    }
+    // Bisection while either end is a clamped value (impact or too steep),
+    // then Illinois regula falsi on the smooth angle, until the angle is
+    // below 1e-13 rad or the bracket below 1e-15 relative.
+    let mut best = None;
+    let mut f = |ln_tilt: f64| -> Result<f64, ExperimentError> {
+        let shot = turn.shoot(ln_tilt, &mut stats)?;
+        if let Shot::Circular(gamma, rn, vch, t) = shot {
+            best = Some((ln_tilt, gamma, rn, vch, t));
+        }
+        Ok(value(&shot))
+    };
+    let rules = roots::Settings {
+        x_tolerance: 0.0,
+        x_relative_tolerance: 1e-15,
+        f_tolerance: 1e-13,
+        max_iterations: 200,
+        secant_after_halving: false,
+        secant_below: FRAC_PI_2,
+        halve_after_bisection: true,
+    };
+    let iterations = match roots::illinois(&mut f, |f| f > 0.0, Bracket { a: lo, fa: f_lo, b: hi, fb: f_hi }, &rules) {
+        Ok(root) => root.evaluations,
+        Err(RootError::Function(e)) => return Err(e),
+        Err(_) => return Err(ExperimentError::NoSolution { w_s }),
+    };
+    let Some((ln_tilt, gamma, rn, v_ch, t)) = best else {
+        return Err(ExperimentError::NoSolution { w_s });
+    };
+    Ok(GravityTurnRun {
+        w_s,
+        acceleration_m_s2: turn.w,
+        ln_tilt,
+        start_speed_m_s: turn.v1,
+        radius_ratio_minus_1: rn / r0 - 1.0,
+        eta_b: (2.0 * mu / r0 - mu / rn) / (v_ch * v_ch),
+        v_ch_m_s: v_ch,
+        time_s: t,
+        flight_path_angle_rad: gamma,
+        iterations,
+        solver: stats,
+    })
+}
+
+/// The arguments of [`gravity_turn`], checked.
+fn check_inputs(mu: f64, r0: f64, w_s: f64, rtol: f64) -> Result<(), ExperimentError> {
     if !(mu.is_finite() && mu > 0.0) {
         return Err(ExperimentError::OutOfRange { what: "mu", value: mu, reason: "must be positive" });
     }
@@ -111,13 +176,39 @@ pub fn gravity_turn(mu: f64, r0: f64, w_s: f64, rtol: f64) -> Result<GravityTurn
     if !(rtol.is_finite() && (1e-14..=1e-4).contains(&rtol)) {
         return Err(ExperimentError::OutOfRange { what: "rtol", value: rtol, reason: "must be in [1e-14, 1e-4]" });
     }
-    let g0 = mu / (r0 * r0);
-    let w = w_s * g0;
-    let v1 = 1e-3;
-    let t1 = v1 / (w - g0);
-    let h1 = 0.5 * v1 * t1;
-    let mut stats = Stats::default();
-    let shoot = |ln_tilt: f64, stats: &mut Stats| -> Result<Shot, ExperimentError> {
+    Ok(())
+}
+
+/// The family of gravity turns of one start overload: the body, the thrust
+/// acceleration and the closed-form vertical rise to the start speed.
+struct Turn {
+    mu: f64,
+    r0: f64,
+    w_s: f64,
+    rtol: f64,
+    /// Surface gravity, m/s².
+    g0: f64,
+    /// Thrust acceleration, m/s².
+    w: f64,
+    /// Start speed, m/s, reached at t1 (s) and height h1 (m).
+    v1: f64,
+    t1: f64,
+    h1: f64,
+}
+
+impl Turn {
+    fn new(mu: f64, r0: f64, w_s: f64, rtol: f64) -> Turn {
+        let g0 = mu / (r0 * r0);
+        let w = w_s * g0;
+        let v1 = 1e-3;
+        let t1 = v1 / (w - g0);
+        let h1 = 0.5 * v1 * t1;
+        Turn { mu, r0, w_s, rtol, g0, w, v1, t1, h1 }
+    }
+
+    /// Fly the turn that starts tilted by e^`ln_tilt` rad from the vertical.
+    fn shoot(&self, ln_tilt: f64, stats: &mut Stats) -> Result<Shot, ExperimentError> {
+        let Turn { mu, r0, w_s, rtol, g0, w, v1, t1, h1 } = *self;
         let tilt = ln_tilt.exp();
         // Constant mass and thrust: the thrust acceleration is exactly w.
         let thrust = Propulsion { thrust_vac_n: w, thrust_pressure_n: 0.0, mass_flow_kg_s: 0.0 };
@@ -157,65 +248,7 @@ pub fn gravity_turn(mu: f64, r0: f64, w_s: f64, rtol: f64) -> Result<GravityTurn
             Some(_) => Shot::Impact,
             None => Shot::TooSteep,
         })
-    };
-    // f(ln tilt) = flight-path angle when circular speed is reached: positive
-    // when too steep, negative when the path turned over too early. (Asking
-    // instead for the speed where the path turns horizontal is ill-posed: near
-    // the solution a path that is a hair too steep never turns horizontal.)
-    let value = |s: &Shot| match *s {
-        Shot::Circular(gamma, ..) => gamma,
-        Shot::Impact => -FRAC_PI_2,
-        Shot::TooSteep => FRAC_PI_2,
-    };
-    let lo = -690.0; // tilt 1e-300 rad: stays vertical
-    let hi = (1.5f64).ln(); // 86° from the vertical: turns over at once
-    let f_lo = value(&shoot(lo, &mut stats)?);
-    let f_hi = value(&shoot(hi, &mut stats)?);
-
-    if !(f_lo > 0.0 && f_hi < 0.0) {
-        return Err(ExperimentError::NoSolution { w_s });
     }
-    // Bisection while either end is a clamped value (impact or too steep),
-    // then Illinois regula falsi on the smooth angle, until the angle is
-    // below 1e-13 rad or the bracket below 1e-15 relative.
-    let mut best = None;
-    let mut f = |ln_tilt: f64| -> Result<f64, ExperimentError> {
-        let shot = shoot(ln_tilt, &mut stats)?;
-        if let Shot::Circular(gamma, rn, vch, t) = shot {
-            best = Some((ln_tilt, gamma, rn, vch, t));
-        }
-        Ok(value(&shot))
-    };
-    let rules = roots::Settings {
-        x_tolerance: 0.0,
-        x_relative_tolerance: 1e-15,
-        f_tolerance: 1e-13,
-        max_iterations: 200,
-        secant_after_halving: false,
-        secant_below: FRAC_PI_2,
-        halve_after_bisection: true,
-    };
-    let iterations = match roots::illinois(&mut f, |f| f > 0.0, Bracket { a: lo, fa: f_lo, b: hi, fb: f_hi }, &rules) {
-        Ok(root) => root.evaluations,
-        Err(RootError::Function(e)) => return Err(e),
-        Err(_) => return Err(ExperimentError::NoSolution { w_s }),
-    };
-    let Some((ln_tilt, gamma, rn, v_ch, t)) = best else {
-        return Err(ExperimentError::NoSolution { w_s });
-    };
-    Ok(GravityTurnRun {
-        w_s,
-        acceleration_m_s2: w,
-        ln_tilt,
-        start_speed_m_s: v1,
-        radius_ratio_minus_1: rn / r0 - 1.0,
-        eta_b: (2.0 * mu / r0 - mu / rn) / (v_ch * v_ch),
-        v_ch_m_s: v_ch,
-        time_s: t,
-        flight_path_angle_rad: gamma,
-        iterations,
-        solver: stats,
-    })
 }
 
 #[cfg(test)]
