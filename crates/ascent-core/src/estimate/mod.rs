@@ -157,6 +157,10 @@ pub enum EstimateError {
         /// Name of the list.
         what: &'static str,
     },
+    /// A state that has no orbit (from [`crate::orbit`]; its domain errors
+    /// become the variants above of the same names).
+    #[error(transparent)]
+    Orbit(crate::orbit::OrbitError),
     /// Two list inputs that must have the same length differ.
     #[error("{what}: lengths differ ({left} vs {right})")]
     LengthMismatch {
@@ -169,7 +173,24 @@ pub enum EstimateError {
     },
 }
 
-/// Checks that `value` is finite.
+impl From<crate::orbit::OrbitError> for EstimateError {
+    /// Variant for variant: an estimator's error reads and matches the same
+    /// whether its check failed here or in orbit/.
+    fn from(e: crate::orbit::OrbitError) -> Self {
+        use crate::orbit::OrbitError as O;
+        match e {
+            O::NonFinite { what, value } => EstimateError::NonFinite { what, value },
+            O::NonPositive { what, value } => EstimateError::NonPositive { what, value },
+            O::Negative { what, value } => EstimateError::Negative { what, value },
+            O::OutOfRange { what, value, expected } => EstimateError::OutOfRange { what, value, expected },
+            O::NoConvergence { what, iterations, residual } => {
+                EstimateError::NoConvergence { what, iterations, residual }
+            }
+            state @ (O::BadMu { .. } | O::BadPosition { .. } | O::BadVelocity { .. }) => EstimateError::Orbit(state),
+        }
+    }
+}
+
 /// Bisection to machine precision on [lo, hi], keeping `below(lo)` true and
 /// `below(hi)` false; returns the final bracket. Shared by the searches of
 /// [`multistage`] and [`budget`].
@@ -195,6 +216,7 @@ pub(crate) fn bisect(
     Err(EstimateError::NoConvergence { what, iterations: MAX_BISECTIONS, residual: hi - lo })
 }
 
+/// Checks that `value` is finite.
 pub(crate) fn finite(what: &'static str, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
@@ -220,5 +242,38 @@ pub(crate) fn non_negative(what: &'static str, value: f64) -> Result<f64> {
         Ok(value)
     } else {
         Err(EstimateError::Negative { what, value })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::EstimateError;
+    use crate::orbit::{self, OrbitError};
+
+    #[test]
+    fn orbit_errors_become_the_estimators_variant_for_variant() {
+        // orbit/ answers in its own type; an estimator's `?` turns each into
+        // the EstimateError of the same name and message it always gave.
+        let cases = [
+            orbit::circular_speed(-1.0, 7e6).unwrap_err(),
+            orbit::circular_speed(f64::NAN, 7e6).unwrap_err(),
+            orbit::eccentric_anomaly(1.5, 1.0).unwrap_err(),
+            orbit::Conic::from_apsides(7e6, -1.0).unwrap_err(),
+        ];
+        for e in cases {
+            let converted = EstimateError::from(e);
+            assert_eq!(converted.to_string(), e.to_string(), "{e:?}");
+            let same_kind = matches!(
+                (e, &converted),
+                (OrbitError::NonFinite { .. }, EstimateError::NonFinite { .. })
+                    | (OrbitError::NonPositive { .. }, EstimateError::NonPositive { .. })
+                    | (OrbitError::Negative { .. }, EstimateError::Negative { .. })
+                    | (OrbitError::OutOfRange { .. }, EstimateError::OutOfRange { .. })
+            );
+            assert!(same_kind, "{e:?} became {converted:?}");
+        }
+        let stateless = OrbitError::BadMu { mu: 0.0 };
+        assert_eq!(EstimateError::from(stateless), EstimateError::Orbit(stateless));
+        assert_eq!(EstimateError::from(stateless).to_string(), stateless.to_string());
     }
 }

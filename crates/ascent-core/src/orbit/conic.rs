@@ -9,12 +9,12 @@
 
 use std::f64::consts::TAU;
 
+use super::error::{finite, non_negative, positive, OrbitError, Result};
 use super::kepler::{
     barker_mean_anomaly, eccentric_anomaly, eccentric_to_true_anomaly, hyperbolic_anomaly, hyperbolic_to_true_anomaly,
     mean_anomaly_elliptic, mean_anomaly_hyperbolic, parabolic_true_anomaly, true_to_eccentric_anomaly,
     true_to_hyperbolic_anomaly,
 };
-use crate::estimate::{finite, non_negative, positive, EstimateError, Result};
 
 /// Circular (first cosmic at the surface) speed V = √(K/r) (S2-2.35).
 ///
@@ -50,7 +50,7 @@ pub fn hyperbolic_excess_speed(mu: f64, r_m: f64, speed_m_s: f64) -> Result<f64>
     let v_esc = parabolic_speed(mu, r_m)?;
     non_negative("speed", speed_m_s)?;
     if speed_m_s < v_esc {
-        return Err(EstimateError::OutOfRange {
+        return Err(OrbitError::OutOfRange {
             what: "speed",
             value: speed_m_s,
             expected: "speed >= local parabolic speed sqrt(2K/r)",
@@ -72,18 +72,14 @@ pub fn vis_viva_speed(mu: f64, r_m: f64, semi_major_axis_m: f64) -> Result<f64> 
     positive("gravitational parameter", mu)?;
     positive("radius", r_m)?;
     if semi_major_axis_m.is_nan() {
-        return Err(EstimateError::NonFinite { what: "semi-major axis", value: semi_major_axis_m });
+        return Err(OrbitError::NonFinite { what: "semi-major axis", value: semi_major_axis_m });
     }
     if semi_major_axis_m == 0.0 {
-        return Err(EstimateError::OutOfRange {
-            what: "semi-major axis",
-            value: semi_major_axis_m,
-            expected: "a != 0",
-        });
+        return Err(OrbitError::OutOfRange { what: "semi-major axis", value: semi_major_axis_m, expected: "a != 0" });
     }
     let v2 = mu * (2.0 / r_m - 1.0 / semi_major_axis_m);
     if v2 < 0.0 {
-        return Err(EstimateError::OutOfRange { what: "radius", value: r_m, expected: "r <= 2a for an ellipse" });
+        return Err(OrbitError::OutOfRange { what: "radius", value: r_m, expected: "r <= 2a for an ellipse" });
     }
     finite("speed", v2.sqrt())
 }
@@ -131,7 +127,7 @@ impl Conic {
         positive("pericentre", pericentre_m)?;
         positive("apocentre", apocentre_m)?;
         if pericentre_m > apocentre_m {
-            return Err(EstimateError::OutOfRange {
+            return Err(OrbitError::OutOfRange {
                 what: "pericentre",
                 value: pericentre_m,
                 expected: "pericentre <= apocentre",
@@ -201,7 +197,7 @@ impl Conic {
         finite("true anomaly", true_anomaly_rad)?;
         let cos = true_anomaly_rad.cos();
         if 1.0 + self.eccentricity * cos <= 0.0 {
-            return Err(EstimateError::OutOfRange {
+            return Err(OrbitError::OutOfRange {
                 what: "true anomaly",
                 value: true_anomaly_rad,
                 expected: "1 + e cos(theta) > 0",
@@ -280,7 +276,7 @@ impl Conic {
         if self.eccentricity < 1.0 {
             Ok(())
         } else {
-            Err(EstimateError::OutOfRange {
+            Err(OrbitError::OutOfRange {
                 what: "eccentricity",
                 value: self.eccentricity,
                 expected: "e < 1 (closed orbit)",

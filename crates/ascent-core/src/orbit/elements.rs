@@ -5,10 +5,10 @@
 //! **Frame:** body-centred inertial. **Units:** m, m/s, m³/s², rad, s.
 
 use super::conic::{period_unchecked, radius_on_conic};
+use super::OrbitError;
 use crate::Vec3;
 use serde::Serialize;
 use std::f64::consts::PI;
-use thiserror::Error;
 
 /// The kind of conic.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -54,29 +54,6 @@ pub struct Elements {
     pub true_anomaly_rad: f64,
     /// Period, s (infinite for open orbits).
     pub period_s: f64,
-}
-
-/// A state that has no orbit.
-#[derive(Debug, Clone, Copy, PartialEq, Error)]
-pub enum OrbitError {
-    /// μ must be positive and finite.
-    #[error("gravitational parameter {mu} m³/s² must be positive and finite")]
-    BadMu {
-        /// The value given.
-        mu: f64,
-    },
-    /// The position is at the centre or not finite.
-    #[error("position of magnitude {r_m} m has no orbit (zero or not finite)")]
-    BadPosition {
-        /// |r|.
-        r_m: f64,
-    },
-    /// The velocity is not finite.
-    #[error("velocity of magnitude {v_m_s} m/s is not finite")]
-    BadVelocity {
-        /// |v|.
-        v_m_s: f64,
-    },
 }
 
 /// Relative tolerance on |ε|·r/μ (specific energy against the local

@@ -14,7 +14,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use crate::estimate::{finite, EstimateError, Result};
+use super::error::{finite, OrbitError, Result};
 
 /// Iteration cap of the Kepler solvers.
 const MAX_ITER: u32 = 300;
@@ -24,7 +24,7 @@ fn check_elliptic(e: f64) -> Result<f64> {
     if (0.0..1.0).contains(&e) {
         Ok(e)
     } else {
-        Err(EstimateError::OutOfRange { what: "eccentricity", value: e, expected: "0 <= e < 1 (ellipse)" })
+        Err(OrbitError::OutOfRange { what: "eccentricity", value: e, expected: "0 <= e < 1 (ellipse)" })
     }
 }
 
@@ -33,7 +33,7 @@ fn check_hyperbolic(e: f64) -> Result<f64> {
     if e > 1.0 {
         Ok(e)
     } else {
-        Err(EstimateError::OutOfRange { what: "eccentricity", value: e, expected: "e > 1 (hyperbola)" })
+        Err(OrbitError::OutOfRange { what: "eccentricity", value: e, expected: "e > 1 (hyperbola)" })
     }
 }
 
@@ -118,7 +118,7 @@ fn halley_bracketed(
             return Ok(x);
         }
         if fx.is_nan() {
-            return Err(EstimateError::NonFinite { what, value: fx });
+            return Err(OrbitError::NonFinite { what, value: fx });
         }
         if fx < 0.0 {
             lo = x;
@@ -138,14 +138,14 @@ fn halley_bracketed(
         }
         let xn = if inside { raw } else { lo + 0.5 * (hi - lo) };
         if !xn.is_finite() {
-            return Err(EstimateError::NonFinite { what, value: xn });
+            return Err(OrbitError::NonFinite { what, value: xn });
         }
         if hi - lo <= 2.0 * f64::EPSILON * xn.abs() + f64::MIN_POSITIVE {
             return Ok(xn);
         }
         x = xn;
     }
-    Err(EstimateError::NoConvergence { what, iterations: MAX_ITER, residual: last })
+    Err(OrbitError::NoConvergence { what, iterations: MAX_ITER, residual: last })
 }
 
 /// Splits `x` into `k·2π + r` with r in [−π, π]; returns (k·2π, r).
@@ -253,7 +253,7 @@ pub fn hyperbolic_anomaly(e: f64, mean_anomaly: f64) -> Result<f64> {
 pub fn barker_mean_anomaly(true_anomaly_rad: f64) -> Result<f64> {
     finite("true anomaly", true_anomaly_rad)?;
     if true_anomaly_rad.abs() >= PI {
-        return Err(EstimateError::OutOfRange {
+        return Err(OrbitError::OutOfRange {
             what: "true anomaly",
             value: true_anomaly_rad,
             expected: "|theta| < pi on a parabola",
@@ -338,7 +338,7 @@ pub fn true_to_hyperbolic_anomaly(e: f64, true_anomaly_rad: f64) -> Result<f64> 
     let th_max = hyperbolic_max_true_anomaly(e)?;
     finite("true anomaly", true_anomaly_rad)?;
     if true_anomaly_rad.abs() >= th_max {
-        return Err(EstimateError::OutOfRange {
+        return Err(OrbitError::OutOfRange {
             what: "true anomaly",
             value: true_anomaly_rad,
             expected: "|theta| < pi - acos(1/e) on a hyperbola",
@@ -346,7 +346,7 @@ pub fn true_to_hyperbolic_anomaly(e: f64, true_anomaly_rad: f64) -> Result<f64> 
     }
     let t = ((e - 1.0) / (e + 1.0)).sqrt() * (0.5 * true_anomaly_rad).tan();
     if t.abs() >= 1.0 {
-        return Err(EstimateError::OutOfRange {
+        return Err(OrbitError::OutOfRange {
             what: "true anomaly",
             value: true_anomaly_rad,
             expected: "|theta| < pi - acos(1/e) on a hyperbola",

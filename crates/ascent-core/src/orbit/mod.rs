@@ -6,16 +6,18 @@
 //!
 //! **Frame:** body-centred inertial. **Units:** m, m/s, m³/s², rad, s.
 //!
-//! Errors: state → elements returns [`OrbitError`]; the conic and Kepler
-//! functions return the estimators' [`crate::estimate::EstimateError`] (their
-//! error type from before they lived here, kept so no caller breaks).
+//! Errors: every function returns orbit/'s own [`OrbitError`] (`error.rs`):
+//! a state that has no orbit, or an input out of its domain. The estimators
+//! convert it into their `EstimateError`, variant for variant.
 
 mod conic;
 mod elements;
+mod error;
 mod kepler;
 
 pub use conic::{circular_speed, hyperbolic_excess_speed, parabolic_speed, period, vis_viva_speed, Conic};
-pub use elements::{apsides, perifocal_state, time_to_apoapsis, ConicKind, Elements, OrbitError, PARABOLIC_TOLERANCE};
+pub use elements::{apsides, perifocal_state, time_to_apoapsis, ConicKind, Elements, PARABOLIC_TOLERANCE};
+pub use error::OrbitError;
 pub use kepler::{
     barker_mean_anomaly, eccentric_anomaly, eccentric_to_true_anomaly, hyperbolic_anomaly, hyperbolic_max_true_anomaly,
     hyperbolic_to_true_anomaly, mean_anomaly_elliptic, mean_anomaly_hyperbolic, parabolic_true_anomaly,
