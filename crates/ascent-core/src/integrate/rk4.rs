@@ -80,93 +80,14 @@ pub(super) fn rk4<const N: usize, P: Problem<N>>(
         if !all_finite(&y1) {
             return Err(IntegrateError::NonFinite { t_s: t });
         }
-        let mut dense = Dense { t0: t, h, t_stop: t_new, kind: Interpolant::Hermite, c: [[0.0; N]; ROWS] };
-        for i in 0..N {
-            dense.c[0][i] = y[i];
-            dense.c[1][i] = y1[i];
-            dense.c[2][i] = h * k1[i];
-            dense.c[3][i] = h * f1[i];
-        }
+        let dense = hermite((t, h, t_new), &y, &y1, &k1, &f1);
         // Events: detected on the step's end values, then located by
         // re-stepping from the step's start (g of the RK4 solution itself, not
         // of an interpolant, which is poor across a kink such as a burnout).
         ev.evaluate_new(p, t_new, &y1, &f1, stats);
-        let mut hit: Option<(usize, f64, bool)> = None;
-        for i in 0..ev.n() {
-            let direction = p.event_direction(i);
-            let found = match crossing(direction, ev.g[i], ev.g_new[i]) {
-                Some(rising) => Some((rising, h)),
-                // Both ends on the near side but the slopes turning toward
-                // the far side (a dip to the ground and back): search the RK4
-                // solution itself, sub-step by sub-step, for a far-side point.
-                None => turn_toward_far_side(direction, (ev.g[i], ev.g_new[i]), (ev.slope[i], ev.slope_new[i]), h)
-                    .and_then(|sigma| {
-                        let value = |tau: f64, stats: &mut Stats| {
-                            let (ye, _) = rk4_step(p, t, &y, &k1, tau, &weights, stats);
-                            stats.event_evaluations += 1;
-                            p.event(i, t + tau, &ye)
-                        };
-                        far_side_of_turn(sigma, 0.0, h, value, stats).map(|(tau, _)| (sigma < 0.0, tau))
-                    }),
-            };
-            if let Some((rising, within)) = found {
-                let tau = rk4_locate(p, i, rising, t, &y, &k1, within, &weights, stats)?;
-                if hit.is_none_or(|(_, best, _)| tau < best) {
-                    hit = Some((i, tau, rising));
-                }
-            }
-        }
-        if let Some((index, tau, _)) = hit {
-            // The sub-step to the event is a solution of its own: an event
-            // whose step end was on its near side can be past its crossing
-            // there (across a burnout the full step's end says little about
-            // a shorter step). The stop must lie before every crossing.
-            // The last sub-step looked at is the one stopped at (kept, not
-            // taken again).
-            let mut last: Option<(f64, [f64; N], f64)> = None;
-            let (index, tau) = earliest_consistent(
-                (index, tau),
-                |index, tau, stats| {
-                    let (ye, lambda_e) = rk4_step(p, t, &y, &k1, tau, &weights, stats);
-                    last = Some((tau, ye, lambda_e));
-                    let mut earliest: Option<(usize, f64)> = None;
-                    for j in (0..ev.n()).filter(|&j| j != index) {
-                        stats.event_evaluations += 1;
-                        let Some(rising) = crossing(p.event_direction(j), ev.g[j], p.event(j, t + tau, &ye)) else {
-                            continue;
-                        };
-                        let tj = rk4_locate(p, j, rising, t, &y, &k1, tau, &weights, stats)?;
-                        if earliest.is_none_or(|(_, best)| tj < best) {
-                            earliest = Some((j, tj));
-                        }
-                    }
-                    Ok(earliest)
-                },
-                stats,
-            )?;
-            let (ye, lambda_e) = match last {
-                Some((at, ye, lambda_e)) if at == tau => (ye, lambda_e),
-                _ => rk4_step(p, t, &y, &k1, tau, &weights, stats),
-            };
-            // The sub-step to the event is judged too (its stages lie before
-            // the event, so a kink there does not inflate the estimate).
-            if tau * lambda_e > RK4_STABILITY_LIMIT {
-                return Err(IntegrateError::Unstable { t_s: t, step_s: h, h_lambda: tau * lambda_e });
-            }
-            let mut fe = [0.0; N];
-            p.rhs(t + tau, &ye, &mut fe);
-            stats.rhs_evaluations += 1;
-            let mut d = Dense { t0: t, h: tau, t_stop: t + tau, kind: Interpolant::Hermite, c: [[0.0; N]; ROWS] };
-            for i in 0..N {
-                d.c[0][i] = y[i];
-                d.c[1][i] = ye[i];
-                d.c[2][i] = tau * k1[i];
-                d.c[3][i] = tau * fe[i];
-            }
-            if observer.wants(d.t0, d.t_stop) {
-                observer.step(&d);
-            }
-            return Ok(Stop { t: t + tau, y: ye, event: Some(index), next_step_s: step });
+        let start = StepStart { p, t, y: &y, k1: &k1, weights: &weights };
+        if let Some(hit) = first_event(&start, &ev, h, stats)? {
+            return stop_at_event(&start, &ev, hit, (h, step), observer, stats);
         }
         // Only a step free of events is judged for stability: a step across
         // an event may see a kink, not stiffness.
@@ -184,6 +105,142 @@ pub(super) fn rk4<const N: usize, P: Problem<N>>(
             return Ok(Stop { t, y, event: None, next_step_s: step });
         }
     }
+}
+
+/// The cubic Hermite interpolant over [t0, t0 + h] (ending at `t_stop`)
+/// from y0 = `y`, y1 and the derivatives `f0`, `f1` at its ends.
+fn hermite<const N: usize>(
+    (t0, h, t_stop): (f64, f64, f64),
+    y: &[f64; N],
+    y1: &[f64; N],
+    f0: &[f64; N],
+    f1: &[f64; N],
+) -> Dense<N> {
+    let mut dense = Dense { t0, h, t_stop, kind: Interpolant::Hermite, c: [[0.0; N]; ROWS] };
+    for i in 0..N {
+        dense.c[0][i] = y[i];
+        dense.c[1][i] = y1[i];
+        dense.c[2][i] = h * f0[i];
+        dense.c[3][i] = h * f1[i];
+    }
+    dense
+}
+
+/// The start of an RK4 step, from which its sub-steps (of any length τ up
+/// to the step) are taken to locate events on the method's own solution.
+struct StepStart<'a, const N: usize, P> {
+    p: &'a P,
+    t: f64,
+    y: &'a [f64; N],
+    k1: &'a [f64; N],
+    weights: &'a [f64; N],
+}
+
+impl<const N: usize, P: Problem<N>> StepStart<'_, N, P> {
+    /// The RK4 sub-step of length `tau` ([`rk4_step`]).
+    #[inline]
+    fn sub(&self, tau: f64, stats: &mut Stats) -> ([f64; N], f64) {
+        rk4_step(self.p, self.t, self.y, self.k1, tau, self.weights, stats)
+    }
+
+    /// Event `index`'s crossing within the sub-step of length `h` ([`rk4_locate`]).
+    fn locate(&self, index: usize, rising: bool, h: f64, stats: &mut Stats) -> Result<f64, IntegrateError> {
+        rk4_locate(self.p, index, rising, self.t, self.y, self.k1, h, self.weights, stats)
+    }
+}
+
+/// The earliest event crossed in the step of length `h` from `s`, as
+/// (index, τ), whose step-end values are in `ev.g_new`.
+fn first_event<const N: usize, P: Problem<N>>(
+    s: &StepStart<'_, N, P>,
+    ev: &EventState,
+    h: f64,
+    stats: &mut Stats,
+) -> Result<Option<(usize, f64)>, IntegrateError> {
+    let (p, t) = (s.p, s.t);
+    let mut hit: Option<(usize, f64)> = None;
+    for i in 0..ev.n() {
+        let direction = p.event_direction(i);
+        let found = match crossing(direction, ev.g[i], ev.g_new[i]) {
+            Some(rising) => Some((rising, h)),
+            // Both ends on the near side but the slopes turning toward
+            // the far side (a dip to the ground and back): search the RK4
+            // solution itself, sub-step by sub-step, for a far-side point.
+            None => turn_toward_far_side(direction, (ev.g[i], ev.g_new[i]), (ev.slope[i], ev.slope_new[i]), h)
+                .and_then(|sigma| {
+                    let value = |tau: f64, stats: &mut Stats| {
+                        let (ye, _) = s.sub(tau, stats);
+                        stats.event_evaluations += 1;
+                        p.event(i, t + tau, &ye)
+                    };
+                    far_side_of_turn(sigma, 0.0, h, value, stats).map(|(tau, _)| (sigma < 0.0, tau))
+                }),
+        };
+        if let Some((rising, within)) = found {
+            let tau = s.locate(i, rising, within, stats)?;
+            if hit.is_none_or(|(_, best)| tau < best) {
+                hit = Some((i, tau));
+            }
+        }
+    }
+    Ok(hit)
+}
+
+/// Stop the solution at the event `hit` = (index, τ) found in the step of
+/// length `h` from `s` (`step`: the fixed step to continue with).
+fn stop_at_event<const N: usize, P: Problem<N>>(
+    s: &StepStart<'_, N, P>,
+    ev: &EventState,
+    (index, tau): (usize, f64),
+    (h, step): (f64, f64),
+    observer: &mut dyn Observer<N>,
+    stats: &mut Stats,
+) -> Result<Stop<N>, IntegrateError> {
+    let (p, t) = (s.p, s.t);
+    // The sub-step to the event is a solution of its own: an event
+    // whose step end was on its near side can be past its crossing
+    // there (across a burnout the full step's end says little about
+    // a shorter step). The stop must lie before every crossing.
+    // The last sub-step looked at is the one stopped at (kept, not
+    // taken again).
+    let mut last: Option<(f64, [f64; N], f64)> = None;
+    let (index, tau) = earliest_consistent(
+        (index, tau),
+        |index, tau, stats| {
+            let (ye, lambda_e) = s.sub(tau, stats);
+            last = Some((tau, ye, lambda_e));
+            let mut earliest: Option<(usize, f64)> = None;
+            for j in (0..ev.n()).filter(|&j| j != index) {
+                stats.event_evaluations += 1;
+                let Some(rising) = crossing(p.event_direction(j), ev.g[j], p.event(j, t + tau, &ye)) else {
+                    continue;
+                };
+                let tj = s.locate(j, rising, tau, stats)?;
+                if earliest.is_none_or(|(_, best)| tj < best) {
+                    earliest = Some((j, tj));
+                }
+            }
+            Ok(earliest)
+        },
+        stats,
+    )?;
+    let (ye, lambda_e) = match last {
+        Some((at, ye, lambda_e)) if at == tau => (ye, lambda_e),
+        _ => s.sub(tau, stats),
+    };
+    // The sub-step to the event is judged too (its stages lie before
+    // the event, so a kink there does not inflate the estimate).
+    if tau * lambda_e > RK4_STABILITY_LIMIT {
+        return Err(IntegrateError::Unstable { t_s: t, step_s: h, h_lambda: tau * lambda_e });
+    }
+    let mut fe = [0.0; N];
+    p.rhs(t + tau, &ye, &mut fe);
+    stats.rhs_evaluations += 1;
+    let d = hermite((t, tau, t + tau), s.y, &ye, s.k1, &fe);
+    if observer.wants(d.t0, d.t_stop) {
+        observer.step(&d);
+    }
+    Ok(Stop { t: t + tau, y: ye, event: Some(index), next_step_s: step })
 }
 
 /// Locate event `index` within an RK4 step of length `h` from (t, y) by
