@@ -10,12 +10,7 @@ use crate::atmosphere::Atmosphere;
 use serde::Serialize;
 use std::f64::consts::PI;
 
-/// Gravitational constant used by seed 000 (sic: 6.6·10⁻¹¹, not 6.674·10⁻¹¹), m³/(kg·s²).
-pub const G_SEED_000: f64 = 6.6e-11;
-
-/// Standard gravity, used to convert specific impulse in seconds to exhaust
-/// velocity in m/s (KSP uses the same value), m/s².
-pub const G0: f64 = 9.80665;
+pub use crate::constants::{G0, G_SEED_000};
 
 /// A spherical, optionally rotating central body.
 #[derive(Debug, Clone, PartialEq, Serialize)]

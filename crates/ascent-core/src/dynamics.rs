@@ -16,18 +16,22 @@
 //! the vehicle's mass is m = m₀ − ṁ·u and each active stage's propellant is
 //! p₀ − ṁᵢ·u exactly, which keeps the mass bookkeeping exact.
 //!
-//! Forces (S0-1): inverse-square gravity −μ·r/|r|³ (S0-3, S0-4); thrust
-//! throttle·Σṁ·v_e(p) along the steering direction (S0-8) with v_e linear in
-//! ambient pressure; drag −½·ρ·|v_rel|·v_rel·C_d·A against the velocity
-//! relative to the co-rotating atmosphere v_rel = v − ω×r (S0-6), with C_d
-//! constant or read from a table against the Mach number |v_rel|/a (a the
-//! model's speed of sound; docs/equations.md, "Drag coefficient against Mach").
+//! Forces (S0-1): gravity from the segment's [`Gravity`] field (today the
+//! inverse square −μ·r/|r|³, S0-3, S0-4); thrust throttle·Σṁ·v_e(p) along
+//! the steering direction (S0-8) with v_e linear in ambient pressure; drag
+//! −½·ρ·|v_rel|·v_rel·C_d·A against the velocity relative to the air
+//! v_rel = v − v_air, with C_d constant or read from a table against the Mach
+//! number |v_rel|/a (a the speed of sound; docs/equations.md, "Drag
+//! coefficient against Mach"). The air — ρ, p, a and v_air — comes from the
+//! segment's [`Environment`] at (r, t) (today the co-rotating atmosphere,
+//! v_air = ω×r, S0-6).
 //!
 //! Because d|v|/dt = v̂·a = T/m − (T/m)(1 − cos β) + g·v̂ + (D·v̂)/m, the
 //! integrals satisfy Δv_ideal = Δ|v| + gravity + drag + steering losses to
 //! integration accuracy.
 
-use crate::atmosphere::Atmosphere;
+use crate::environment::{CoRotating, Environment};
+use crate::gravity::{Gravity, InverseSquare};
 use crate::guidance::{self, Context, Steer, MIN_SPEED_M_S};
 use crate::integrate::{Direction, Problem};
 use crate::vehicle::DragTable;
@@ -160,21 +164,22 @@ impl EventKind {
 
 /// Everything the equations of motion need during one segment: fixed while
 /// the solver runs, so the right-hand side does no lookups and allocates nothing.
+///
+/// Generic over its environment `E` (the air) and its gravity field `G`,
+/// both dispatched statically; the flight's are [`CoRotating`] and
+/// [`InverseSquare`].
 #[derive(Debug, Clone)]
-pub struct Segment<'a> {
-    /// Gravitational parameter, m³/s².
-    pub mu: f64,
+pub struct Segment<'a, E = CoRotating, G = InverseSquare> {
+    /// The gravity field (its central term μ for the Keplerian events).
+    pub gravity: G,
     /// Body radius, m.
     pub radius_m: f64,
-    /// Rotation rate about +z, rad/s.
+    /// Rotation rate of the body (the ground, the pad) about +z, rad/s.
     pub omega: f64,
-    /// Atmosphere (for density and pressure).
-    pub atmosphere: Atmosphere,
+    /// The air: density, pressure, speed of sound and the air's velocity at (r, t).
+    pub environment: E,
     /// Reference sea-level pressure of the engines' Isp, Pa.
     pub p_sl: f64,
-    /// Scale height for dq/dt of the exponential models, m (infinite for
-    /// vacuum); the tabulated models use their own dρ/dh instead.
-    pub scale_height_m: f64,
     /// C_d·A, m² (0 with drag off), for a constant C_d (an empty `drag_table`).
     pub cd_area_m2: f64,
     /// C_d against Mach number (empty: the constant `cd_area_m2`; empty too
@@ -261,12 +266,11 @@ impl<'a> Segment<'a> {
     /// closed-form checks.
     pub fn point_mass(mu: f64, radius_m: f64, propulsion: Propulsion, mass0_kg: f64, steer: Steer<'a>) -> Self {
         Segment {
-            mu,
+            gravity: InverseSquare { mu_m3_s2: mu },
             radius_m,
             omega: 0.0,
-            atmosphere: Atmosphere::Vacuum,
+            environment: CoRotating::VACUUM,
             p_sl: 0.0,
-            scale_height_m: f64::INFINITY,
             cd_area_m2: 0.0,
             drag_table: &DragTable::NONE,
             reference_area_m2: 0.0,
@@ -283,6 +287,14 @@ impl<'a> Segment<'a> {
             throttle_command: guidance::ThrottleCommand::FULL,
         }
     }
+}
+
+impl<E: Environment, G: Gravity> Segment<'_, E, G> {
+    /// The gravity field's central gravitational parameter μ, m³/s².
+    #[inline]
+    pub fn mu(&self) -> f64 {
+        self.gravity.mu()
+    }
 
     /// Add an event function to the segment.
     pub fn push_event(&mut self, e: EventKind) {
@@ -297,11 +309,11 @@ impl<'a> Segment<'a> {
 
     /// Gravitational acceleration at `r` with 1/|r| = `inv_rn`, m/s².
     #[inline]
-    fn gravity(&self, r: &Vec3, inv_rn: f64) -> Vec3 {
-        r * (-self.mu * (inv_rn * inv_rn * inv_rn))
+    fn gravity_at(&self, r: &Vec3, inv_rn: f64) -> Vec3 {
+        self.gravity.acceleration(r, inv_rn)
     }
 
-    /// Velocity of the surface (co-rotating atmosphere) at `r`, m/s.
+    /// Velocity of the ground (the rotating body's surface) at `r`, m/s.
     #[inline]
     pub fn surface_velocity(&self, r: &Vec3) -> Vec3 {
         Vec3::new(-self.omega * r.y, self.omega * r.x, 0.0)
@@ -315,15 +327,15 @@ impl<'a> Segment<'a> {
         let rn = r.norm();
         let inv_rn = 1.0 / rn;
         let altitude_m = rn - self.radius_m;
-        let v_rel = v - self.surface_velocity(&r);
-        let air = self.atmosphere.air(altitude_m);
+        let v_rel = v - self.environment.air_velocity(&r, t);
+        let air = self.environment.air(&r, altitude_m, t);
         let (density, pressure) = (air.density_kg_m3, air.pressure_pa);
         let vr2 = v_rel.norm_squared();
         let speed_of_sound_m_s = air.speed_of_sound_m_s;
         let mach = if speed_of_sound_m_s > 0.0 { vr2.sqrt() / speed_of_sound_m_s } else { 0.0 };
         let q = 0.5 * density * vr2;
         let mass_kg = self.mass(y);
-        let gravity = self.gravity(&r, inv_rn);
+        let gravity = self.gravity_at(&r, inv_rn);
         let thrust_full_n = self.propulsion.thrust(pressure, self.p_sl);
         let (throttle, direction) = if thrust_full_n > 0.0 {
             let limited = guidance::throttle(thrust_full_n, mass_kg, q, self.max_accel, self.max_q);
@@ -335,7 +347,7 @@ impl<'a> Segment<'a> {
                 v,
                 v_rel,
                 altitude_m,
-                mu: self.mu,
+                mu: self.mu(),
                 mass_kg,
                 thrust_n: thrust_full_n * thr,
                 mass_flow_kg_s: self.propulsion.mass_flow_kg_s * thr,
@@ -393,25 +405,31 @@ impl<'a> Segment<'a> {
     }
 
     /// Rate of change of dynamic pressure, Pa/s.
-    pub fn q_rate(&self, d: &Derived) -> f64 {
-        self.q_rate_of(&d.r, d.rn, &d.v, &d.v_rel, d.altitude_m, d.density, &d.accel)
+    pub fn q_rate(&self, t: f64, d: &Derived) -> f64 {
+        self.q_rate_of(t, &d.r, d.rn, &d.v, &d.v_rel, d.altitude_m, d.density, &d.accel)
     }
 
     /// [`Segment::q_rate`] from its ingredients.
     #[allow(clippy::too_many_arguments)]
     #[inline]
-    fn q_rate_of(&self, r: &Vec3, rn: f64, v: &Vec3, v_rel: &Vec3, altitude_m: f64, density: f64, accel: &Vec3) -> f64 {
+    fn q_rate_of(
+        &self,
+        t: f64,
+        r: &Vec3,
+        rn: f64,
+        v: &Vec3,
+        v_rel: &Vec3,
+        altitude_m: f64,
+        density: f64,
+        accel: &Vec3,
+    ) -> f64 {
         if density <= 0.0 {
             return 0.0;
         }
         let up = r / rn;
         let hdot = v.dot(&up);
-        let omega = Vec3::new(0.0, 0.0, self.omega);
-        let a_rel = accel - omega.cross(v);
-        let drho = match self.atmosphere {
-            Atmosphere::Exponential { .. } | Atmosphere::Vacuum => -density / self.scale_height_m * hdot,
-            _ => self.atmosphere.density_gradient(altitude_m) * hdot,
-        };
+        let a_rel = accel - self.environment.air_velocity_rate(r, v, t);
+        let drho = self.environment.density_rate(r, altitude_m, t, density, hdot);
         0.5 * drho * v_rel.norm_squared() + density * v_rel.dot(&a_rel)
     }
 
@@ -424,12 +442,12 @@ impl<'a> Segment<'a> {
     #[inline]
     fn eccentricity_rate_of(&self, r: &Vec3, rn: f64, v: &Vec3, a_t: &Vec3) -> f64 {
         let h = r.cross(v);
-        let e_vec = v.cross(&h) / self.mu - r / rn;
+        let e_vec = v.cross(&h) / self.mu() - r / rn;
         let en = e_vec.norm();
         if en < 1e-15 {
             return 0.0;
         }
-        let de = (a_t.cross(&h) + v.cross(&r.cross(a_t))) / self.mu;
+        let de = (a_t.cross(&h) + v.cross(&r.cross(a_t))) / self.mu();
         e_vec.dot(&de) / en
     }
 
@@ -440,18 +458,18 @@ impl<'a> Segment<'a> {
                 let r = position(y);
                 let v = velocity(y);
                 let rn = r.norm();
-                let energy = 0.5 * v.norm_squared() - self.mu / rn;
+                let energy = 0.5 * v.norm_squared() - self.mu() / rn;
                 let h2 = r.cross(&v).norm_squared();
                 // ε − U(R_t) ≥ 0 ⇔ the apoapsis is at or beyond R_t (while below it);
                 // finite for open orbits too. Scaled by μ/R_t.
-                (energy - (h2 / (2.0 * radius_m * radius_m) - self.mu / radius_m)) * radius_m / self.mu
+                (energy - (h2 / (2.0 * radius_m * radius_m) - self.mu() / radius_m)) * radius_m / self.mu()
             }
             EventKind::FlatFieldApoapsisReaches { altitude_m } => {
-                flat_field_apoapsis(self.mu, self.radius_m, y) - altitude_m
+                flat_field_apoapsis(self.mu(), self.radius_m, y) - altitude_m
             }
             EventKind::EnergyReaches { energy_j_kg } => {
                 let r = position(y);
-                let energy = 0.5 * velocity(y).norm_squared() - self.mu / r.norm();
+                let energy = 0.5 * velocity(y).norm_squared() - self.mu() / r.norm();
                 (energy - energy_j_kg) / energy_j_kg.abs().max(1.0)
             }
             EventKind::AltitudeUp(h) | EventKind::AltitudeDown(h) => position(y).norm() - self.radius_m - h,
@@ -459,9 +477,9 @@ impl<'a> Segment<'a> {
             EventKind::PeriapsisReaches { radius_m } => {
                 let r = position(y);
                 let v = velocity(y);
-                let energy = 0.5 * v.norm_squared() - self.mu / r.norm();
+                let energy = 0.5 * v.norm_squared() - self.mu() / r.norm();
                 let h = r.cross(&v).norm();
-                (crate::orbit::apsides(energy, h, self.mu).0 - radius_m) / radius_m
+                (crate::orbit::apsides(energy, h, self.mu()).0 - radius_m) / radius_m
             }
             EventKind::EccentricityMinimum => {
                 let d = self.derive(t, y);
@@ -483,7 +501,7 @@ impl<'a> Segment<'a> {
             }
             EventKind::MaxQ => {
                 let d = self.derive(t, y);
-                self.q_rate(&d)
+                self.q_rate(t, &d)
             }
             EventKind::DynamicPressureLimit(qmax) => {
                 let d = self.derive(t, y);
@@ -501,7 +519,7 @@ impl<'a> Segment<'a> {
     }
 }
 
-impl Segment<'_> {
+impl<E, G> Segment<'_, E, G> {
     /// The altitude events' slope from `rv` = r·v: r·v/R, or exactly 0 when
     /// r·v is within its own rounding (3 ulps of |r|·|v| for a dot product
     /// of three terms; 4 taken). A vehicle at rest on a rotating body has
@@ -542,7 +560,7 @@ pub fn flat_field_apoapsis(mu: f64, radius_m: f64, y: &State) -> f64 {
     rn - radius_m + vr.max(0.0) * vr.max(0.0) / (2.0 * g)
 }
 
-impl Problem<STATE_LEN> for Segment<'_> {
+impl<E: Environment, G: Gravity> Problem<STATE_LEN> for Segment<'_, E, G> {
     #[inline]
     fn rhs(&self, t: f64, y: &State, dy: &mut State) {
         let d = self.derive(t, y);
@@ -604,16 +622,16 @@ impl Problem<STATE_LEN> for Segment<'_> {
                 let (r, v) = (position(y), velocity(y));
                 let rn = r.norm();
                 let accel = Vec3::new(dy[3], dy[4], dy[5]);
-                self.eccentricity_rate_of(&r, rn, &v, &(accel - self.gravity(&r, 1.0 / rn)))
+                self.eccentricity_rate_of(&r, rn, &v, &(accel - self.gravity_at(&r, 1.0 / rn)))
             }
             Some(EventKind::MaxQ) => {
                 let (r, v) = (position(y), velocity(y));
                 let rn = r.norm();
                 let altitude_m = rn - self.radius_m;
-                let v_rel = v - self.surface_velocity(&r);
-                let density = self.atmosphere.air(altitude_m).density_kg_m3;
+                let v_rel = v - self.environment.air_velocity(&r, t);
+                let density = self.environment.air(&r, altitude_m, t).density_kg_m3;
                 let accel = Vec3::new(dy[3], dy[4], dy[5]);
-                self.q_rate_of(&r, rn, &v, &v_rel, altitude_m, density, &accel)
+                self.q_rate_of(t, &r, rn, &v, &v_rel, altitude_m, density, &accel)
             }
             Some(e) => self.event_value(e, t, y),
             None => 1.0,
@@ -666,7 +684,7 @@ impl Problem<STATE_LEN> for Segment<'_> {
             // integrands with it.
             Some(EventKind::Apoapsis) => true,
             // The atmosphere's top: density and pressure drop to zero.
-            Some(EventKind::AltitudeUp(h) | EventKind::AltitudeDown(h)) => self.atmosphere.top() == Some(*h),
+            Some(EventKind::AltitudeUp(h) | EventKind::AltitudeDown(h)) => self.environment.top() == Some(*h),
             _ => false,
         }
     }
@@ -688,7 +706,7 @@ mod tests {
             (Steer::Vertical, true),
         ] {
             let mut seg = Segment::point_mass(body.mu_m3_s2, body.radius_m, propulsion, 3_300.0, steer);
-            seg.atmosphere = body.atmosphere;
+            seg.environment = CoRotating::of(&body);
             seg.p_sl = 101_325.0;
             seg.omega = body.rotation_rate_rad_s;
             seg.cd_area_m2 = 0.8;

@@ -24,11 +24,14 @@
 
 pub mod atmosphere;
 pub mod body;
+pub mod constants;
 pub mod dynamics;
+pub mod environment;
 pub mod estimate;
 pub mod experiments;
 pub mod file;
 pub mod flight;
+pub mod gravity;
 pub mod guidance;
 pub mod integrate;
 pub mod mission;

@@ -11,6 +11,7 @@
 pub mod ksp;
 pub mod us76;
 
+use crate::constants::G0;
 use serde::Serialize;
 
 /// Ratio of specific heats of air, used for the speed of sound of the
@@ -164,8 +165,8 @@ impl Atmosphere {
                     Air {
                         density_kg_m3: surface_density_kg_m3 * f,
                         pressure_pa: surface_pressure_pa * f,
-                        temperature_k: crate::body::G0 * scale_height_m * us76::M0_KG_MOL / us76::R_STAR,
-                        speed_of_sound_m_s: (AIR_GAMMA * crate::body::G0 * scale_height_m).sqrt(),
+                        temperature_k: G0 * scale_height_m * us76::M0_KG_MOL / us76::R_STAR,
+                        speed_of_sound_m_s: (AIR_GAMMA * G0 * scale_height_m).sqrt(),
                     }
                 }
             }

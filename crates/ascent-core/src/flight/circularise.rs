@@ -2,8 +2,8 @@
 //! apoapsis (S0-14) and its Tsiolkovsky burn time through the remaining
 //! stages, the finite burn started half that time before apoapsis.
 
-use super::events::EventName;
-use super::report::{CircularisationEnd, CircularisationReport, Phase};
+use super::names::{EventName, Phase};
+use super::report::{CircularisationEnd, CircularisationReport};
 use super::sequencer::Sequencer;
 use crate::dynamics::{position, velocity, IDEAL};
 use crate::orbit::{time_to_apoapsis, Elements};

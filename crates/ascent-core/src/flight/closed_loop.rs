@@ -6,8 +6,8 @@
 //! the target plane and the remaining burns (the staging model's walk, with
 //! stages that have used their ignitions left out).
 
-use super::events::EventName;
-use super::report::{CutoffReport, GuidanceEnd, GuidanceReport, Phase};
+use super::names::{EventName, Phase};
+use super::report::{CutoffReport, GuidanceEnd, GuidanceReport};
 use super::sequencer::Sequencer;
 use crate::dynamics::{flat_field_apoapsis, position, velocity};
 use crate::guidance::peg::{self, Insertion, Piece, Start, Timeline};

@@ -8,9 +8,9 @@
 //! mass is removed, and the next segment starts from the lighter vehicle.
 //! If the carrying stage separates first the mass goes with it.
 
-use super::events::{EventName, Tag};
-use super::profile::{push, JettisonState};
-use super::report::Phase;
+use super::names::{EventName, Phase, Tag};
+use super::plan::JettisonState;
+use super::profile::push;
 use super::sequencer::Sequencer;
 use crate::dynamics::{EventKind, Segment};
 use crate::sequence::JettisonAt;

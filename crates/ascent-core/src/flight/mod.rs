@@ -9,9 +9,12 @@
 //!
 //! | file | holds |
 //! |---|---|
-//! | `mod.rs` | [`simulate`], [`simulate_with`], limits |
+//! | `mod.rs` | [`simulate`], [`simulate_with`] |
+//! | `limits.rs` | the flight's limits: the ground, the segment budget |
 //! | `sequencer.rs` | the discrete state and the segment loop |
-//! | `events.rs` | typed event names; which events each phase arms |
+//! | `names.rs` | the shared vocabulary: [`Phase`], typed event names ([`EventName`]), the internal tags |
+//! | `plan.rs` | the discrete state of the vehicle's event plan |
+//! | `events.rs` | which events each phase arms |
 //! | `profile.rs` | stage throttle profiles and buckets, engine cut-offs, coasts (the vehicle's event plan) |
 //! | `jettison.rs` | masses dropped in flight |
 //! | `circularise.rs` | planning and flying the circularisation (S0-14) |
@@ -25,15 +28,19 @@ mod circularise;
 mod closed_loop;
 mod events;
 mod jettison;
+mod limits;
+mod names;
+mod plan;
 mod profile;
 mod report;
 mod sequencer;
 mod telemetry;
 
-pub use events::EventName;
+pub use limits::{segment_limit, BASE_SEGMENTS, GROUND_M, MAX_SEGMENTS};
+pub use names::{EventName, Phase};
 pub use report::{
     CircularisationEnd, CircularisationReport, CutoffReport, DeltaVBudget, EventRecord, FinalOrbit, Flight,
-    FlightError, GuidanceEnd, GuidanceReport, MaxQ, Outcome, Phase, StageReport,
+    FlightError, GuidanceEnd, GuidanceReport, MaxQ, Outcome, StageReport,
 };
 pub use telemetry::{
     Discard, Field, Sample, SampleEvent, StageSet, TelemetrySink, COLUMNS, COLUMN_COUNT, LEADING_COLUMNS,
@@ -44,31 +51,6 @@ use crate::integrate::Method;
 use crate::mission::{Mission, Options};
 use crate::vehicle::Vehicle;
 use sequencer::Sequencer;
-
-/// Altitude of the impact event, m: a millimetre below the sphere, so that a
-/// pad at altitude 0 (whose computed altitude may round to −1e−9 m) is above
-/// it at the start and a vehicle that sinks from the pad is caught.
-pub const GROUND_M: f64 = -1e-3;
-
-/// Segments any flight may use before the allowance for its stages and
-/// pitch-table breakpoints (see [`segment_limit`]).
-pub const BASE_SEGMENTS: usize = 20_000;
-
-/// Largest number of integration segments a flight of one stage may use
-/// (kept for callers of the first API: the limit now grows with the vehicle,
-/// see [`segment_limit`]).
-pub const MAX_SEGMENTS: usize = BASE_SEGMENTS;
-
-/// The largest number of segments the flight of `vehicle` on `mission` may
-/// use: [`BASE_SEGMENTS`] plus 8 per stage and 2 per pitch-table point, so a
-/// vehicle with many stages or a long table never runs into it.
-pub fn segment_limit(vehicle: &Vehicle, mission: &Mission) -> usize {
-    let table = match &mission.guidance {
-        crate::mission::Guidance::PitchTable { points, .. } => points.len(),
-        _ => 0,
-    };
-    BASE_SEGMENTS + 8 * vehicle.stages.len() + 2 * table + vehicle.sequence.segment_allowance()
-}
 
 /// Fly `vehicle` on `mission`.
 ///

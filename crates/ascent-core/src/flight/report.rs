@@ -4,45 +4,13 @@
 //! These are the types across the core/binary boundary: typed (an
 //! [`EventName`], a [`CircularisationEnd`]), never prose to be parsed back.
 
-use super::events::EventName;
+use super::names::EventName;
 use super::telemetry::Sample;
 use crate::integrate::{IntegrateError, Stats};
 use crate::mission::{Cutoff, MissionError};
 use crate::vehicle::VehicleError;
 use serde::Serialize;
 use thiserror::Error;
-
-/// Flight phases.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Phase {
-    /// On the pad, thrust below weight.
-    Pad,
-    /// Powered ascent until cut-off.
-    Ascent,
-    /// Unpowered coast toward apoapsis.
-    Coast,
-    /// The circularisation burn.
-    Circularise,
-    /// Closed-loop guidance to the target orbit (`mission.upper`).
-    ClosedLoop,
-    /// Flight over.
-    Done,
-}
-
-impl Phase {
-    /// Lower-case name, as in telemetry.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Phase::Pad => "pad",
-            Phase::Ascent => "ascent",
-            Phase::Coast => "coast",
-            Phase::Circularise => "circularise",
-            Phase::ClosedLoop => "closed-loop",
-            Phase::Done => "done",
-        }
-    }
-}
 
 /// How a flight ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

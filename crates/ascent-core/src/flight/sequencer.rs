@@ -2,13 +2,14 @@
 //! mode, planned circularisation) and the loop that builds a segment,
 //! integrates it to its first event, and applies that event.
 
-use super::events::{EventName, Tag};
+use super::limits::GROUND_M;
+use super::names::{EventName, Phase, Tag};
+use super::plan::EventState;
 use super::report::{
     CircularisationEnd, CircularisationReport, CutoffReport, DeltaVBudget, EventRecord, FinalOrbit, Flight,
-    FlightError, GuidanceReport, MaxQ, Outcome, Phase, StageReport,
+    FlightError, GuidanceReport, MaxQ, Outcome, StageReport,
 };
 use super::telemetry::{make_sample, Frame, Sample, SampleEvent, StageSet, TelemetrySink};
-use super::GROUND_M;
 use crate::body::Body;
 use crate::dynamics::{
     flat_field_apoapsis, position, velocity, Derived, Propulsion, Segment, State, DRAG, GRAVITY, IDEAL, STATE_LEN,
@@ -65,7 +66,7 @@ pub(super) struct Sequencer<'a> {
     pub outcome: Option<Outcome>,
     pub dv_scale: f64,
     /// Jettisons, throttle buckets, engine cut-offs and coasts (`profile.rs`, `jettison.rs`).
-    pub ev: super::profile::EventState,
+    pub ev: EventState,
     /// Ignitions each stage has used (first ignition and every relight).
     pub ignitions_used: Vec<u32>,
     /// The closed loop's last solution.
@@ -136,7 +137,7 @@ impl<'a> Sequencer<'a> {
             circ_dv_start: 0.0,
             outcome: None,
             dv_scale: serial_vacuum_dv(vehicle).max(10.0),
-            ev: super::profile::EventState::new(vehicle),
+            ev: EventState::new(vehicle),
             ignitions_used: vec![0; vehicle.stages.len()],
             peg: None,
             guidance: None,
@@ -272,12 +273,11 @@ impl<'a> Sequencer<'a> {
         let limits = &self.mission.throttle;
         let propulsion = self.propulsion();
         Segment {
-            mu: body.mu_m3_s2,
+            gravity: crate::gravity::InverseSquare { mu_m3_s2: body.mu_m3_s2 },
             radius_m: body.radius_m,
             omega: body.rotation_rate_rad_s,
-            atmosphere: atm,
+            environment: crate::environment::CoRotating::of(body),
             p_sl: atm.surface_pressure(),
-            scale_height_m: atm.scale_height().unwrap_or(f64::INFINITY),
             cd_area_m2: if self.mission.drag {
                 self.vehicle.aero.drag_coefficient * self.vehicle.aero.reference_area_m2
             } else {
@@ -473,7 +473,7 @@ impl<'a> Sequencer<'a> {
             never_lifts_off = !self.can_lift_off(&seg);
         }
         let sample_dt = self.options.sample_interval_s.unwrap_or(f64::INFINITY);
-        let limit = super::segment_limit(self.vehicle, self.mission);
+        let limit = super::limits::segment_limit(self.vehicle, self.mission);
         // The event list and its tags, reused from segment to segment (no
         // allocation per segment once they have grown).
         let mut events = Vec::new();

@@ -3,8 +3,7 @@
 //! samples as the flight makes them, so a front end can stream rows to a
 //! file with memory flat in flight length.
 
-use super::events::EventName;
-use super::report::Phase;
+use super::names::{EventName, Phase};
 use crate::dynamics::{flight_path_angle, Derived, Segment, State, DRAG, GRAVITY, IDEAL, STEERING};
 use crate::orbit::apsides;
 use crate::Vec3;
@@ -338,8 +337,8 @@ pub(super) fn make_sample(
     let d: Derived = seg.derive(t, y);
     let up = d.r / d.rn;
     let (rp, ra) = {
-        let energy = 0.5 * d.v.norm_squared() - seg.mu / d.rn;
-        apsides(energy, d.r.cross(&d.v).norm(), seg.mu)
+        let energy = 0.5 * d.v.norm_squared() - seg.mu() / d.rn;
+        apsides(energy, d.r.cross(&d.v).norm(), seg.mu())
     };
     let site0 = frame.site0;
     let angle = seg.omega * t;

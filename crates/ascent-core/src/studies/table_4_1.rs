@@ -68,7 +68,7 @@ impl Problem<STATE_LEN> for StopAtCircularSpeed<'_, '_> {
     }
     fn event(&self, index: usize, t: f64, y: &State) -> f64 {
         match index {
-            0 => velocity(y).norm_squared() * position(y).norm() / self.segment.mu - 1.0,
+            0 => velocity(y).norm_squared() * position(y).norm() / self.segment.mu() - 1.0,
             i => self.segment.event(i - 1, t, y),
         }
     }

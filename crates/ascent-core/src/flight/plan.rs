@@ -1,0 +1,63 @@
+//! The discrete state of a vehicle's event plan during a flight (where each
+//! throttle bucket and jettison is, which engine groups are shut down, the
+//! coasts flown): held by the sequencer, driven by `profile.rs` and
+//! `jettison.rs`. A leaf below the sequencer.
+
+use crate::vehicle::Vehicle;
+
+/// Where a throttle bucket is: it engages once.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Window {
+    Before,
+    In,
+    After,
+}
+
+/// Where a jettison is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum JettisonState {
+    Pending,
+    /// A dynamic-pressure jettison whose q has exceeded its value.
+    SeenAbove,
+    Done,
+}
+
+/// The discrete state of the event plan during a flight.
+#[derive(Debug, Clone)]
+pub(super) struct EventState {
+    /// The vehicle has a plan at all (otherwise nothing here runs).
+    pub any: bool,
+    pub jettison: Vec<JettisonState>,
+    pub bucket: Vec<Window>,
+    /// Per stage, per engine group: shut down early.
+    pub cut: Vec<Vec<bool>>,
+    /// Per stage: its coast has been flown.
+    pub coasted: Vec<bool>,
+    /// End of the coast under way, s.
+    pub coast_until: Option<f64>,
+    /// Per stage: how many of its profile's steps have been passed.
+    pub steps_done: Vec<usize>,
+    /// The engines ran through the segment that just ended (a throttle step
+    /// is recorded only then: one passed during a coast is not an event).
+    pub was_powered: bool,
+}
+
+impl EventState {
+    pub(super) fn new(v: &Vehicle) -> Self {
+        EventState {
+            any: !v.sequence.is_empty(),
+            jettison: vec![JettisonState::Pending; v.sequence.jettisons.len()],
+            bucket: vec![Window::Before; v.stages.len()],
+            cut: v.stages.iter().map(|s| vec![false; s.engines.len()]).collect(),
+            coasted: vec![false; v.stages.len()],
+            coast_until: None,
+            steps_done: vec![0; v.stages.len()],
+            was_powered: true,
+        }
+    }
+
+    /// Engine group `j` of stage `i` has been shut down early.
+    pub(super) fn is_cut(&self, i: usize, j: usize) -> bool {
+        self.any && self.cut.get(i).and_then(|c| c.get(j)).copied().unwrap_or(false)
+    }
+}
