@@ -367,10 +367,10 @@ pub(crate) fn summary(
         Integrator::Rk4 => "rk4",
         Integrator::Dop853 => "dop853",
     };
+    let digest = flight::Summary::new(flight, &highlights);
     Ok(if args.mission.json {
-        export::json::flight_summary(&loaded.source, vehicle, mission, integrator, args.rtol, flight, tuning)?
+        export::json::flight_summary(&loaded.source, vehicle, mission, integrator, args.rtol, flight, &digest, tuning)?
     } else {
-        let highlights = if text::needs_highlights(flight) { highlights } else { text::Highlights::default() };
         let solver = text::SolverSetting {
             integrator,
             tolerance: if args.integrator == Integrator::Rk4 {
@@ -380,7 +380,7 @@ pub(crate) fn summary(
             },
             csv_written,
         };
-        let mut t = text::flight_summary(&loaded.source, vehicle, mission, flight, &highlights, &solver);
+        let mut t = text::flight_summary(&loaded.source, vehicle, mission, flight, &digest, &solver);
         if let Some(tuning) = tuning {
             t.push_str(&export::tuning::text(tuning));
         }

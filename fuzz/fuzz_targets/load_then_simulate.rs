@@ -16,7 +16,7 @@ fuzz_target!(|data: &[u8]| {
     let options = Options { max_time_s: 2e4, sample_interval_s: Some(10.0), ..Options::default() };
     match flight::simulate(&f.vehicle, &f.mission, &options) {
         Ok(flight) => {
-            let _ = flight.outcome.describe();
+            let _ = flight::Summary::new(&flight, &flight::Highlights::of(&flight.samples));
         }
         Err(e) => {
             let _ = e.to_string();

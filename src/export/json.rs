@@ -2,7 +2,7 @@
 //! Field names carry their units and are a contract: add, never rename.
 
 use ascent_core::estimate::budget::{Budget, DvSplit};
-use ascent_core::flight::Flight;
+use ascent_core::flight::{Flight, Summary};
 use ascent_core::mission::Mission;
 use ascent_core::studies::tune::Tuning;
 use ascent_core::vehicle::Vehicle;
@@ -20,11 +20,15 @@ struct FlightSummary<'a> {
     mission: &'a Mission,
     integrator: &'a str,
     rtol: f64,
+    /// The outcome in plain words (worded here; the core's `outcome` is typed).
+    outcome_description: &'static str,
     #[serde(flatten)]
     flight: &'a Flight,
     /// `ascent tune` only: how the flight was tuned.
     #[serde(skip_serializing_if = "Option::is_none")]
     tuning: Option<&'a Tuning>,
+    /// Highlights, margins and the reasons of the outcome.
+    summary: &'a Summary,
 }
 
 #[derive(Serialize)]
@@ -69,7 +73,9 @@ fn pretty<T: Serialize>(v: &T) -> serde_json::Result<String> {
     Ok(t)
 }
 
-/// The JSON summary of a flight (with `ascent tune`'s `tuning` object when given).
+/// The JSON summary of a flight, with its [`Summary`] (and `ascent tune`'s
+/// `tuning` object when given).
+#[allow(clippy::too_many_arguments)]
 pub fn flight_summary(
     source: &str,
     vehicle: &Vehicle,
@@ -77,6 +83,7 @@ pub fn flight_summary(
     integrator: &str,
     rtol: f64,
     flight: &Flight,
+    summary: &Summary,
     tuning: Option<&Tuning>,
 ) -> serde_json::Result<String> {
     pretty(&FlightSummary {
@@ -89,8 +96,10 @@ pub fn flight_summary(
         mission,
         integrator,
         rtol,
+        outcome_description: super::text::outcome_text(flight.outcome),
         flight,
         tuning,
+        summary,
     })
 }
 

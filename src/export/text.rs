@@ -5,11 +5,10 @@
 //! a terminal escape cannot forge a line of the summary.
 
 use ascent_core::estimate::budget::{Budget, DvSplit, FiniteThrustBurn, Required};
-use ascent_core::flight::{self, Flight, GuidanceEnd, Sample};
+use ascent_core::flight::{self, Flight, GuidanceEnd, Reason, Summary};
 use ascent_core::mission::{Cutoff, Guidance, KickTrigger, LaunchDirection, Mission, Upper};
 use ascent_core::vehicle::Vehicle;
 use std::borrow::Cow;
-use std::cmp::Ordering;
 use std::fmt::Write as _;
 
 /// A user string made safe for a terminal: control characters (newline,
@@ -61,36 +60,8 @@ pub fn km(m: f64) -> String {
     }
 }
 
-/// What the summary's "why" lines need from the telemetry, gathered one
-/// sample at a time (so it can follow a stream of samples as well as a list).
-#[derive(Debug, Clone, Default)]
-pub struct Highlights {
-    /// Highest sample: time, altitude, horizontal speed.
-    top: Option<(f64, f64, f64)>,
-    /// Best finite predicted apoapsis altitude seen, m.
-    best_apoapsis_m: Option<f64>,
-}
-
-impl Highlights {
-    /// Take one more sample into account.
-    pub fn observe(&mut self, s: &Sample) {
-        // The last of equal maxima wins, as `Iterator::max_by` does.
-        if self.top.is_none_or(|(_, alt, _)| s.altitude_m.total_cmp(&alt) != Ordering::Less) {
-            let horizontal = (s.speed_m_s.powi(2) - s.vertical_speed_m_s.powi(2)).max(0.0).sqrt();
-            self.top = Some((s.t_s, s.altitude_m, horizontal));
-        }
-        if s.apoapsis_altitude_m.is_finite() {
-            self.best_apoapsis_m =
-                Some(self.best_apoapsis_m.map_or(s.apoapsis_altitude_m, |b| b.max(s.apoapsis_altitude_m)));
-        }
-    }
-}
-
-/// Whether the summary of this flight has "why" lines, which need the
-/// telemetry's [`Highlights`].
-pub fn needs_highlights(f: &Flight) -> bool {
-    f.outcome != flight::Outcome::Orbit && f.outcome != flight::Outcome::NoLiftOff
-}
+/// What the summary's "why" lines need from the telemetry (the core's).
+pub use ascent_core::flight::Highlights;
 
 /// How the flight was integrated, for the summary's last lines.
 pub struct SolverSetting<'a> {
@@ -102,40 +73,48 @@ pub struct SolverSetting<'a> {
     pub csv_written: bool,
 }
 
-/// Plain-words reasons for a flight that did not reach orbit, from its budget and telemetry.
-fn why(f: &Flight, h: &Highlights) -> Vec<String> {
-    let mut out = Vec::new();
-    let b = &f.delta_v;
-    if f.outcome == flight::Outcome::NoLiftOff {
-        return out;
+/// The outcome of a flight in plain words (the JSON's `outcome_description`).
+pub fn outcome_text(o: flight::Outcome) -> &'static str {
+    use flight::Outcome;
+    match o {
+        Outcome::Orbit => "orbit reached",
+        Outcome::Suborbital => "suborbital: periapsis inside the atmosphere or below the surface",
+        Outcome::Impact => "impact: the vehicle hit the ground",
+        Outcome::OutOfPropellant => "out of propellant before a stable orbit",
+        Outcome::Escape => "escape: the trajectory is open (energy >= 0)",
+        Outcome::TimeLimit => "time limit reached",
+        Outcome::NoLiftOff => "does not lift off: thrust never exceeds weight",
     }
-    if b.ideal_m_s > 0.0 {
-        let pct = |x: f64| 100.0 * x / b.ideal_m_s;
-        out.push(format!(
-            "why: of {:.0} m/s of ideal dv, drag took {:.0} m/s ({:.0}%), gravity {:.0} m/s ({:.0}%), steering {:.0} m/s ({:.0}%)",
-            b.ideal_m_s,
-            b.drag_loss_m_s,
-            pct(b.drag_loss_m_s),
-            b.gravity_loss_m_s,
-            pct(b.gravity_loss_m_s),
-            b.steering_loss_m_s,
-            pct(b.steering_loss_m_s)
-        ));
-    }
-    if let Some((t, alt, horizontal)) = h.top {
-        out.push(format!("highest point {} at t = {t:.1} s, {horizontal:.1} m/s horizontal speed there", km(alt)));
-    }
-    if f.cutoff.is_none() {
-        let best = h.best_apoapsis_m.unwrap_or(f64::NEG_INFINITY);
-        if best.is_finite() {
-            out.push(format!(
-                "the predicted apoapsis never reached the target {} (best {}): no cut-off",
-                km(f.target_apoapsis_altitude_m),
-                km(best)
-            ));
+}
+
+/// A reason of the summary in plain words.
+fn reason_text(r: &Reason) -> String {
+    match *r {
+        Reason::Losses { ideal_dv_m_s, drag_loss_m_s, gravity_loss_m_s, steering_loss_m_s } => {
+            let pct = |x: f64| 100.0 * x / ideal_dv_m_s;
+            format!(
+                "why: of {:.0} m/s of ideal dv, drag took {:.0} m/s ({:.0}%), gravity {:.0} m/s ({:.0}%), steering {:.0} m/s ({:.0}%)",
+                ideal_dv_m_s,
+                drag_loss_m_s,
+                pct(drag_loss_m_s),
+                gravity_loss_m_s,
+                pct(gravity_loss_m_s),
+                steering_loss_m_s,
+                pct(steering_loss_m_s)
+            )
         }
+        Reason::HighestPoint { t_s, altitude_m, horizontal_speed_m_s } => {
+            format!(
+                "highest point {} at t = {t_s:.1} s, {horizontal_speed_m_s:.1} m/s horizontal speed there",
+                km(altitude_m)
+            )
+        }
+        Reason::ApoapsisShort { target_apoapsis_altitude_m, best_apoapsis_altitude_m } => format!(
+            "the predicted apoapsis never reached the target {} (best {}): no cut-off",
+            km(target_apoapsis_altitude_m),
+            km(best_apoapsis_altitude_m)
+        ),
     }
-    out
 }
 
 fn guidance_text(g: &Guidance) -> String {
@@ -154,17 +133,28 @@ fn guidance_text(g: &Guidance) -> String {
 
 /// The text summary of a flight: what was flown, the outcome and orbit, the
 /// events, the stages, max-Q, cut-off, circularisation, the Δv budget and the
-/// solver's work. `highlights` feed the "why" lines of a flight that did not
-/// reach orbit (see [`needs_highlights`]).
+/// solver's work. The `summary` ([`Summary::new`]) gives the "why" lines of a
+/// flight that did not reach orbit and its miss against the target.
 pub fn flight_summary(
     source: &str,
     vehicle: &Vehicle,
     m: &Mission,
     f: &Flight,
-    highlights: &Highlights,
+    summary: &Summary,
     solver: &SolverSetting<'_>,
 ) -> String {
     let mut s = String::new();
+    what_was_flown(&mut s, source, vehicle, m);
+    outcome_section(&mut s, f, summary);
+    events_and_stages(&mut s, f);
+    flight_reports(&mut s, f);
+    budget_and_solver(&mut s, f, solver);
+    s
+}
+
+/// The summary's head: the vehicle, the body and launch, the target, the
+/// guidance, the cut-off rule and the drag model.
+fn what_was_flown(s: &mut String, source: &str, vehicle: &Vehicle, m: &Mission) {
     let rot = if m.body.rotation_rate_rad_s != 0.0 { "rotating" } else { "no rotation" };
     let _ = writeln!(s, "{} ({})", user_name(&vehicle.name), esc(source));
     let _ = writeln!(
@@ -216,6 +206,12 @@ pub fn flight_summary(
         Cutoff::FlatField => "seed's flat-field apoapsis estimate",
     };
     let _ = writeln!(s, "  cut-off on the {cut}");
+    drag_line(s, vehicle, m);
+    let _ = writeln!(s);
+}
+
+/// The summary's drag line: on (constant or against Mach) or off.
+fn drag_line(s: &mut String, vehicle: &Vehicle, m: &Mission) {
     if m.drag && !vehicle.aero.drag_coefficient_table.is_empty() {
         let t = vehicle.aero.drag_coefficient_table.points();
         let lo = t.iter().fold(f64::INFINITY, |a, p| a.min(p[1]));
@@ -235,8 +231,12 @@ pub fn flight_summary(
     } else {
         let _ = writeln!(s, "  drag OFF (as in the seed's final model); turn it on with --drag");
     }
-    let _ = writeln!(s);
-    let _ = writeln!(s, "Outcome: {}", f.outcome_description);
+}
+
+/// The outcome, the final orbit (against the target), the end state and
+/// the "why" lines.
+fn outcome_section(s: &mut String, f: &Flight, summary: &Summary) {
+    let _ = writeln!(s, "Outcome: {}", outcome_text(f.outcome));
     if let Some(o) = &f.final_orbit {
         if o.specific_energy_j_kg < 0.0 {
             let _ = writeln!(
@@ -249,12 +249,12 @@ pub fn flight_summary(
                 o.inclination_deg,
                 o.period_s / 60.0
             );
-            if f.outcome == flight::Outcome::Orbit {
+            if let Some(miss) = &summary.against_target {
                 let _ = writeln!(
                     s,
                     "  against the target: apoapsis {:+.2} km, periapsis {:+.2} km",
-                    (o.apoapsis_altitude_m - f.target_apoapsis_altitude_m) / 1000.0,
-                    (o.periapsis_altitude_m - f.target_periapsis_altitude_m) / 1000.0
+                    miss.apoapsis_m / 1000.0,
+                    miss.periapsis_m / 1000.0
                 );
             }
         } else {
@@ -270,11 +270,15 @@ pub fn flight_summary(
         f.end_mass_kg
     );
     if f.outcome != flight::Outcome::Orbit {
-        for line in why(f, highlights) {
-            let _ = writeln!(s, "  {line}");
+        for r in &summary.reasons {
+            let _ = writeln!(s, "  {}", reason_text(r));
         }
     }
     let _ = writeln!(s);
+}
+
+/// The event and stage tables.
+fn events_and_stages(s: &mut String, f: &Flight) {
     let _ = writeln!(s, "Events");
     let _ = writeln!(
         s,
@@ -318,6 +322,10 @@ pub fn flight_summary(
         );
     }
     let _ = writeln!(s);
+}
+
+/// Max-Q, the cut-off, the closed-loop guidance and the circularisation.
+fn flight_reports(s: &mut String, f: &Flight) {
     if let Some(q) = &f.max_q {
         let _ = writeln!(
             s,
@@ -340,55 +348,67 @@ pub fn flight_summary(
         );
     }
     if let Some(g) = &f.guidance {
-        let ended = match g.ended_by {
-            GuidanceEnd::TargetReached => "target reached",
-            GuidanceEnd::OutOfPropellant => "out of propellant",
-            GuidanceEnd::Aborted => "aborted (impact or time limit)",
-        };
-        let _ = writeln!(
-            s,
-            "Closed-loop guidance: engaged at t = {:.2} s, {}; {} cycles; ended: {ended}",
-            g.engaged_at_s,
-            km(g.engaged_altitude_m),
-            g.cycles
-        );
-        let miss = |x: Option<f64>| x.map_or("-".to_string(), |m| format!("{m:+.1} m"));
-        let mut line =
-            format!("  miss: apoapsis {}, periapsis {}", miss(g.apoapsis_error_m), miss(g.periapsis_error_m));
-        if let Some(di) = g.inclination_error_deg {
-            let _ = write!(line, ", inclination {di:+.4} deg");
-        }
-        let _ = writeln!(s, "{line}");
-        if g.ended_by == GuidanceEnd::OutOfPropellant {
-            let _ = writeln!(s, "  short by about {:.1} m/s of dv", g.dv_to_go_m_s);
-        }
+        guidance_report(s, g);
     }
     if let Some(c) = &f.circularisation {
-        let _ = writeln!(s, "Circularisation at apoapsis {}:", km(c.apoapsis_altitude_m));
-        let burn = if c.impulsive_burn_time_s.is_finite() {
-            format!("Tsiolkovsky burn time {:.1} s", c.impulsive_burn_time_s)
-        } else {
-            "more than the propellant left can give".to_string()
-        };
-        let _ =
-            writeln!(s, "  seed's impulsive estimate (S0-14): dv = v* - v_a = {:.1} m/s, {burn}", c.impulsive_dv_m_s);
-        match (c.start_t_s, c.end_t_s, c.finite_dv_m_s) {
-            (Some(a), Some(b), Some(dv)) => {
-                let _ = writeln!(
-                    s,
-                    "  finite burn flown: t = {a:.2} -> {b:.2} s ({:.1} s), ideal dv {dv:.1} m/s, ended: {}",
-                    b - a,
-                    c.ended_by.map_or("-", |e| e.as_str())
-                );
-            }
-            (Some(a), _, _) => {
-                let _ = writeln!(s, "  finite burn started at t = {a:.2} s and did not finish");
-            }
-            _ => {
-                let _ = writeln!(s, "  the burn did not start");
-            }
+        circularisation_report(s, c);
+    }
+}
+
+/// The closed-loop guidance's lines.
+fn guidance_report(s: &mut String, g: &flight::GuidanceReport) {
+    let ended = match g.ended_by {
+        GuidanceEnd::TargetReached => "target reached",
+        GuidanceEnd::OutOfPropellant => "out of propellant",
+        GuidanceEnd::Aborted => "aborted (impact or time limit)",
+    };
+    let _ = writeln!(
+        s,
+        "Closed-loop guidance: engaged at t = {:.2} s, {}; {} cycles; ended: {ended}",
+        g.engaged_at_s,
+        km(g.engaged_altitude_m),
+        g.cycles
+    );
+    let miss = |x: Option<f64>| x.map_or("-".to_string(), |m| format!("{m:+.1} m"));
+    let mut line = format!("  miss: apoapsis {}, periapsis {}", miss(g.apoapsis_error_m), miss(g.periapsis_error_m));
+    if let Some(di) = g.inclination_error_deg {
+        let _ = write!(line, ", inclination {di:+.4} deg");
+    }
+    let _ = writeln!(s, "{line}");
+    if g.ended_by == GuidanceEnd::OutOfPropellant {
+        let _ = writeln!(s, "  short by about {:.1} m/s of dv", g.dv_to_go_m_s);
+    }
+}
+
+/// The circularisation's lines: the impulsive estimate and the burn flown.
+fn circularisation_report(s: &mut String, c: &flight::CircularisationReport) {
+    let _ = writeln!(s, "Circularisation at apoapsis {}:", km(c.apoapsis_altitude_m));
+    let burn = if c.impulsive_burn_time_s.is_finite() {
+        format!("Tsiolkovsky burn time {:.1} s", c.impulsive_burn_time_s)
+    } else {
+        "more than the propellant left can give".to_string()
+    };
+    let _ = writeln!(s, "  seed's impulsive estimate (S0-14): dv = v* - v_a = {:.1} m/s, {burn}", c.impulsive_dv_m_s);
+    match (c.start_t_s, c.end_t_s, c.finite_dv_m_s) {
+        (Some(a), Some(b), Some(dv)) => {
+            let _ = writeln!(
+                s,
+                "  finite burn flown: t = {a:.2} -> {b:.2} s ({:.1} s), ideal dv {dv:.1} m/s, ended: {}",
+                b - a,
+                c.ended_by.map_or("-", |e| e.as_str())
+            );
+        }
+        (Some(a), _, _) => {
+            let _ = writeln!(s, "  finite burn started at t = {a:.2} s and did not finish");
+        }
+        _ => {
+            let _ = writeln!(s, "  the burn did not start");
         }
     }
+}
+
+/// The Δv budget and the solver's work.
+fn budget_and_solver(s: &mut String, f: &Flight, solver: &SolverSetting<'_>) {
     let b = &f.delta_v;
     let _ = writeln!(s);
     let _ = writeln!(s, "Delta-v budget (m/s)");
@@ -410,8 +430,8 @@ pub fn flight_summary(
     if !solver.csv_written {
         let _ = writeln!(s, "(write the telemetry CSV with -o FILE)");
     }
-    s
 }
+
 /// `+12.3` / `-4.0`: signed, one decimal.
 fn signed(x: f64) -> String {
     format!("{x:+.1}")
@@ -451,6 +471,16 @@ pub fn budget(
     burn_label: &dyn Fn(&FiniteThrustBurn) -> String,
 ) -> String {
     let mut s = String::new();
+    budget_head(&mut s, source, n_stages, m, b);
+    budget_available(&mut s, b);
+    budget_required(&mut s, b, burn_label);
+    budget_margin(&mut s, b);
+    budget_staging(&mut s, b);
+    s
+}
+
+/// The budget's head: the vehicle, the body, the target, the launch and the drag rule.
+fn budget_head(s: &mut String, source: &str, n_stages: usize, m: &Mission, b: &Budget) {
     let body = &m.body;
     let rot = if b.rotation {
         format!("rotating, equatorial surface speed {:.2} m/s", body.rotation_rate_rad_s * body.radius_m)
@@ -485,8 +515,10 @@ pub fn budget(
     } else {
         let _ = writeln!(s, "  drag OFF (as in the seed's final model); include the estimate with --drag");
     }
+}
 
-    // What the vehicle has.
+/// What the vehicle has: its burn phases at full throttle and the effective Δv.
+fn budget_available(s: &mut String, b: &Budget) {
     let _ = writeln!(s);
     let _ = writeln!(s, "What the vehicle has: burn phases at full throttle, in time order");
     let _ = writeln!(s, "  dv = ve ln(m0/m1) (S2-1.9), ve = mass-flow weighted exhaust velocity of the burning");
@@ -536,24 +568,26 @@ pub fn budget(
         })
         .collect();
     if !drops.is_empty() {
-        wrapped(&mut s, "separations (their dry mass drops between m1 and the next m0):", &drops);
+        wrapped(s, "separations (their dry mass drops between m1 and the next m0):", &drops);
     }
-    row(&mut s, "effective dv, the figure the margin uses", "", &format!("{:.1}", a.dv_effective_m_s), "m/s", "");
+    row(s, "effective dv, the figure the margin uses", "", &format!("{:.1}", a.dv_effective_m_s), "m/s", "");
     let _ = writeln!(s, "    (phase 1 at the mean of its SL and vacuum dv, later phases in vacuum)");
+}
 
-    // What the target needs.
+/// What the target needs: the lift-off, the start overload and the required V_ch.
+fn budget_required(s: &mut String, b: &Budget, burn_label: &dyn Fn(&FiniteThrustBurn) -> String) {
     let _ = writeln!(s);
     let _ = writeln!(s, "What the target needs: characteristic velocity V_ch (seed 002's estimators)");
     let l = &b.lift_off;
     row(
-        &mut s,
+        s,
         &format!("lift-off thrust, first group at {:.1} kPa", l.pressure_pa / 1000.0),
         "",
         &format!("{:.1}", l.thrust_n / 1000.0),
         "kN",
         &format!("on {:.1} kg", l.mass_kg),
     );
-    row(&mut s, "start overload W_s = (F/m0) R0^2/K", "(S2-4.11)", &format!("{:.3}", l.w_s), "", "");
+    row(s, "start overload W_s = (F/m0) R0^2/K", "(S2-4.11)", &format!("{:.3}", l.w_s), "", "");
     // The book holds the thrust acceleration at W_s all the way; say which way
     // this vehicle departs from that.
     let weakest = b.phases.iter().skip(1).min_by(|a, c| a.twr_vacuum.total_cmp(&c.twr_vacuum));
@@ -577,7 +611,7 @@ pub fn budget(
         }
     }
     match &b.required {
-        Some(r) => required_text(&mut s, b, r, burn_label),
+        Some(r) => required_text(s, b, r, burn_label),
         None => {
             let _ = writeln!(
                 s,
@@ -586,17 +620,20 @@ pub fn budget(
             );
         }
     }
+}
 
-    // Margin.
+/// The margin: available against required, and the largest payload.
+fn budget_margin(s: &mut String, b: &Budget) {
     let _ = writeln!(s);
+    let a = &b.available;
     let _ = writeln!(s, "Margin");
-    row(&mut s, "available dv (effective, as above)", "", &format!("{:.1}", a.dv_effective_m_s), "m/s", "");
+    row(s, "available dv (effective, as above)", "", &format!("{:.1}", a.dv_effective_m_s), "m/s", "");
     match (&b.required, b.margin_m_s, b.margin_all_vacuum_m_s) {
         (Some(r), Some(mg), Some(mv)) => {
-            row(&mut s, "required V_ch", "", &format!("{:.1}", r.v_ch_m_s), "m/s", "");
+            row(s, "required V_ch", "", &format!("{:.1}", r.v_ch_m_s), "m/s", "");
             let verdict = if mg >= 0.0 { "enough" } else { "NOT enough" };
-            row(&mut s, "margin = available - required", "", &signed(mg), "m/s", verdict);
-            row(&mut s, "margin with every phase in vacuum", "", &signed(mv), "m/s", "");
+            row(s, "margin = available - required", "", &signed(mg), "m/s", verdict);
+            row(s, "margin with every phase in vacuum", "", &signed(mv), "m/s", "");
         }
         _ => {
             let _ = writeln!(s, "  no margin: the vehicle cannot lift off (W_s = {:.3} <= 1)", b.lift_off.w_s);
@@ -606,7 +643,7 @@ pub fn budget(
     match (mp.payload_kg, mp.margin_m_s) {
         (Some(p), Some(_)) => {
             row(
-                &mut s,
+                s,
                 "largest payload for a zero margin",
                 "",
                 &format!("{p:.1}"),
@@ -618,8 +655,10 @@ pub fn budget(
             let _ = writeln!(s, "  largest payload for a zero margin: none ({})", esc(&mp.note));
         }
     }
+}
 
-    // Staging.
+/// The S2-5.30 stage split.
+fn budget_staging(s: &mut String, b: &Budget) {
     let _ = writeln!(s);
     let _ = writeln!(s, "Stage split by S2-5.30 (I_s (1 - Z/s) equal for all stages: minimum lift-off mass)");
     match &b.staging {
@@ -655,7 +694,7 @@ pub fn budget(
                 );
             }
             row(
-                &mut s,
+                s,
                 "serial dv of the vehicle, sum I_s ln Z",
                 "(S2-5.20)",
                 &format!("{:.1}", st.serial_dv_m_s),
@@ -663,7 +702,7 @@ pub fn budget(
                 "",
             );
             row(
-                &mut s,
+                s,
                 "common value I_s (1 - Z/s) at the optimum",
                 "(S2-5.30)",
                 &format!("{:.1}", st.lagrange_value_m_s),
@@ -681,7 +720,7 @@ pub fn budget(
                 let _ = writeln!(s, "  S2-5.30 would leave them out (it weighs masses only, not thrust or lift-off)");
             }
             row(
-                &mut s,
+                s,
                 "same dv and payload: optimum lift-off mass",
                 "",
                 &format!("{:.1}", st.optimal_lift_off_mass_kg),
@@ -689,7 +728,7 @@ pub fn budget(
                 &format!("now {:.1} kg: {:+.1} kg", st.actual_lift_off_mass_kg, -st.lift_off_saving_kg),
             );
             row(
-                &mut s,
+                s,
                 "same dv and lift-off mass: optimum payload",
                 "",
                 &format!("{:.1}", st.optimal_payload_kg),
@@ -701,7 +740,6 @@ pub fn budget(
             let _ = writeln!(s, "  not applicable: {}", esc(b.staging_note.as_deref().unwrap_or("-")));
         }
     }
-    s
 }
 
 fn required_text(s: &mut String, b: &Budget, r: &Required, burn_label: &dyn Fn(&FiniteThrustBurn) -> String) {
@@ -762,6 +800,14 @@ fn required_text(s: &mut String, b: &Budget, r: &Required, burn_label: &dyn Fn(&
         "m/s",
         "impulsive",
     );
+    rotation_and_transfer(s, r);
+    row(s, "V_ch with every manoeuvre impulsive", "", &format!("{:.1}", r.v_ch_impulsive_m_s), "m/s", "");
+    finite_thrust_rows(s, r, burn_label);
+    row(s, "required V_ch", "", &format!("{:.1}", r.v_ch_m_s), "m/s", "");
+}
+
+/// The rotation correction and the Hohmann transfer of the required V_ch.
+fn rotation_and_transfer(s: &mut String, r: &Required) {
     let ro = &r.rotation;
     let comment = if ro.applied {
         format!(
@@ -801,7 +847,10 @@ fn required_text(s: &mut String, b: &Budget, r: &Required, burn_label: &dyn Fn(&
             t.transfer_time_s / 60.0
         );
     }
-    row(s, "V_ch with every manoeuvre impulsive", "", &format!("{:.1}", r.v_ch_impulsive_m_s), "m/s", "");
+}
+
+/// The finite-thrust corrections (S2-3.12) of the required V_ch, one row per burn.
+fn finite_thrust_rows(s: &mut String, r: &Required, burn_label: &dyn Fn(&FiniteThrustBurn) -> String) {
     if r.finite_thrust.is_empty() {
         let _ = writeln!(s, "  finite-thrust correction (S2-3.12): no positive impulsive burn to correct");
     } else {
@@ -837,7 +886,6 @@ fn required_text(s: &mut String, b: &Budget, r: &Required, burn_label: &dyn Fn(&
                 writeln!(s, "    (*) the burn starts beyond the vehicle's dv: the last phase's burnout state was used");
         }
     }
-    row(s, "required V_ch", "", &format!("{:.1}", r.v_ch_m_s), "m/s", "");
 }
 
 /// The text of an optimal Δv split between the file's stages (S2-5.30).
@@ -901,8 +949,6 @@ pub fn dv_split(source: &str, vehicle: &str, d: &DvSplit) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ascent_core::file;
-    use ascent_core::mission::{Options, Target};
 
     #[test]
     fn control_characters_are_escaped_and_the_rest_kept() {
@@ -914,19 +960,11 @@ mod tests {
     }
 
     #[test]
-    fn highlights_are_those_of_the_whole_list() {
-        let f = file::load_str(file::ZMAP_TOML).unwrap();
-        let mut m = f.mission.clone();
-        m.target = Target::circular(2_000_000.0);
-        let flight = flight::simulate(&f.vehicle, &m, &Options::default()).unwrap();
-        assert!(needs_highlights(&flight));
-        let s = &flight.samples;
-        let top = s.iter().max_by(|a, b| a.altitude_m.total_cmp(&b.altitude_m)).unwrap();
-        let best = s.iter().map(|s| s.apoapsis_altitude_m).filter(|a| a.is_finite()).fold(f64::NEG_INFINITY, f64::max);
-        let mut h = Highlights::default();
-        s.iter().for_each(|x| h.observe(x));
-        let (t, alt, _) = h.top.unwrap();
-        assert_eq!((t, alt), (top.t_s, top.altitude_m));
-        assert_eq!(h.best_apoapsis_m, Some(best));
+    fn every_outcome_has_its_own_words() {
+        use flight::Outcome::*;
+        let all = [Orbit, Suborbital, Impact, OutOfPropellant, Escape, TimeLimit, NoLiftOff];
+        let words: std::collections::HashSet<&str> = all.iter().map(|o| outcome_text(*o)).collect();
+        assert_eq!(words.len(), all.len());
+        assert_eq!(outcome_text(Orbit), "orbit reached");
     }
 }

@@ -13,7 +13,7 @@
 //! use ascent_core::{file, flight, mission::Options};
 //! let f = file::load_str(file::ZMAP_TOML)?;          // the seed's vehicle
 //! let flight = flight::simulate(&f.vehicle, &f.mission, &Options::default())?;
-//! println!("{}: periapsis {:.0} m", flight.outcome_description,
+//! println!("{:?}: periapsis {:.0} m", flight.outcome,
 //!          flight.final_orbit.unwrap().periapsis_altitude_m);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

@@ -500,7 +500,7 @@ fn every_library_file_reaches_its_orbit_with_its_published_payload() {
         let f = load(name);
         assert_eq!(f.vehicle.payload_kg, payload_kg, "{name}: payload");
         let fl = fly(&f);
-        assert_eq!(fl.outcome, Outcome::Orbit, "{name}: {}", fl.outcome_description);
+        assert_eq!(fl.outcome, Outcome::Orbit, "{name}: {:?}", fl.outcome);
         let orbit = fl.final_orbit.as_ref().unwrap_or_else(|| panic!("{name}: no final orbit"));
         let target = fl.target_periapsis_altitude_m;
         // The tuner's tolerance is 1 km on each apsis, and a tuned table sits

@@ -615,7 +615,6 @@ fn prop_outcome_is_consistent_seed_32_draw_6825() {
 
 /// The checks of `prop_outcome_is_consistent` on one flight.
 fn outcome_is_consistent(c: &Case, f: &Flight) -> Result<(), TestCaseError> {
-    prop_assert_eq!(f.outcome_description, f.outcome.describe());
     let stable = c.mission.body.atmosphere.stable_altitude();
     match f.outcome {
         Outcome::Orbit => {

@@ -274,7 +274,7 @@ impl FlightPlot {
             top.draw_text(&self.title, &anchored(style::PAGE, HPos::Left, VPos::Top), (24, 12))?;
             let summary = format!(
                 "{} · end t = {:.1} s · {} samples",
-                flight.outcome_description,
+                crate::export::text::outcome_text(flight.outcome),
                 flight.end_t_s,
                 self.data.count()
             );

@@ -1,6 +1,5 @@
-//! The flight's events: their typed names ([`EventName`], as reported), and
-//! which event functions each phase arms in a segment (internal [`Tag`]s,
-//! which the sequencer's handler dispatches on).
+//! Which event functions each phase arms in a segment (with the internal
+//! [`Tag`]s that the handlers, `handlers.rs`, dispatch on).
 //!
 //! The list of armed events grows as the vehicle needs: one burnout per
 //! burning stage however many there are, never a dropped event.
@@ -13,135 +12,154 @@ use crate::guidance::TurnMode;
 use crate::mission::{Cutoff, Guidance, KickTrigger, TableAxis};
 use std::f64::consts::FRAC_PI_2;
 
+/// Push an event function onto `seg` and its tag onto `tags`.
+fn push(seg: &mut Segment, tags: &mut Vec<Tag>, k: EventKind, tag: Tag) {
+    seg.push_event(k);
+    tags.push(tag);
+}
+
 impl Sequencer<'_> {
     /// Arm the event functions that can end the next segment: push them onto
     /// `seg` and their tags onto `tags` (emptied first), in the same order.
     pub(super) fn arm(&self, seg: &mut Segment, tags: &mut Vec<Tag>) {
         let body = self.body;
-        let limits = &self.mission.throttle;
-        let inside = self.inside_atmosphere();
         tags.clear();
-        let mut push = |seg: &mut Segment, k: EventKind, tag: Tag| {
-            seg.push_event(k);
-            tags.push(tag);
-        };
         let powered = self.engines_on
             && matches!(self.phase, Phase::Pad | Phase::Ascent | Phase::Circularise | Phase::ClosedLoop);
         if powered {
-            for i in 0..self.fuel.len() {
-                if self.active(i) {
-                    push(
-                        seg,
-                        EventKind::Burnout {
-                            stage: i,
-                            propellant_kg: self.fuel[i].propellant_kg,
-                            mass_flow_kg_s: self.stage_flow(i),
-                        },
-                        Tag::Burnout(i),
-                    );
-                }
-            }
-            if let Some(a) = limits.max_acceleration_g {
-                push(seg, EventKind::AccelerationLimit(a * crate::body::G0), Tag::AccelLimit);
-            }
-            if let (Some(q), true) = (limits.max_dynamic_pressure_pa, inside) {
-                push(seg, EventKind::DynamicPressureLimit(q), Tag::QLimit);
-            }
-            // Where a powered vehicle stops climbing the velocity direction
-            // used by the loss integrals can flip (a radial path stops and
-            // falls back): end the segment there.
-            if self.phase != Phase::Pad {
-                push(seg, EventKind::Apoapsis, Tag::Apex);
-            }
+            self.arm_powered(seg, tags);
         }
-        let r_target_apo = body.radius_m + self.mission.target.apoapsis_altitude_m;
         match self.phase {
-            Phase::Pad => push(seg, EventKind::LiftOff, Tag::LiftOff),
-            Phase::Ascent => {
-                match self.mission.cutoff {
-                    Cutoff::Keplerian => push(seg, EventKind::ApoapsisReaches { radius_m: r_target_apo }, Tag::Cutoff),
-                    Cutoff::FlatField => push(
-                        seg,
-                        EventKind::FlatFieldApoapsisReaches { altitude_m: self.mission.target.apoapsis_altitude_m },
-                        Tag::Cutoff,
-                    ),
-                }
-                push(seg, EventKind::AltitudeDown(GROUND_M), Tag::Impact);
-                if let Some(h) = self.engage_altitude() {
-                    push(seg, EventKind::AltitudeUp(h), Tag::Engage);
-                }
-                match &self.mission.guidance {
-                    Guidance::GravityTurn { trigger, kick_angle_rad } => match self.turn {
-                        TurnMode::Vertical => match *trigger {
-                            KickTrigger::Speed(v) => push(seg, EventKind::SurfaceSpeed(v), Tag::Kick),
-                            KickTrigger::Altitude(h) => push(seg, EventKind::AltitudeUp(h), Tag::Kick),
-                        },
-                        TurnMode::PitchOver => {
-                            push(seg, EventKind::FlightPathAngleDown(FRAC_PI_2 - kick_angle_rad), Tag::CaughtUp)
-                        }
-                        TurnMode::Follow => {}
-                    },
-                    Guidance::PitchTable { axis, points } => {
-                        let now = match axis {
-                            TableAxis::Time => self.t - self.t_liftoff,
-                            TableAxis::Altitude => position(&self.y).norm() - body.radius_m,
-                        };
-                        // The next breakpoint: tables are strictly increasing.
-                        let next = points.partition_point(|(x, _)| *x <= now);
-                        if let Some(&(x, _)) = points.get(next) {
-                            let k = match axis {
-                                TableAxis::Time => EventKind::Time(x + self.t_liftoff),
-                                TableAxis::Altitude => EventKind::AltitudeUp(x),
-                            };
-                            push(seg, k, Tag::TableBreak);
-                        }
-                    }
-                    Guidance::Exponential { .. } => {}
-                }
-            }
+            Phase::Pad => push(seg, tags, EventKind::LiftOff, Tag::LiftOff),
+            Phase::Ascent => self.arm_ascent(seg, tags),
             Phase::Coast => {
-                push(seg, EventKind::AltitudeDown(GROUND_M), Tag::Impact);
-                push(seg, EventKind::Apoapsis, Tag::Apoapsis);
+                push(seg, tags, EventKind::AltitudeDown(GROUND_M), Tag::Impact);
+                push(seg, tags, EventKind::Apoapsis, Tag::Apoapsis);
                 if let Some(ts) = self.circ_start {
-                    push(seg, EventKind::Time(ts), Tag::CircStart);
+                    push(seg, tags, EventKind::Time(ts), Tag::CircStart);
                 }
             }
             Phase::Circularise => {
                 let rp = body.radius_m + self.mission.target.periapsis_altitude_m;
-                push(seg, EventKind::PeriapsisReaches { radius_m: rp }, Tag::CircEndPeriapsis);
-                push(seg, EventKind::EccentricityMinimum, Tag::CircEndEccentricity);
-                push(seg, EventKind::AltitudeDown(GROUND_M), Tag::Impact);
+                push(seg, tags, EventKind::PeriapsisReaches { radius_m: rp }, Tag::CircEndPeriapsis);
+                push(seg, tags, EventKind::EccentricityMinimum, Tag::CircEndEccentricity);
+                push(seg, tags, EventKind::AltitudeDown(GROUND_M), Tag::Impact);
             }
             Phase::ClosedLoop => {
                 if self.cutoff_armed() {
-                    push(seg, EventKind::EnergyReaches { energy_j_kg: self.target_energy() }, Tag::GuidedCutoff);
+                    push(seg, tags, EventKind::EnergyReaches { energy_j_kg: self.target_energy() }, Tag::GuidedCutoff);
                 }
-                push(seg, EventKind::AltitudeDown(GROUND_M), Tag::Impact);
+                push(seg, tags, EventKind::AltitudeDown(GROUND_M), Tag::Impact);
                 if let Some(t) = self.next_cycle_t() {
-                    push(seg, EventKind::Time(t), Tag::GuidanceCycle);
+                    push(seg, tags, EventKind::Time(t), Tag::GuidanceCycle);
                 }
             }
             Phase::Done => {}
         }
-        if let Some(top) = self.top() {
-            if matches!(self.phase, Phase::Ascent | Phase::Coast | Phase::Circularise | Phase::ClosedLoop) {
-                // The segment ends at the top, so each side's model may go on
-                // smoothly past it for the trial steps that reach across (a
-                // cut there fails every such step's error test): below, the
-                // atmosphere's own continuation; above, vacuum. No state on
-                // the far side is kept.
-                if inside {
-                    push(seg, EventKind::AltitudeUp(top), Tag::AtmosphereExit);
-                    if !matches!(self.phase, Phase::Circularise | Phase::ClosedLoop) {
-                        push(seg, EventKind::MaxQ, Tag::MaxQ);
-                    }
-                    seg.environment.atmosphere = seg.environment.atmosphere.continued_past_top();
-                } else {
-                    push(seg, EventKind::AltitudeDown(top), Tag::AtmosphereEntry);
-                    seg.environment.atmosphere = crate::atmosphere::Atmosphere::Vacuum;
-                }
+        self.arm_top(seg, tags);
+        self.arm_vehicle_events(seg, tags);
+    }
+
+    /// The events of a burning vehicle: each active stage's burnout, the
+    /// throttle limits and the apex.
+    fn arm_powered(&self, seg: &mut Segment, tags: &mut Vec<Tag>) {
+        let limits = &self.mission.throttle;
+        for i in 0..self.fuel.len() {
+            if self.active(i) {
+                push(
+                    seg,
+                    tags,
+                    EventKind::Burnout {
+                        stage: i,
+                        propellant_kg: self.fuel[i].propellant_kg,
+                        mass_flow_kg_s: self.stage_flow(i),
+                    },
+                    Tag::Burnout(i),
+                );
             }
         }
-        self.arm_vehicle_events(seg, tags);
+        if let Some(a) = limits.max_acceleration_g {
+            push(seg, tags, EventKind::AccelerationLimit(a * crate::body::G0), Tag::AccelLimit);
+        }
+        if let (Some(q), true) = (limits.max_dynamic_pressure_pa, self.inside_atmosphere()) {
+            push(seg, tags, EventKind::DynamicPressureLimit(q), Tag::QLimit);
+        }
+        // Where a powered vehicle stops climbing the velocity direction
+        // used by the loss integrals can flip (a radial path stops and
+        // falls back): end the segment there.
+        if self.phase != Phase::Pad {
+            push(seg, tags, EventKind::Apoapsis, Tag::Apex);
+        }
+    }
+
+    /// The ascent's events: the cut-off, the ground, the closed loop's
+    /// engagement and the guidance program's own.
+    fn arm_ascent(&self, seg: &mut Segment, tags: &mut Vec<Tag>) {
+        let r_target_apo = self.body.radius_m + self.mission.target.apoapsis_altitude_m;
+        match self.mission.cutoff {
+            Cutoff::Keplerian => push(seg, tags, EventKind::ApoapsisReaches { radius_m: r_target_apo }, Tag::Cutoff),
+            Cutoff::FlatField => push(
+                seg,
+                tags,
+                EventKind::FlatFieldApoapsisReaches { altitude_m: self.mission.target.apoapsis_altitude_m },
+                Tag::Cutoff,
+            ),
+        }
+        push(seg, tags, EventKind::AltitudeDown(GROUND_M), Tag::Impact);
+        if let Some(h) = self.engage_altitude() {
+            push(seg, tags, EventKind::AltitudeUp(h), Tag::Engage);
+        }
+        match &self.mission.guidance {
+            Guidance::GravityTurn { trigger, kick_angle_rad } => match self.turn {
+                TurnMode::Vertical => match *trigger {
+                    KickTrigger::Speed(v) => push(seg, tags, EventKind::SurfaceSpeed(v), Tag::Kick),
+                    KickTrigger::Altitude(h) => push(seg, tags, EventKind::AltitudeUp(h), Tag::Kick),
+                },
+                TurnMode::PitchOver => {
+                    push(seg, tags, EventKind::FlightPathAngleDown(FRAC_PI_2 - kick_angle_rad), Tag::CaughtUp)
+                }
+                TurnMode::Follow => {}
+            },
+            Guidance::PitchTable { axis, points } => {
+                let now = match axis {
+                    TableAxis::Time => self.t - self.t_liftoff,
+                    TableAxis::Altitude => position(&self.y).norm() - self.body.radius_m,
+                };
+                // The next breakpoint: tables are strictly increasing.
+                let next = points.partition_point(|(x, _)| *x <= now);
+                if let Some(&(x, _)) = points.get(next) {
+                    let k = match axis {
+                        TableAxis::Time => EventKind::Time(x + self.t_liftoff),
+                        TableAxis::Altitude => EventKind::AltitudeUp(x),
+                    };
+                    push(seg, tags, k, Tag::TableBreak);
+                }
+            }
+            Guidance::Exponential { .. } => {}
+        }
+    }
+
+    /// The atmosphere's top, crossed up or down (and max-Q below it).
+    fn arm_top(&self, seg: &mut Segment, tags: &mut Vec<Tag>) {
+        let Some(top) = self.top() else {
+            return;
+        };
+        if matches!(self.phase, Phase::Ascent | Phase::Coast | Phase::Circularise | Phase::ClosedLoop) {
+            // The segment ends at the top, so each side's model may go on
+            // smoothly past it for the trial steps that reach across (a
+            // cut there fails every such step's error test): below, the
+            // atmosphere's own continuation; above, vacuum. No state on
+            // the far side is kept.
+            if self.inside_atmosphere() {
+                push(seg, tags, EventKind::AltitudeUp(top), Tag::AtmosphereExit);
+                if !matches!(self.phase, Phase::Circularise | Phase::ClosedLoop) {
+                    push(seg, tags, EventKind::MaxQ, Tag::MaxQ);
+                }
+                seg.environment.atmosphere = seg.environment.atmosphere.continued_past_top();
+            } else {
+                push(seg, tags, EventKind::AltitudeDown(top), Tag::AtmosphereEntry);
+                seg.environment.atmosphere = crate::atmosphere::Atmosphere::Vacuum;
+            }
+        }
     }
 }

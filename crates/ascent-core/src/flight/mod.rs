@@ -15,18 +15,21 @@
 //! | `names.rs` | the shared vocabulary: [`Phase`], typed event names ([`EventName`]), the internal tags |
 //! | `plan.rs` | the discrete state of the vehicle's event plan |
 //! | `events.rs` | which events each phase arms |
+//! | `handlers.rs` | what each event does when it ends a segment |
 //! | `profile.rs` | stage throttle profiles and buckets, engine cut-offs, coasts (the vehicle's event plan) |
 //! | `jettison.rs` | masses dropped in flight |
 //! | `circularise.rs` | planning and flying the circularisation (S0-14) |
 //! | `closed_loop.rs` | flying the closed-loop guidance (`guidance/peg.rs`): engage, cycles, cut-off |
 //! | `telemetry.rs` | the telemetry schema ([`Sample`], [`COLUMNS`]) and sinks |
 //! | `report.rs` | what a flight produces ([`Flight`] and its parts) |
+//! | `summary.rs` | what a summary shows, worked out once: highlights, margins, reasons ([`Summary`]) |
 //!
 //! **Frame:** body-centred inertial. **Units:** SI.
 
 mod circularise;
 mod closed_loop;
 mod events;
+mod handlers;
 mod jettison;
 mod limits;
 mod names;
@@ -34,6 +37,7 @@ mod plan;
 mod profile;
 mod report;
 mod sequencer;
+mod summary;
 mod telemetry;
 
 pub use limits::{segment_limit, BASE_SEGMENTS, GROUND_M, MAX_SEGMENTS};
@@ -42,6 +46,7 @@ pub use report::{
     CircularisationEnd, CircularisationReport, CutoffReport, DeltaVBudget, EventRecord, FinalOrbit, Flight,
     FlightError, GuidanceEnd, GuidanceReport, MaxQ, Outcome, StageReport,
 };
+pub use summary::{HighestPoint, Highlights, Reason, Summary, TargetMiss};
 pub use telemetry::{
     Discard, Field, Sample, SampleEvent, StageSet, TelemetrySink, COLUMNS, COLUMN_COUNT, LEADING_COLUMNS,
     STAGE_SET_CAPACITY,

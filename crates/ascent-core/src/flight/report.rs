@@ -32,21 +32,6 @@ pub enum Outcome {
     NoLiftOff,
 }
 
-impl Outcome {
-    /// A plain-words description.
-    pub fn describe(&self) -> &'static str {
-        match self {
-            Outcome::Orbit => "orbit reached",
-            Outcome::Suborbital => "suborbital: periapsis inside the atmosphere or below the surface",
-            Outcome::Impact => "impact: the vehicle hit the ground",
-            Outcome::OutOfPropellant => "out of propellant before a stable orbit",
-            Outcome::Escape => "escape: the trajectory is open (energy >= 0)",
-            Outcome::TimeLimit => "time limit reached",
-            Outcome::NoLiftOff => "does not lift off: thrust never exceeds weight",
-        }
-    }
-}
-
 /// One recorded event.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EventRecord {
@@ -182,8 +167,6 @@ pub struct FinalOrbit {
 pub struct Flight {
     /// How it ended.
     pub outcome: Outcome,
-    /// Plain-words description of the outcome.
-    pub outcome_description: &'static str,
     /// Time at the end, s.
     pub end_t_s: f64,
     /// Mass at the end, kg.
@@ -222,6 +205,14 @@ pub struct Flight {
     /// which hands every sample to its sink instead.
     #[serde(skip)]
     pub samples: Vec<Sample>,
+}
+
+impl Flight {
+    /// Propellant left in the stages still attached at the end, kg: the
+    /// flight's propellant margin.
+    pub fn propellant_left_kg(&self) -> f64 {
+        self.stages.iter().filter(|s| s.separation_t_s.is_none()).map(|s| s.propellant_left_kg).sum()
+    }
 }
 
 /// Why a simulation could not run.

@@ -3,7 +3,7 @@
 //! integrates it to its first event, and applies that event.
 
 use super::limits::GROUND_M;
-use super::names::{EventName, Phase, Tag};
+use super::names::{EventName, Phase};
 use super::plan::EventState;
 use super::report::{
     CircularisationEnd, CircularisationReport, CutoffReport, DeltaVBudget, EventRecord, FinalOrbit, Flight,
@@ -12,8 +12,7 @@ use super::report::{
 use super::telemetry::{make_sample, Frame, Sample, SampleEvent, StageSet, TelemetrySink};
 use crate::body::Body;
 use crate::dynamics::{
-    flat_field_apoapsis, position, velocity, Derived, Propulsion, Segment, State, DRAG, GRAVITY, IDEAL, STATE_LEN,
-    STEERING, U,
+    position, velocity, Derived, Propulsion, Segment, State, DRAG, GRAVITY, IDEAL, STATE_LEN, STEERING, U,
 };
 use crate::guidance::{ascent_steer, Steer, TurnMode};
 use crate::integrate::{self, Dense, Settings, Stats};
@@ -148,7 +147,7 @@ impl<'a> Sequencer<'a> {
 
     /// Whether a coast on the conic of (r, v) clears the ground and, when
     /// drag is on, the atmosphere: its periapsis above both.
-    fn coast_survives(&self, r: &crate::Vec3, v: &crate::Vec3) -> bool {
+    pub(super) fn coast_survives(&self, r: &crate::Vec3, v: &crate::Vec3) -> bool {
         let floor = if self.mission.drag { self.top().unwrap_or(0.0).max(0.0) } else { 0.0 };
         match Elements::from_state(self.body.mu_m3_s2, r, v) {
             Ok(el) => el.periapsis_radius_m - self.body.radius_m > floor,
@@ -448,6 +447,57 @@ impl<'a> Sequencer<'a> {
         seg.lift_margin(&d) > 0.0
     }
 
+    /// The lift-off check: does the thrust, held vertical on the pad, exceed
+    /// the weight at t = 0? The guidance takes over once it flies. True when
+    /// the vehicle can never lift off.
+    fn lift_off_check(&mut self) -> bool {
+        self.phase = Phase::Pad;
+        let seg = self.base_segment();
+        let d = seg.derive(0.0, &self.y);
+        if seg.lift_margin(&d) > 0.0 {
+            self.phase = Phase::Ascent;
+            self.record(EventName::LiftOff, None);
+            false
+        } else {
+            !self.can_lift_off(&seg)
+        }
+    }
+
+    /// Integrate `seg` from the current state to its first event (or the
+    /// time limit), sampling the telemetry every `sample_dt` on the way.
+    fn integrate(&mut self, seg: &Segment, sample_dt: f64) -> Result<integrate::Stop<STATE_LEN>, FlightError> {
+        let settings = self.settings();
+        let phase = self.phase;
+        let burning = self.burning();
+        let record = self.record_samples;
+        let frame = self.frame;
+        let sink = &mut *self.sink;
+        let stopped = &mut self.telemetry_stopped;
+        let last_sample_t = &mut self.last_sample_t;
+        let next_sample = &mut self.next_sample_t;
+        let mut observer = Sampler {
+            record,
+            stopped,
+            last_sample_t,
+            next_sample,
+            sample_dt,
+            sink,
+            seg,
+            phase,
+            burning,
+            frame: &frame,
+        };
+        Ok(integrate::solve_observed(
+            seg,
+            self.t,
+            &self.y,
+            self.options.max_time_s,
+            &settings,
+            &mut self.stats,
+            &mut observer,
+        )?)
+    }
+
     pub(super) fn run(&mut self) -> Result<(), FlightError> {
         self.ignite_next_group();
         self.t_liftoff = 0.0;
@@ -460,18 +510,7 @@ impl<'a> Sequencer<'a> {
                 self.turn = TurnMode::PitchOver;
             }
         }
-        // Lift-off check: does the thrust, held vertical on the pad, exceed
-        // the weight at t = 0? The guidance takes over once it flies.
-        self.phase = Phase::Pad;
-        let seg = self.base_segment();
-        let d = seg.derive(0.0, &self.y);
-        let mut never_lifts_off = false;
-        if seg.lift_margin(&d) > 0.0 {
-            self.phase = Phase::Ascent;
-            self.record(EventName::LiftOff, None);
-        } else {
-            never_lifts_off = !self.can_lift_off(&seg);
-        }
+        let never_lifts_off = self.lift_off_check();
         let sample_dt = self.options.sample_interval_s.unwrap_or(f64::INFINITY);
         let limit = super::limits::segment_limit(self.vehicle, self.mission);
         // The event list and its tags, reused from segment to segment (no
@@ -502,36 +541,7 @@ impl<'a> Sequencer<'a> {
             events.clear();
             seg.events = std::mem::take(&mut events);
             self.arm(&mut seg, &mut tags);
-            let settings = self.settings();
-            let phase = self.phase;
-            let burning = self.burning();
-            let record = self.record_samples;
-            let frame = self.frame;
-            let sink = &mut *self.sink;
-            let stopped = &mut self.telemetry_stopped;
-            let last_sample_t = &mut self.last_sample_t;
-            let next_sample = &mut self.next_sample_t;
-            let mut observer = Sampler {
-                record,
-                stopped,
-                last_sample_t,
-                next_sample,
-                sample_dt,
-                sink,
-                seg: &seg,
-                phase,
-                burning,
-                frame: &frame,
-            };
-            let stop = integrate::solve_observed(
-                &seg,
-                self.t,
-                &self.y,
-                self.options.max_time_s,
-                &settings,
-                &mut self.stats,
-                &mut observer,
-            )?;
+            let stop = self.integrate(&seg, sample_dt)?;
             self.t = stop.t;
             self.y = stop.y;
             self.h_next = stop.next_step_s;
@@ -559,7 +569,7 @@ impl<'a> Sequencer<'a> {
     /// propellant is left. Also run before every segment, so a burnout that
     /// coincides with another event (max-Q at the engines' cut, say) is never
     /// missed.
-    fn burn_out(&mut self, forced: Option<usize>) {
+    pub(super) fn burn_out(&mut self, forced: Option<usize>) {
         if !self.engines_on {
             return;
         }
@@ -615,118 +625,6 @@ impl<'a> Sequencer<'a> {
         } else {
             Outcome::Suborbital
         }
-    }
-
-    fn handle(&mut self, tag: Tag, seg: &Segment) -> Result<(), FlightError> {
-        match tag {
-            Tag::Burnout(i) => self.burn_out(Some(i)),
-            Tag::Cutoff => {
-                let d = seg.derive(self.t, &self.y);
-                if d.v.dot(&d.r) < 0.0 && self.closed_loop().is_none() && !self.coast_survives(&d.r, &d.v) {
-                    // Falling, and the conic of a cut-off here dips into the
-                    // ground (or, with drag, into the atmosphere) before it
-                    // comes back up to the apoapsis that "reached" the target:
-                    // issue 9's Falcon 9-like flight cut off at 54 km
-                    // descending and fell. Not a cut-off: keep burning. (A
-                    // falling vehicle whose conic clears them coasts once
-                    // round to that apoapsis, as the seed's sequence wants.)
-                    return Ok(());
-                }
-                if self.closed_loop().is_some() {
-                    // Where the seed's sequence would cut off, the closed loop takes over.
-                    self.engage();
-                    return Ok(());
-                }
-                let el = Elements::from_state(self.body.mu_m3_s2, &d.r, &d.v).ok();
-                self.cutoff = Some(CutoffReport {
-                    t_s: self.t,
-                    altitude_m: d.altitude_m,
-                    speed_m_s: d.v.norm(),
-                    keplerian_apoapsis_altitude_m: el.map_or(f64::NAN, |e| e.apoapsis_radius_m - self.body.radius_m),
-                    flat_field_apoapsis_altitude_m: flat_field_apoapsis(
-                        self.body.mu_m3_s2,
-                        self.body.radius_m,
-                        &self.y,
-                    ),
-                    rule: self.mission.cutoff,
-                });
-                self.rebase();
-                self.engines_on = false;
-                self.phase = Phase::Coast;
-                self.record(EventName::CutOff, None);
-                // The coast is Keplerian from here unless drag acts on it.
-                if !self.inside_atmosphere() || !self.mission.drag {
-                    self.plan_circularisation();
-                }
-            }
-            Tag::AtmosphereExit => {
-                self.record(EventName::AtmosphereExit, None);
-                if self.phase == Phase::Coast && self.circ.is_none() {
-                    self.plan_circularisation();
-                }
-            }
-            Tag::AtmosphereEntry => self.record(EventName::AtmosphereEntry, None),
-            Tag::Impact => {
-                self.rebase();
-                self.engines_on = false;
-                self.record(EventName::Impact, None);
-                self.outcome = Some(Outcome::Impact);
-            }
-            Tag::Apoapsis => {
-                self.record(EventName::Apoapsis, None);
-                self.start_circularisation();
-            }
-            Tag::CircStart => self.start_circularisation(),
-            Tag::CircEndPeriapsis | Tag::CircEndEccentricity => {
-                self.rebase();
-                self.engines_on = false;
-                let why = if tag == Tag::CircEndPeriapsis {
-                    CircularisationEnd::PeriapsisReached
-                } else {
-                    CircularisationEnd::MinimumEccentricity
-                };
-                self.end_circularisation(why);
-                self.phase = Phase::Done;
-                self.record(EventName::CircularisationEnd, None);
-                self.outcome = Some(self.classify(false));
-            }
-            Tag::LiftOff => {
-                self.phase = Phase::Ascent;
-                self.t_liftoff = self.t;
-                self.record(EventName::LiftOff, None);
-            }
-            Tag::Kick => {
-                self.turn = TurnMode::PitchOver;
-                self.record(EventName::PitchOver, None);
-            }
-            Tag::CaughtUp => {
-                self.turn = TurnMode::Follow;
-                self.record(EventName::GravityTurn, None);
-            }
-            Tag::TableBreak => {}
-            Tag::Engage => self.engage(),
-            Tag::GuidanceCycle => self.guidance_cycle(),
-            Tag::GuidedCutoff => self.guided_cutoff(),
-            Tag::Apex => self.record(EventName::Apex, None),
-            Tag::MaxQ => {
-                let d = seg.derive(self.t, &self.y);
-                if self.max_q.is_none_or(|m| d.q > m.q_pa) {
-                    self.record(EventName::MaxQ, None);
-                }
-            }
-            Tag::QLimit => {
-                let d = seg.derive(self.t, &self.y);
-                let on = d.q >= seg.max_q;
-                self.record(if on { EventName::QLimitOn } else { EventName::QLimitOff }, None);
-            }
-            Tag::AccelLimit => {
-                let d = seg.derive(self.t, &self.y);
-                let on = d.thrust_full_n / d.mass_kg >= seg.max_accel;
-                self.record(if on { EventName::AccelerationLimitOn } else { EventName::AccelerationLimitOff }, None);
-            }
-            Tag::Vehicle => self.apply_due(),
-        }
-        Ok(())
     }
 
     pub(super) fn finish(mut self, samples: Vec<Sample>) -> Result<Flight, FlightError> {
@@ -787,7 +685,6 @@ impl<'a> Sequencer<'a> {
         }
         Ok(Flight {
             outcome,
-            outcome_description: outcome.describe(),
             end_t_s: self.t,
             end_mass_kg: self.mass0,
             end_altitude_m: r.norm() - radius,

@@ -183,12 +183,7 @@ impl FlightNumbers {
             gravity_loss_m_s: f.delta_v.gravity_loss_m_s,
             drag_loss_m_s: f.delta_v.drag_loss_m_s,
             steering_loss_m_s: f.delta_v.steering_loss_m_s,
-            propellant_left_kg: f
-                .stages
-                .iter()
-                .filter(|s| s.separation_t_s.is_none())
-                .map(|s| s.propellant_left_kg)
-                .sum(),
+            propellant_left_kg: f.propellant_left_kg(),
             flight_time_s: f.end_t_s,
         }
     }

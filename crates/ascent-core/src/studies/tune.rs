@@ -359,7 +359,7 @@ fn end_fuel(f: &Flight) -> Vec<StageFuel> {
 
 /// Propellant left in the stages still attached at the end of `f`, kg.
 pub fn propellant_left_kg(f: &Flight) -> f64 {
-    f.stages.iter().filter(|s| s.separation_t_s.is_none()).map(|s| s.propellant_left_kg).sum()
+    f.propellant_left_kg()
 }
 
 /// The propellant that spending `dv_m_s` from `fuel` takes at full throttle
