@@ -117,3 +117,31 @@ pub fn dv_split(source: &str, vehicle: &str, split: &DvSplit) -> serde_json::Res
 pub fn error(e: &ErrorObject) -> String {
     pretty(e).unwrap_or_else(|_| "{\"kind\": \"failure\", \"message\": \"cannot format the error\"}\n".into())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ascent_core::file;
+    use ascent_core::flight::{self, Highlights};
+    use ascent_core::mission::{Options, Target};
+
+    #[test]
+    fn the_summary_reaches_the_json_beside_the_old_fields() {
+        let f = file::load_str(file::ZMAP_TOML).unwrap();
+        let mut m = f.mission.clone();
+        m.target = Target::circular(2_000_000.0);
+        let fl = flight::simulate(&f.vehicle, &m, &Options::default()).unwrap();
+        let summary = Summary::new(&fl, &Highlights::of(&fl.samples));
+        let text = flight_summary("zmap", &f.vehicle, &m, "dopri5", 1e-9, &fl, &summary, None).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["outcome"], serde_json::json!(fl.outcome));
+        assert_eq!(v["outcome_description"], super::super::text::outcome_text(fl.outcome));
+        let s = &v["summary"];
+        assert_eq!(s["propellant_left_kg"].as_f64(), Some(fl.propellant_left_kg()));
+        assert_eq!(s["highest_point"]["altitude_m"].as_f64(), summary.highest_point.map(|p| p.altitude_m));
+        let reasons: Vec<&str> =
+            s["reasons"].as_array().unwrap().iter().map(|r| r["reason"].as_str().unwrap()).collect();
+        assert_eq!(reasons, ["losses", "highest-point", "apoapsis-short"]);
+        assert!(s["against_target"].is_null());
+    }
+}

@@ -1,0 +1,531 @@
+//! The readable text of a budget and of a Δv split: sections of rows, each
+//! only formatting what the core's [`Budget`] and [`DvSplit`] hold.
+
+use super::{esc, km, user_name};
+use ascent_core::estimate::budget::{Budget, DvSplit, FiniteThrustBurn, Required};
+use ascent_core::mission::Mission;
+use std::borrow::Cow;
+use std::fmt::Write as _;
+
+/// A budget phase as printed: its stages' names, each cut by [`user_name`],
+/// joined by " + " (the core's `name`, whole, when it lists no stages).
+fn phase_name(p: &ascent_core::estimate::budget::Phase) -> Cow<'_, str> {
+    if p.stages.is_empty() {
+        return esc(&p.name);
+    }
+    Cow::Owned(p.stages.iter().map(|n| user_name(n)).collect::<Vec<_>>().join(" + "))
+}
+
+/// `+12.3` / `-4.0`: signed, one decimal.
+fn signed(x: f64) -> String {
+    format!("{x:+.1}")
+}
+
+/// One line of the "needs", "margin" and "split" sections: what it is, its
+/// equation, the number, its unit and a short comment (kept within 100 columns).
+fn row(s: &mut String, label: &str, eq: &str, num: &str, unit: &str, comment: &str) {
+    let line = format!("  {label:<42}{eq:<11}{num:>9} {unit:<4} {comment}");
+    let _ = writeln!(s, "{}", line.trim_end());
+}
+
+/// Comma-separated `items` after `head`, wrapped before 100 columns.
+fn wrapped(s: &mut String, head: &str, items: &[String]) {
+    let mut line = format!("  {head}");
+    for (k, it) in items.iter().enumerate() {
+        let piece = if k + 1 < items.len() { format!("{it},") } else { it.clone() };
+        if line.len() + 1 + piece.len() > 98 {
+            let _ = writeln!(s, "{line}");
+            line = format!("    {piece}");
+        } else {
+            line.push(' ');
+            line.push_str(&piece);
+        }
+    }
+    let _ = writeln!(s, "{line}");
+}
+
+/// The text of a budget: what the vehicle has, what the target needs, the
+/// margin and the S2-5.30 stage split. `burn_label` gives the short name of
+/// a finite-thrust burn in its table.
+pub fn budget(
+    source: &str,
+    n_stages: usize,
+    m: &Mission,
+    b: &Budget,
+    burn_label: &dyn Fn(&FiniteThrustBurn) -> String,
+) -> String {
+    let mut s = String::new();
+    budget_head(&mut s, source, n_stages, m, b);
+    budget_available(&mut s, b);
+    budget_required(&mut s, b, burn_label);
+    budget_margin(&mut s, b);
+    budget_staging(&mut s, b);
+    s
+}
+
+/// The budget's head: the vehicle, the body, the target, the launch and the drag rule.
+fn budget_head(s: &mut String, source: &str, n_stages: usize, m: &Mission, b: &Budget) {
+    let body = &m.body;
+    let rot = if b.rotation {
+        format!("rotating, equatorial surface speed {:.2} m/s", body.rotation_rate_rad_s * body.radius_m)
+    } else {
+        "no rotation".to_string()
+    };
+    let _ = writeln!(s, "{} ({})", user_name(&b.vehicle), esc(source));
+    let _ = writeln!(s, "  body {}: {rot}", user_name(&b.body));
+    let _ = writeln!(
+        s,
+        "  surface gravity mu/R^2 {:.3} m/s^2, surface pressure {:.3} kPa",
+        body.surface_gravity(),
+        body.atmosphere.surface_pressure() / 1000.0
+    );
+    let _ =
+        writeln!(s, "  lift-off mass {:.1} kg, payload {:.1} kg, {n_stages} stages", b.lift_off_mass_kg, b.payload_kg);
+    let _ = writeln!(
+        s,
+        "  target orbit: periapsis {} x apoapsis {}",
+        km(b.target_periapsis_altitude_m),
+        km(b.target_apoapsis_altitude_m)
+    );
+    let _ = writeln!(
+        s,
+        "  launch latitude {:.2} deg, azimuth {:.2} deg, pad altitude {}",
+        m.launch.latitude_rad.to_degrees(),
+        m.launch.azimuth_rad.to_degrees(),
+        km(m.launch.altitude_m)
+    );
+    if b.drag {
+        let _ = writeln!(s, "  drag ON: loss estimated by S2-4.27; leave it out with --no-drag");
+    } else {
+        let _ = writeln!(s, "  drag OFF (as in the seed's final model); include the estimate with --drag");
+    }
+}
+
+/// What the vehicle has: its burn phases at full throttle and the effective Δv.
+fn budget_available(s: &mut String, b: &Budget) {
+    let _ = writeln!(s);
+    let _ = writeln!(s, "What the vehicle has: burn phases at full throttle, in time order");
+    let _ = writeln!(s, "  dv = ve ln(m0/m1) (S2-1.9), ve = mass-flow weighted exhaust velocity of the burning");
+    let _ = writeln!(
+        s,
+        "  engines (S2-1.14); SL = at the surface pressure of {}; T/W at ignition vs mu/R^2",
+        user_name(&b.body)
+    );
+    let _ = writeln!(
+        s,
+        "  {:<16}{:>7}{:>7}{:>9}{:>9}{:>9}{:>9}{:>9}{:>9}{:>9}",
+        "phase", "start", "burn", "m0", "m1", "ve vac", "dv vac", "dv SL", "T/W SL", "T/W vac"
+    );
+    let _ = writeln!(
+        s,
+        "  {:<16}{:>7}{:>7}{:>9}{:>9}{:>9}{:>9}{:>9}",
+        "", "(s)", "(s)", "(kg)", "(kg)", "(m/s)", "(m/s)", "(m/s)"
+    );
+    for p in &b.phases {
+        let _ = writeln!(
+            s,
+            "  {:<16}{:>7.2}{:>7.2}{:>9.1}{:>9.1}{:>9.1}{:>9.1}{:>9.1}{:>9.2}{:>9.2}",
+            phase_name(p),
+            p.start_time_s,
+            p.burn_time_s,
+            p.ignition_mass_kg,
+            p.burnout_mass_kg,
+            p.exhaust_velocity_vacuum_m_s,
+            p.dv_vacuum_m_s,
+            p.dv_sea_level_m_s,
+            p.twr_sea_level,
+            p.twr_vacuum
+        );
+    }
+    let a = &b.available;
+    let _ = writeln!(
+        s,
+        "  {:<16}{:>7}{:>7.2}{:>9}{:>9}{:>9}{:>9.1}{:>9.1}",
+        "total", "", a.burn_time_s, "", "", "", a.dv_vacuum_m_s, a.dv_sea_level_m_s
+    );
+    let drops: Vec<String> = b
+        .phases
+        .iter()
+        .flat_map(|p| {
+            let t = p.start_time_s + p.burn_time_s;
+            p.separated.iter().map(move |n| format!("{} at {t:.1} s", user_name(n)))
+        })
+        .collect();
+    if !drops.is_empty() {
+        wrapped(s, "separations (their dry mass drops between m1 and the next m0):", &drops);
+    }
+    row(s, "effective dv, the figure the margin uses", "", &format!("{:.1}", a.dv_effective_m_s), "m/s", "");
+    let _ = writeln!(s, "    (phase 1 at the mean of its SL and vacuum dv, later phases in vacuum)");
+}
+
+/// What the target needs: the lift-off, the start overload and the required V_ch.
+fn budget_required(s: &mut String, b: &Budget, burn_label: &dyn Fn(&FiniteThrustBurn) -> String) {
+    let _ = writeln!(s);
+    let _ = writeln!(s, "What the target needs: characteristic velocity V_ch (seed 002's estimators)");
+    let l = &b.lift_off;
+    row(
+        s,
+        &format!("lift-off thrust, first group at {:.1} kPa", l.pressure_pa / 1000.0),
+        "",
+        &format!("{:.1}", l.thrust_n / 1000.0),
+        "kN",
+        &format!("on {:.1} kg", l.mass_kg),
+    );
+    row(s, "start overload W_s = (F/m0) R0^2/K", "(S2-4.11)", &format!("{:.3}", l.w_s), "", "");
+    // The book holds the thrust acceleration at W_s all the way; say which way
+    // this vehicle departs from that.
+    let weakest = b.phases.iter().skip(1).min_by(|a, c| a.twr_vacuum.total_cmp(&c.twr_vacuum));
+    match weakest {
+        Some(p) if p.twr_vacuum < l.w_s => {
+            let _ =
+                writeln!(s, "    (the book holds the thrust acceleration at W_s all the way; this vehicle's falls to");
+            let _ = writeln!(
+                s,
+                "    {:.2} g at \"{}\" ignition (vacuum T/W), so expect the flight to need more than this)",
+                p.twr_vacuum,
+                phase_name(p)
+            );
+        }
+        _ => {
+            let _ = writeln!(
+                s,
+                "    (the book holds the thrust acceleration at W_s all the way; this vehicle's only grows"
+            );
+            let _ = writeln!(s, "    as it burns and stages, so the estimate errs on the safe side)");
+        }
+    }
+    match &b.required {
+        Some(r) => required_text(s, b, r, burn_label),
+        None => {
+            let _ = writeln!(
+                s,
+                "  the vehicle cannot lift off: W_s = {:.3} <= 1, thrust at the pad does not exceed weight",
+                l.w_s
+            );
+        }
+    }
+}
+
+/// The margin: available against required, and the largest payload.
+fn budget_margin(s: &mut String, b: &Budget) {
+    let _ = writeln!(s);
+    let a = &b.available;
+    let _ = writeln!(s, "Margin");
+    row(s, "available dv (effective, as above)", "", &format!("{:.1}", a.dv_effective_m_s), "m/s", "");
+    match (&b.required, b.margin_m_s, b.margin_all_vacuum_m_s) {
+        (Some(r), Some(mg), Some(mv)) => {
+            row(s, "required V_ch", "", &format!("{:.1}", r.v_ch_m_s), "m/s", "");
+            let verdict = if mg >= 0.0 { "enough" } else { "NOT enough" };
+            row(s, "margin = available - required", "", &signed(mg), "m/s", verdict);
+            row(s, "margin with every phase in vacuum", "", &signed(mv), "m/s", "");
+        }
+        _ => {
+            let _ = writeln!(s, "  no margin: the vehicle cannot lift off (W_s = {:.3} <= 1)", b.lift_off.w_s);
+        }
+    }
+    let mp = &b.max_payload;
+    match (mp.payload_kg, mp.margin_m_s) {
+        (Some(p), Some(_)) => {
+            row(
+                s,
+                "largest payload for a zero margin",
+                "",
+                &format!("{p:.1}"),
+                "kg",
+                &format!("now {:.1} kg", b.payload_kg),
+            );
+        }
+        _ => {
+            let _ = writeln!(s, "  largest payload for a zero margin: none ({})", esc(&mp.note));
+        }
+    }
+}
+
+/// The S2-5.30 stage split.
+fn budget_staging(s: &mut String, b: &Budget) {
+    let _ = writeln!(s);
+    let _ = writeln!(s, "Stage split by S2-5.30 (I_s (1 - Z/s) equal for all stages: minimum lift-off mass)");
+    match &b.staging {
+        Some(st) => {
+            let _ = writeln!(
+                s,
+                "  each stage taken as a serial stage: I_s = its vacuum ve (S2-1.14), s = (dry + propellant)"
+            );
+            let _ = writeln!(s, "  / dry (S2-5.5); parallel boosters are approximated as a serial first stage");
+            let _ = writeln!(
+                s,
+                "  {:<16}{:>9}{:>8}{:>9}{:>10}{:>9}{:>10}{:>10}{:>11}",
+                "stage", "I_s", "s", "Z", "dv", "Z opt", "dv opt", "dry opt", "prop opt"
+            );
+            let _ = writeln!(
+                s,
+                "  {:<16}{:>9}{:>8}{:>9}{:>10}{:>9}{:>10}{:>10}{:>11}",
+                "", "(m/s)", "S2-5.5", "S2-5.21", "(m/s)", "", "(m/s)", "(kg)", "(kg)"
+            );
+            for r in &st.stages {
+                let _ = writeln!(
+                    s,
+                    "  {:<16}{:>9.1}{:>8.3}{:>9.4}{:>10.1}{:>9.4}{:>10.1}{:>10.1}{:>11.1}",
+                    user_name(&r.name),
+                    r.specific_impulse_m_s,
+                    r.structural_parameter,
+                    r.actual_z,
+                    r.actual_dv_m_s,
+                    r.optimal_z,
+                    r.optimal_dv_m_s,
+                    r.optimal_structure_mass_kg,
+                    r.optimal_propellant_mass_kg
+                );
+            }
+            row(
+                s,
+                "serial dv of the vehicle, sum I_s ln Z",
+                "(S2-5.20)",
+                &format!("{:.1}", st.serial_dv_m_s),
+                "m/s",
+                "",
+            );
+            row(
+                s,
+                "common value I_s (1 - Z/s) at the optimum",
+                "(S2-5.30)",
+                &format!("{:.1}", st.lagrange_value_m_s),
+                "m/s",
+                "",
+            );
+            let unused: Vec<String> =
+                st.stages.iter().filter(|r| r.optimal_dv_m_s == 0.0).map(|r| user_name(&r.name).into_owned()).collect();
+            if !unused.is_empty() {
+                let _ = writeln!(
+                    s,
+                    "  {} get no dv at the optimum: their I_s (1 - 1/s) is below the common value, so",
+                    unused.join(", ")
+                );
+                let _ = writeln!(s, "  S2-5.30 would leave them out (it weighs masses only, not thrust or lift-off)");
+            }
+            row(
+                s,
+                "same dv and payload: optimum lift-off mass",
+                "",
+                &format!("{:.1}", st.optimal_lift_off_mass_kg),
+                "kg",
+                &format!("now {:.1} kg: {:+.1} kg", st.actual_lift_off_mass_kg, -st.lift_off_saving_kg),
+            );
+            row(
+                s,
+                "same dv and lift-off mass: optimum payload",
+                "",
+                &format!("{:.1}", st.optimal_payload_kg),
+                "kg",
+                &format!("now {:.1} kg: {:+.1} kg", st.actual_payload_kg, st.payload_gain_kg),
+            );
+        }
+        None => {
+            let _ = writeln!(s, "  not applicable: {}", esc(b.staging_note.as_deref().unwrap_or("-")));
+        }
+    }
+}
+
+fn required_text(s: &mut String, b: &Budget, r: &Required, burn_label: &dyn Fn(&FiniteThrustBurn) -> String) {
+    row(
+        s,
+        "ballistic efficiency eta_b",
+        "(S2-4.15)",
+        &format!("{:.4}", r.eta_b),
+        "",
+        &format!("lower bound {:.4} (S2-4.13)", r.eta_b_lower_bound),
+    );
+    row(
+        s,
+        "gravity-turn radius ratio R/R0",
+        "(S2-4.16)",
+        &format!("{:.5}", r.turn_radius_ratio),
+        "",
+        &format!("R at {}", km(r.turn_altitude_m)),
+    );
+    row(
+        s,
+        "V_ch to circular speed at R, no drag",
+        "(S2-4.9)",
+        &format!("{:.1}", r.v_ch_turn_no_drag_m_s),
+        "m/s",
+        &format!("v_circ(R) = {:.1} m/s", r.turn_circular_speed_m_s),
+    );
+    let d = &r.drag;
+    if d.applied {
+        row(s, "drag loss, through Q_a in S2-4.9", "(S2-4.27)", &signed(d.loss_m_s), "m/s", "");
+        let _ = writeln!(
+            s,
+            "    Q_a = (W_s - 1) (C_x/m) S_m rho0 g H^2 = {:.0} m^2/s^2 with C_x {}, S_m {:.2} m^2,",
+            d.q_a_m2_s2, d.drag_coefficient, d.reference_area_m2
+        );
+        let _ = writeln!(
+            s,
+            "    rho0 {:.3} kg/m^3, H {}, m = lift-off mass (vertical climb through the dense layers)",
+            d.density_kg_m3,
+            d.scale_height_m.map_or("-".to_string(), km)
+        );
+    } else {
+        row(s, "drag loss", "(S2-4.27)", &signed(0.0), "m/s", &esc(&d.note));
+    }
+    row(
+        s,
+        &format!("correction R -> periapsis {}", km(b.target_periapsis_altitude_m)),
+        "(S2-4.17)",
+        &signed(r.ellipse_dv1_m_s),
+        "m/s",
+        "impulsive",
+    );
+    row(
+        s,
+        &format!("apoapsis to {}, burn at periapsis", km(b.target_apoapsis_altitude_m)),
+        "(S2-4.18)",
+        &signed(r.ellipse_dv2_m_s),
+        "m/s",
+        "impulsive",
+    );
+    rotation_and_transfer(s, r);
+    row(s, "V_ch with every manoeuvre impulsive", "", &format!("{:.1}", r.v_ch_impulsive_m_s), "m/s", "");
+    finite_thrust_rows(s, r, burn_label);
+    row(s, "required V_ch", "", &format!("{:.1}", r.v_ch_m_s), "m/s", "");
+}
+
+/// The rotation correction and the Hohmann transfer of the required V_ch.
+fn rotation_and_transfer(s: &mut String, r: &Required) {
+    let ro = &r.rotation;
+    let comment = if ro.applied {
+        format!(
+            "{}; site at {:.1} m/s",
+            if ro.correction_m_s <= 0.0 { "saving" } else { "penalty" },
+            ro.surface_speed_site_m_s
+        )
+    } else {
+        esc(&ro.note).into_owned()
+    };
+    row(
+        s,
+        &format!("rotation of the body, i = {:.2} deg", ro.inclination_deg),
+        "(S2-4.20)",
+        &signed(ro.correction_m_s),
+        "m/s",
+        &comment,
+    );
+    if ro.applied {
+        let src = if ro.inclination_given { "given by --inclination" } else { "from the azimuth and the site's speed" };
+        let _ = writeln!(s, "    (i {src}; V_P = {:.1} m/s needed at periapsis, S2-4.21)", ro.pericentre_speed_m_s);
+    }
+    if let Some(t) = &r.transfer {
+        row(
+            s,
+            &format!("Hohmann transfer to {} circular", km(t.arrival_altitude_m)),
+            "(S2-3.18)",
+            &signed(t.dv_total_m_s),
+            "m/s",
+            &format!("{:.1} + {:.1}, impulsive", t.dv1_m_s, t.dv2_m_s),
+        );
+        let _ = writeln!(
+            s,
+            "    (burns S2-3.16 at periapsis, S2-3.17 at {}; transfer a = {}, {:.1} min, S2-2.50)",
+            km(t.arrival_altitude_m),
+            km(t.transfer_semi_major_axis_m),
+            t.transfer_time_s / 60.0
+        );
+    }
+}
+
+/// The finite-thrust corrections (S2-3.12) of the required V_ch, one row per burn.
+fn finite_thrust_rows(s: &mut String, r: &Required, burn_label: &dyn Fn(&FiniteThrustBurn) -> String) {
+    if r.finite_thrust.is_empty() {
+        let _ = writeln!(s, "  finite-thrust correction (S2-3.12): no positive impulsive burn to correct");
+    } else {
+        let _ =
+            writeln!(s, "  finite thrust: each impulsive burn times 1 + 0.0039 (g0/w_t)^2, w_t = vacuum thrust/mass");
+        let _ = writeln!(s, "  of the phase flying it, at its start; g0 = K/r^2 where it is made:");
+        let mut outside = false;
+        let mut beyond = false;
+        for f in &r.finite_thrust {
+            let mut mark = String::new();
+            if !f.within_book_range {
+                mark.push_str(" (!)");
+                outside = true;
+            }
+            if f.beyond_available {
+                mark.push_str(" (*)");
+                beyond = true;
+            }
+            row(
+                s,
+                &format!("  {} ({}), by {}", esc(&burn_label(f)), f.equation, user_name(&f.phase)),
+                "(S2-3.12)",
+                &signed(f.extra_m_s),
+                "m/s",
+                &format!("x{:.5}, w_t/g0 {:.2}{mark}", f.factor, f.thrust_acceleration_m_s2 / f.local_gravity_m_s2),
+            );
+        }
+        if outside {
+            let _ = writeln!(s, "    (!) w_t < 0.5 g0: beyond the range the book quotes S2-3.12 for; applied anyway");
+        }
+        if beyond {
+            let _ =
+                writeln!(s, "    (*) the burn starts beyond the vehicle's dv: the last phase's burnout state was used");
+        }
+    }
+}
+
+/// The text of an optimal Δv split between the file's stages (S2-5.30).
+pub fn dv_split(source: &str, vehicle: &str, d: &DvSplit) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "{} ({})", user_name(vehicle), esc(source));
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "Optimal split of dv = {:.1} m/s between the stages (S2-5.30), payload {:.1} kg",
+        d.dv_m_s, d.payload_kg
+    );
+    let _ = writeln!(s, "  each stage of the file as a serial stage: I_s = its vacuum ve (S2-1.14), s = (dry +");
+    let _ = writeln!(s, "  propellant) / dry (S2-5.5); masses by S2-5.16..5.29, each stage carries those above it");
+    row(&mut s, "limit with no payload: sum I_s ln s", "(S2-5.10)", &format!("{:.1}", d.limit_m_s), "m/s", "");
+    row(&mut s, "common value I_s (1 - Z/s)", "(S2-5.30)", &format!("{:.1}", d.lagrange_value_m_s), "m/s", "");
+    let _ = writeln!(
+        s,
+        "  {:<12}{:>9}{:>7}{:>8}{:>9}{:>11}{:>9}{:>10}{:>10}{:>10}",
+        "stage", "I_s", "s", "Z", "dv", "M_n", "M_n/m_PL", "stage", "dry", "prop"
+    );
+    let _ = writeln!(
+        s,
+        "  {:<12}{:>9}{:>7}{:>8}{:>9}{:>11}{:>9}{:>10}{:>10}{:>10}",
+        "", "(m/s)", "S2-5.5", "S2-5.21", "(m/s)", "(kg)", "S2-5.26", "(kg)", "(kg)", "(kg)"
+    );
+    for r in &d.stages {
+        let _ = writeln!(
+            s,
+            "  {:<12}{:>9.1}{:>7.3}{:>8.4}{:>9.1}{:>11.1}{:>9.3}{:>10.1}{:>10.1}{:>10.1}",
+            user_name(&r.name),
+            r.specific_impulse_m_s,
+            r.structural_parameter,
+            r.z,
+            r.dv_m_s,
+            r.mass_at_ignition_kg,
+            r.mass_at_ignition_over_payload,
+            r.stage_mass_kg,
+            r.structure_mass_kg,
+            r.propellant_mass_kg
+        );
+    }
+    let _ = writeln!(s, "  (M_n: mass at ignition of stage n with all above it, S2-5.16, 5.22; stage = dry + prop,");
+    let _ = writeln!(s, "  S2-5.23; dry S2-5.24; prop S2-5.25; payload-referred forms S2-5.26..5.29)");
+    let unused: Vec<Cow<str>> = d.stages.iter().filter(|r| r.dv_m_s == 0.0).map(|r| user_name(&r.name)).collect();
+    if !unused.is_empty() {
+        let _ = writeln!(s, "  {} get no dv: S2-5.30 would leave them out", unused.join(", "));
+    }
+    row(&mut s, "lift-off mass M_1", "(S2-5.19)", &format!("{:.1}", d.lift_off_mass_kg), "kg", "");
+    row(
+        &mut s,
+        "the file's vehicle, for comparison",
+        "",
+        &format!("{:.1}", d.actual_lift_off_mass_kg),
+        "kg",
+        &format!("for {:.1} m/s serial dv", d.actual_serial_dv_m_s),
+    );
+    s
+}
