@@ -1,7 +1,10 @@
 //! The JSON documents: a flight summary, a budget, a Δv split, and an error.
 //! Field names carry their units and are a contract: add, never rename.
 
-use ascent_core::estimate::budget::{Budget, DvSplit};
+use ascent_core::estimate::budget::{
+    Available, Budget, DragEstimate, DvSplit, FiniteThrustBurn, LiftOff, MaxPayload, Phase, Required, RotationEstimate,
+    Staging, Transfer,
+};
 use ascent_core::flight::{Flight, Summary};
 use ascent_core::mission::Mission;
 use ascent_core::studies::tune::Tuning;
@@ -35,7 +38,120 @@ struct FlightSummary<'a> {
 struct JsonBudget<'a> {
     source: &'a str,
     #[serde(flatten)]
-    budget: &'a Budget,
+    budget: BudgetWords<'a>,
+}
+
+/// The core's [`Budget`], field for field in its order, with each
+/// finite-thrust burn worded (`burn`) by the binary: the core holds no prose.
+/// (`the_budget_json_is_the_cores_plus_the_burns_words` checks that no field
+/// is missing or extra.)
+#[derive(Serialize)]
+struct BudgetWords<'a> {
+    vehicle: &'a str,
+    body: &'a str,
+    rotation: bool,
+    drag: bool,
+    payload_kg: f64,
+    lift_off_mass_kg: f64,
+    target_periapsis_altitude_m: f64,
+    target_apoapsis_altitude_m: f64,
+    phases: &'a [Phase],
+    available: &'a Available,
+    lift_off: &'a LiftOff,
+    required: Option<RequiredWords<'a>>,
+    margin_m_s: Option<f64>,
+    margin_all_vacuum_m_s: Option<f64>,
+    margin_note: &'a str,
+    max_payload: &'a MaxPayload,
+    staging: &'a Option<Staging>,
+    staging_note: &'a Option<String>,
+}
+
+/// The core's [`Required`] with its burns worded.
+#[derive(Serialize)]
+struct RequiredWords<'a> {
+    periapsis_radius_m: f64,
+    apoapsis_radius_m: f64,
+    eta_b: f64,
+    eta_b_lower_bound: f64,
+    turn_radius_ratio: f64,
+    turn_radius_m: f64,
+    turn_altitude_m: f64,
+    turn_circular_speed_m_s: f64,
+    v_ch_turn_no_drag_m_s: f64,
+    drag: &'a DragEstimate,
+    v_ch_turn_m_s: f64,
+    ellipse_dv1_m_s: f64,
+    ellipse_dv2_m_s: f64,
+    rotation: &'a RotationEstimate,
+    transfer: &'a Option<Transfer>,
+    finite_thrust: Vec<BurnWords<'a>>,
+    finite_thrust_extra_m_s: f64,
+    v_ch_impulsive_m_s: f64,
+    v_ch_m_s: f64,
+}
+
+/// One finite-thrust burn: its words first, then the core's fields.
+#[derive(Serialize)]
+struct BurnWords<'a> {
+    burn: String,
+    #[serde(flatten)]
+    numbers: &'a FiniteThrustBurn,
+}
+
+impl<'a> BudgetWords<'a> {
+    fn of(b: &'a Budget) -> Self {
+        BudgetWords {
+            vehicle: &b.vehicle,
+            body: &b.body,
+            rotation: b.rotation,
+            drag: b.drag,
+            payload_kg: b.payload_kg,
+            lift_off_mass_kg: b.lift_off_mass_kg,
+            target_periapsis_altitude_m: b.target_periapsis_altitude_m,
+            target_apoapsis_altitude_m: b.target_apoapsis_altitude_m,
+            phases: &b.phases,
+            available: &b.available,
+            lift_off: &b.lift_off,
+            required: b.required.as_ref().map(RequiredWords::of),
+            margin_m_s: b.margin_m_s,
+            margin_all_vacuum_m_s: b.margin_all_vacuum_m_s,
+            margin_note: &b.margin_note,
+            max_payload: &b.max_payload,
+            staging: &b.staging,
+            staging_note: &b.staging_note,
+        }
+    }
+}
+
+impl<'a> RequiredWords<'a> {
+    fn of(r: &'a Required) -> Self {
+        RequiredWords {
+            periapsis_radius_m: r.periapsis_radius_m,
+            apoapsis_radius_m: r.apoapsis_radius_m,
+            eta_b: r.eta_b,
+            eta_b_lower_bound: r.eta_b_lower_bound,
+            turn_radius_ratio: r.turn_radius_ratio,
+            turn_radius_m: r.turn_radius_m,
+            turn_altitude_m: r.turn_altitude_m,
+            turn_circular_speed_m_s: r.turn_circular_speed_m_s,
+            v_ch_turn_no_drag_m_s: r.v_ch_turn_no_drag_m_s,
+            drag: &r.drag,
+            v_ch_turn_m_s: r.v_ch_turn_m_s,
+            ellipse_dv1_m_s: r.ellipse_dv1_m_s,
+            ellipse_dv2_m_s: r.ellipse_dv2_m_s,
+            rotation: &r.rotation,
+            transfer: &r.transfer,
+            finite_thrust: r
+                .finite_thrust
+                .iter()
+                .map(|f| BurnWords { burn: super::text::impulsive_burn_text(f.kind, f.radius_m), numbers: f })
+                .collect(),
+            finite_thrust_extra_m_s: r.finite_thrust_extra_m_s,
+            v_ch_impulsive_m_s: r.v_ch_impulsive_m_s,
+            v_ch_m_s: r.v_ch_m_s,
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -105,7 +221,7 @@ pub fn flight_summary(
 
 /// The JSON of a budget.
 pub fn budget(source: &str, budget: &Budget) -> serde_json::Result<String> {
-    pretty(&JsonBudget { source, budget })
+    pretty(&JsonBudget { source, budget: BudgetWords::of(budget) })
 }
 
 /// The JSON of an optimal Δv split.
@@ -121,6 +237,7 @@ pub fn error(e: &ErrorObject) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ascent_core::estimate::budget::{self as est, BudgetOptions};
     use ascent_core::file;
     use ascent_core::flight::{self, Highlights};
     use ascent_core::mission::{Options, Target};
@@ -143,5 +260,28 @@ mod tests {
             s["reasons"].as_array().unwrap().iter().map(|r| r["reason"].as_str().unwrap()).collect();
         assert_eq!(reasons, ["losses", "highest-point", "apoapsis-short"]);
         assert!(s["against_target"].is_null());
+    }
+
+    #[test]
+    fn the_budget_json_is_the_cores_plus_the_burns_words() {
+        let f = file::load_str(file::ZMAP_TOML).unwrap();
+        let opts = BudgetOptions { transfer_to_altitude_m: Some(500e3), ..Default::default() };
+        let b = est::budget(&f.vehicle, &f.mission, &opts).unwrap();
+        let mut ours: serde_json::Value = serde_json::from_str(&budget("zmap", &b).unwrap()).unwrap();
+        let burns = ours["required"]["finite_thrust"].as_array_mut().unwrap();
+        let words: Vec<String> = burns
+            .iter_mut()
+            .map(|x| x.as_object_mut().unwrap().remove("burn").unwrap().as_str().unwrap().into())
+            .collect();
+        assert_eq!(
+            words[0],
+            format!("onto the intermediate orbit R x P at {:.0} m", b.required.as_ref().unwrap().turn_radius_m)
+        );
+        assert_eq!(words[3], "transfer burn 2, circularise");
+        ours.as_object_mut().unwrap().remove("source");
+        // Field for field the core's budget, nothing missing, nothing added.
+        // (Both through text: serde_json's parse of a float may differ from the value in its last digit.)
+        let core: serde_json::Value = serde_json::from_str(&serde_json::to_string(&b).unwrap()).unwrap();
+        assert_eq!(ours, core);
     }
 }

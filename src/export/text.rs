@@ -5,6 +5,7 @@
 //! names, the file's path) goes through [`esc`], so a name with a newline or
 //! a terminal escape cannot forge a line of the summary.
 
+use ascent_core::estimate::budget::ImpulsiveBurn;
 use ascent_core::flight::{self, Flight, GuidanceEnd, Reason, Summary};
 use ascent_core::mission::{Cutoff, Guidance, KickTrigger, LaunchDirection, Mission, Upper};
 use ascent_core::vehicle::Vehicle;
@@ -78,6 +79,17 @@ pub fn outcome_text(o: flight::Outcome) -> &'static str {
         Outcome::Escape => "escape: the trajectory is open (energy >= 0)",
         Outcome::TimeLimit => "time limit reached",
         Outcome::NoLiftOff => "does not lift off: thrust never exceeds weight",
+    }
+}
+
+/// An impulsive burn of the budget in plain words (the budget JSON's
+/// `burn`): only the intermediate orbit names its radius `radius_m`.
+pub fn impulsive_burn_text(kind: ImpulsiveBurn, radius_m: f64) -> String {
+    match kind {
+        ImpulsiveBurn::IntermediateOrbit => format!("onto the intermediate orbit R x P at {radius_m:.0} m"),
+        ImpulsiveBurn::Apoapsis => "apoapsis to A, at P".to_string(),
+        ImpulsiveBurn::TransferDeparture => "transfer burn 1, at P".to_string(),
+        ImpulsiveBurn::TransferArrival => "transfer burn 2, circularise".to_string(),
     }
 }
 

@@ -135,25 +135,12 @@ impl ImpulsiveBurn {
             ImpulsiveBurn::TransferArrival => "S2-3.17",
         }
     }
-
-    /// The sentence of [`FiniteThrustBurn::burn`] for this burn made at
-    /// `radius_m` (only the intermediate orbit names its radius).
-    pub fn description(self, radius_m: f64) -> String {
-        match self {
-            ImpulsiveBurn::IntermediateOrbit => format!("onto the intermediate orbit R x P at {radius_m:.0} m"),
-            ImpulsiveBurn::Apoapsis => "apoapsis to A, at P".to_string(),
-            ImpulsiveBurn::TransferDeparture => "transfer burn 1, at P".to_string(),
-            ImpulsiveBurn::TransferArrival => "transfer burn 2, circularise".to_string(),
-        }
-    }
 }
 
 /// The finite-thrust factor (S2-3.12) applied to one impulsive burn.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FiniteThrustBurn {
-    /// Which burn, in words ([`ImpulsiveBurn::description`]).
-    pub burn: String,
-    /// Which burn.
+    /// Which burn (the front end words it: the binary's JSON `burn`).
     pub kind: ImpulsiveBurn,
     /// Where its impulsive value comes from.
     pub equation: &'static str,
@@ -436,7 +423,6 @@ pub(super) fn required(
         v_ch += burn;
         cum += burn;
         finite_thrust.push(FiniteThrustBurn {
-            burn: kind.description(radius),
             kind,
             equation: kind.equation(),
             radius_m: radius,
@@ -618,12 +604,9 @@ mod tests {
         use ImpulsiveBurn::*;
         assert_eq!(kinds, [IntermediateOrbit, Apoapsis, TransferDeparture, TransferArrival]);
         for f in &r.finite_thrust {
-            assert_eq!(f.burn, f.kind.description(f.radius_m));
             assert_eq!(f.equation, f.kind.equation());
         }
         assert_eq!(r.finite_thrust[0].radius_m, r.turn_radius_m);
-        assert_eq!(r.finite_thrust[0].burn, format!("onto the intermediate orbit R x P at {:.0} m", r.turn_radius_m));
         assert_eq!(r.finite_thrust[1].equation, "S2-4.18");
-        assert_eq!(r.finite_thrust[3].burn, "transfer burn 2, circularise");
     }
 }
