@@ -43,6 +43,19 @@ pub trait Environment {
     /// The altitude where the air ends with a jump (the model's top), m, if
     /// there is one: the flight treats it as an event and a kink.
     fn top(&self) -> Option<f64>;
+
+    /// The model for a segment that lives below the top and ends where the
+    /// vehicle rises through it: the same air below the top, carried on
+    /// smoothly past it (see [`Atmosphere::continued_past_top`]), so the
+    /// trial steps that reach across do not see the jump.
+    fn continued_past_top(&self) -> Self
+    where
+        Self: Sized;
+
+    /// The model for a segment that lives above the top: no air.
+    fn above_top(&self) -> Self
+    where
+        Self: Sized;
 }
 
 /// Still air: an atmosphere at rest in the inertial frame (a body that does
@@ -76,6 +89,14 @@ impl Environment for Atmosphere {
     #[inline]
     fn top(&self) -> Option<f64> {
         Atmosphere::top(self)
+    }
+
+    fn continued_past_top(&self) -> Self {
+        Atmosphere::continued_past_top(self)
+    }
+
+    fn above_top(&self) -> Self {
+        Atmosphere::Vacuum
     }
 }
 
@@ -125,6 +146,14 @@ impl Environment for CoRotating {
     fn top(&self) -> Option<f64> {
         self.atmosphere.top()
     }
+
+    fn continued_past_top(&self) -> Self {
+        CoRotating { atmosphere: self.atmosphere.continued_past_top(), ..*self }
+    }
+
+    fn above_top(&self) -> Self {
+        CoRotating { atmosphere: Atmosphere::Vacuum, ..*self }
+    }
 }
 
 #[cfg(test)]
@@ -145,6 +174,14 @@ mod tests {
         // ω×v for a vehicle moving east at 100 m/s on the x axis: −ω·100 along x.
         let dv = env.air_velocity_rate(&r, &Vec3::new(0.0, 100.0, 0.0), 0.0);
         assert_eq!(dv, Vec3::new(-body.rotation_rate_rad_s * 100.0, 0.0, 0.0));
+        // Either side of the top: the profile carried on, or no air; the rotation kept.
+        let top = env.top().unwrap();
+        let past = Environment::continued_past_top(&env);
+        assert!(past.air(&r, top + 1000.0, 0.0).density_kg_m3 > 0.0);
+        assert_eq!(env.air(&r, top + 1000.0, 0.0).density_kg_m3, 0.0);
+        let above = env.above_top();
+        assert_eq!(above.air(&r, 1000.0, 0.0), crate::atmosphere::Air::default());
+        assert_eq!(above.air_velocity(&r, 0.0), v_air);
     }
 
     #[test]

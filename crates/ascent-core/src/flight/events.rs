@@ -8,6 +8,7 @@ use super::limits::GROUND_M;
 use super::names::{Phase, Tag};
 use super::sequencer::Sequencer;
 use crate::dynamics::{position, EventKind, Segment};
+use crate::environment::Environment;
 use crate::guidance::TurnMode;
 use crate::mission::{Cutoff, Guidance, KickTrigger, TableAxis};
 use std::f64::consts::FRAC_PI_2;
@@ -155,10 +156,10 @@ impl Sequencer<'_> {
                 if !matches!(self.phase, Phase::Circularise | Phase::ClosedLoop) {
                     push(seg, tags, EventKind::MaxQ, Tag::MaxQ);
                 }
-                seg.environment.atmosphere = seg.environment.atmosphere.continued_past_top();
+                seg.environment = seg.environment.continued_past_top();
             } else {
                 push(seg, tags, EventKind::AltitudeDown(top), Tag::AtmosphereEntry);
-                seg.environment.atmosphere = crate::atmosphere::Atmosphere::Vacuum;
+                seg.environment = seg.environment.above_top();
             }
         }
     }
