@@ -289,6 +289,34 @@ impl<'a> Segment<'a> {
     }
 }
 
+impl<'a, E, G> Segment<'a, E, G> {
+    /// The same segment in another environment `environment` and gravity
+    /// field `gravity` (a wind, an oblate body): everything else kept.
+    pub fn with_models<E2, G2>(self, environment: E2, gravity: G2) -> Segment<'a, E2, G2> {
+        Segment {
+            gravity,
+            radius_m: self.radius_m,
+            omega: self.omega,
+            environment,
+            p_sl: self.p_sl,
+            cd_area_m2: self.cd_area_m2,
+            drag_table: self.drag_table,
+            reference_area_m2: self.reference_area_m2,
+            mass0_kg: self.mass0_kg,
+            mass_floor_kg: self.mass_floor_kg,
+            propulsion: self.propulsion,
+            steer: self.steer,
+            plane_normal: self.plane_normal,
+            max_accel: self.max_accel,
+            max_q: self.max_q,
+            on_pad: self.on_pad,
+            t_liftoff: self.t_liftoff,
+            events: self.events,
+            throttle_command: self.throttle_command,
+        }
+    }
+}
+
 impl<E: Environment, G: Gravity> Segment<'_, E, G> {
     /// The gravity field's central gravitational parameter μ, m³/s².
     #[inline]
