@@ -9,7 +9,7 @@
 use super::campaign::{CampaignSummary, JsonAxis, SweepSummary};
 use super::{json, payload, text, tuning};
 use ascent_core::estimate::budget::{Budget, DvSplit, FiniteThrustBurn};
-use ascent_core::flight::Flight;
+use ascent_core::flight::{self, Flight};
 use ascent_core::mission::Mission;
 use ascent_core::studies::payload::PayloadSearch;
 use ascent_core::studies::tune::Tuning;
@@ -67,14 +67,13 @@ pub struct FlightReport<'a> {
 
 impl Report for FlightReport<'_> {
     fn text(&self) -> String {
-        let none = text::Highlights::default();
-        let highlights = if text::needs_highlights(self.flight) { self.highlights } else { &none };
+        let summary = flight::Summary::new(self.flight, self.highlights);
         let solver = text::SolverSetting {
             integrator: self.integrator,
             tolerance: self.tolerance.to_string(),
             csv_written: self.csv_written,
         };
-        let mut t = text::flight_summary(self.source, self.vehicle, self.mission, self.flight, highlights, &solver);
+        let mut t = text::flight_summary(self.source, self.vehicle, self.mission, self.flight, &summary, &solver);
         if let Some(tuning) = self.tuning {
             t.push_str(&tuning::text(tuning));
         }
@@ -89,6 +88,7 @@ impl Report for FlightReport<'_> {
             self.integrator,
             self.rtol,
             self.flight,
+            &flight::Summary::new(self.flight, self.highlights),
             self.tuning,
         )
     }

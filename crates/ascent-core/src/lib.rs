@@ -13,7 +13,7 @@
 //! use ascent_core::{file, flight, mission::Options};
 //! let f = file::load_str(file::ZMAP_TOML)?;          // the seed's vehicle
 //! let flight = flight::simulate(&f.vehicle, &f.mission, &Options::default())?;
-//! println!("{}: periapsis {:.0} m", flight.outcome_description,
+//! println!("{:?}: periapsis {:.0} m", flight.outcome,
 //!          flight.final_orbit.unwrap().periapsis_altitude_m);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -24,10 +24,13 @@
 
 pub mod atmosphere;
 pub mod body;
+pub mod constants;
 pub mod dynamics;
+pub mod environment;
 pub mod estimate;
 pub mod file;
 pub mod flight;
+pub mod gravity;
 pub mod guidance;
 pub mod integrate;
 pub mod mission;

@@ -4,45 +4,13 @@
 //! These are the types across the core/binary boundary: typed (an
 //! [`EventName`], a [`CircularisationEnd`]), never prose to be parsed back.
 
-use super::events::EventName;
+use super::names::EventName;
 use super::telemetry::Sample;
 use crate::integrate::{IntegrateError, Stats};
 use crate::mission::{Cutoff, MissionError};
 use crate::vehicle::VehicleError;
 use serde::Serialize;
 use thiserror::Error;
-
-/// Flight phases.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Phase {
-    /// On the pad, thrust below weight.
-    Pad,
-    /// Powered ascent until cut-off.
-    Ascent,
-    /// Unpowered coast toward apoapsis.
-    Coast,
-    /// The circularisation burn.
-    Circularise,
-    /// Closed-loop guidance to the target orbit (`mission.upper`).
-    ClosedLoop,
-    /// Flight over.
-    Done,
-}
-
-impl Phase {
-    /// Lower-case name, as in telemetry.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Phase::Pad => "pad",
-            Phase::Ascent => "ascent",
-            Phase::Coast => "coast",
-            Phase::Circularise => "circularise",
-            Phase::ClosedLoop => "closed-loop",
-            Phase::Done => "done",
-        }
-    }
-}
 
 /// How a flight ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -62,21 +30,6 @@ pub enum Outcome {
     TimeLimit,
     /// Thrust never exceeded weight on the pad.
     NoLiftOff,
-}
-
-impl Outcome {
-    /// A plain-words description.
-    pub fn describe(&self) -> &'static str {
-        match self {
-            Outcome::Orbit => "orbit reached",
-            Outcome::Suborbital => "suborbital: periapsis inside the atmosphere or below the surface",
-            Outcome::Impact => "impact: the vehicle hit the ground",
-            Outcome::OutOfPropellant => "out of propellant before a stable orbit",
-            Outcome::Escape => "escape: the trajectory is open (energy >= 0)",
-            Outcome::TimeLimit => "time limit reached",
-            Outcome::NoLiftOff => "does not lift off: thrust never exceeds weight",
-        }
-    }
 }
 
 /// One recorded event.
@@ -214,8 +167,6 @@ pub struct FinalOrbit {
 pub struct Flight {
     /// How it ended.
     pub outcome: Outcome,
-    /// Plain-words description of the outcome.
-    pub outcome_description: &'static str,
     /// Time at the end, s.
     pub end_t_s: f64,
     /// Mass at the end, kg.
@@ -254,6 +205,14 @@ pub struct Flight {
     /// which hands every sample to its sink instead.
     #[serde(skip)]
     pub samples: Vec<Sample>,
+}
+
+impl Flight {
+    /// Propellant left in the stages still attached at the end, kg: the
+    /// flight's propellant margin.
+    pub fn propellant_left_kg(&self) -> f64 {
+        self.stages.iter().filter(|s| s.separation_t_s.is_none()).map(|s| s.propellant_left_kg).sum()
+    }
 }
 
 /// Why a simulation could not run.
