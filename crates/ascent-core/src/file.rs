@@ -9,6 +9,8 @@
 
 use crate::atmosphere::Atmosphere;
 use crate::body::{Body, G0, PRESETS};
+use crate::check::truncate;
+pub use crate::check::{echo, fmt_num, MAX_ECHO_CHARS};
 use crate::guidance::ThrottleProfile;
 use crate::mission::{
     ClosedLoop, Cutoff, Guidance, KickTrigger, LaunchDirection, LaunchSite, Mission, TableAxis, Target,
@@ -410,47 +412,6 @@ impl Ctx<'_> {
                 self.at_field("mission.guidance.points", format!("mission.guidance: points: {reason}"))
             }
         }
-    }
-}
-
-/// Longest user value (a name, key, value or path) echoed whole in a
-/// message, in characters.
-pub const MAX_ECHO_CHARS: usize = 80;
-
-/// A user value as every message echoes it: whole up to
-/// [`MAX_ECHO_CHARS`] characters, else its first [`MAX_ECHO_CHARS`]
-/// characters, `…` and its full length (`xxxx… (5000000 bytes)`), so a
-/// 5 MB stage name makes a message of a line, not of 5 MB. The one home of
-/// that cut: the loader's, the rules' and the studies' messages, and the
-/// binary's, go through it.
-pub fn echo(s: &str) -> std::borrow::Cow<'_, str> {
-    match s.char_indices().nth(MAX_ECHO_CHARS) {
-        None => std::borrow::Cow::Borrowed(s),
-        Some((end, _)) => std::borrow::Cow::Owned(format!("{}… ({} bytes)", &s[..end], s.len())),
-    }
-}
-
-fn truncate(s: &str) -> String {
-    echo(s).into_owned()
-}
-
-/// A number as the user would write it (`-5`, `0.5`, `nan`, `inf`), in
-/// scientific notation when |x| ≥ 1e9 or 0 < |x| < 1e-4 (`1e300`, `2.5e-7`).
-pub fn fmt_num(x: f64) -> String {
-    if x.is_nan() {
-        "nan".into()
-    } else if x.is_infinite() {
-        if x > 0.0 {
-            "inf".into()
-        } else {
-            "-inf".into()
-        }
-    } else if x != 0.0 && (x.abs() >= 1e9 || x.abs() < 1e-4) {
-        // Past a sensible range, scientific notation (`1.2e300`), which
-        // round-trips like the decimal form but does not print 300 digits.
-        format!("{x:e}")
-    } else {
-        format!("{x}")
     }
 }
 

@@ -24,6 +24,7 @@
 
 pub mod atmosphere;
 pub mod body;
+pub mod check;
 pub mod dynamics;
 pub mod estimate;
 pub mod experiments;
@@ -34,10 +35,11 @@ pub mod integrate;
 pub mod mission;
 pub mod orbit;
 pub mod roots;
-pub mod sequence;
 pub mod staging;
 pub mod studies;
 pub mod vehicle;
+
+pub use vehicle::sequence;
 
 /// A 3-vector of f64 (positions in m, velocities in m/s, …).
 pub type Vec3 = nalgebra::Vector3<f64>;

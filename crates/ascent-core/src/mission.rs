@@ -6,7 +6,9 @@
 
 use crate::atmosphere::Atmosphere;
 use crate::body::Body;
-use crate::file::fmt_num;
+pub use crate::check::Problem;
+use crate::check::{fmt_num, round_deg};
+pub use crate::guidance::{Guidance, KickTrigger, TableAxis};
 use crate::integrate::Method;
 use serde::Serialize;
 use thiserror::Error;
@@ -41,62 +43,6 @@ pub struct LaunchSite {
 impl Default for LaunchSite {
     fn default() -> Self {
         LaunchSite { latitude_rad: 0.0, altitude_m: 0.0, azimuth_rad: std::f64::consts::FRAC_PI_2 }
-    }
-}
-
-/// What starts the pitch-over of a gravity turn.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum KickTrigger {
-    /// Surface-relative speed, m/s.
-    Speed(f64),
-    /// Altitude, m.
-    Altitude(f64),
-}
-
-/// The variable a pitch table is indexed by.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum TableAxis {
-    /// Time since lift-off, s.
-    Time,
-    /// Altitude, m.
-    Altitude,
-}
-
-/// The ascent guidance: where the thrust points until engine cut-off.
-///
-/// Pitch is the angle of the thrust above the local horizontal, in the launch
-/// plane (the plane through the body's centre containing the launch azimuth).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "program", rename_all = "kebab-case")]
-pub enum Guidance {
-    /// Seed 000's program α(t) = (π/2)·exp(−t/τ) (S0-10).
-    Exponential {
-        /// Time constant τ, s.
-        tau_s: f64,
-    },
-    /// Vertical rise, a pitch-over "kick", then thrust along the velocity
-    /// (surface-relative inside the atmosphere, inertial above it).
-    GravityTurn {
-        /// When the pitch-over starts.
-        trigger: KickTrigger,
-        /// Tilt from the vertical held until the velocity has turned as far, rad.
-        kick_angle_rad: f64,
-    },
-    /// Pitch interpolated linearly in a table of (time s or altitude m, pitch rad),
-    /// held constant beyond its ends.
-    PitchTable {
-        /// The table's abscissa.
-        axis: TableAxis,
-        /// (abscissa, pitch rad), abscissae strictly increasing.
-        points: Vec<(f64, f64)>,
-    },
-}
-
-impl Default for Guidance {
-    fn default() -> Self {
-        Guidance::Exponential { tau_s: 170.0 }
     }
 }
 
@@ -240,124 +186,6 @@ impl Default for Options {
             max_time_s: 86_400.0,
             sample_interval_s: Some(1.0),
         }
-    }
-}
-
-/// What is wrong with a number: the reason half of a message
-/// (`must be a positive finite number`), shared by the vehicle, body, mission
-/// and options rules so that every message uses the same words.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Problem {
-    /// Not positive, or not finite.
-    NotPositive,
-    /// Negative, or not finite.
-    Negative,
-    /// Not finite.
-    NotFinite,
-    /// Above the largest value accepted (in the field's own unit).
-    TooLarge {
-        /// The largest value accepted.
-        limit: f64,
-    },
-    /// Below the smallest value accepted (in the field's own unit).
-    TooSmall {
-        /// The smallest value accepted.
-        limit: f64,
-        /// Why there is a lower bound.
-        why: &'static str,
-    },
-    /// An engine group whose vacuum thrust is beyond [`crate::vehicle::MAX_THRUST_N`].
-    ThrustTooLarge {
-        /// The group's vacuum thrust, N.
-        thrust_n: f64,
-    },
-    /// A body spinning faster than its break-up rate √(μ/R³).
-    RotationTooFast {
-        /// The break-up rate, rad/s.
-        max_rate_rad_s: f64,
-    },
-    /// Any other rule, as a sentence (`must be above the launch site`).
-    Rule(String),
-}
-
-impl Problem {
-    /// The reason, with limits converted to the user's unit by `to_user`
-    /// (the identity for the field's own unit; a file that gave, say, a
-    /// specific impulse instead of an exhaust velocity passes the conversion).
-    pub fn text(&self, to_user: &dyn Fn(f64) -> f64) -> String {
-        match self {
-            Problem::NotPositive => "must be a positive finite number".into(),
-            Problem::Negative => "must be zero or a positive finite number".into(),
-            Problem::NotFinite => "must be a finite number".into(),
-            Problem::TooLarge { limit } => {
-                format!("beyond the physical range (at most {})", fmt_limit(to_user(*limit), false))
-            }
-            Problem::TooSmall { limit, why } => format!("must be at least {} ({why})", fmt_limit(to_user(*limit), true)),
-            Problem::ThrustTooLarge { thrust_n } => format!(
-                "the group's vacuum thrust {} N is beyond the physical range (at most {} N)",
-                fmt_sig(*thrust_n),
-                fmt_num(crate::vehicle::MAX_THRUST_N)
-            ),
-            Problem::RotationTooFast { max_rate_rad_s } => format!(
-                "must be within ±{} rad/s, the break-up rate √(μ/R³) (faster, the equator would outrun a circular orbit)",
-                fmt_limit(*max_rate_rad_s, false)
-            ),
-            Problem::Rule(s) => s.clone(),
-        }
-    }
-
-    /// The reason for a rotation given as a period (s) instead of a rate.
-    pub fn text_for_period(&self) -> String {
-        match self {
-            Problem::RotationTooFast { max_rate_rad_s } => format!(
-                "must be at least {} s in magnitude, 2π·√(R³/μ) (faster, the equator would outrun a circular orbit)",
-                fmt_limit(2.0 * std::f64::consts::PI / max_rate_rad_s, true)
-            ),
-            other => other.text(&|x| x),
-        }
-    }
-}
-
-/// Degrees back from radians for a message, without the round trip's noise
-/// (28.500000000000004 → 28.5).
-fn round_deg(x: f64) -> f64 {
-    (x * 1e9).round() / 1e9
-}
-
-/// A derived number for a message, to six significant digits (`3.04006e303`).
-fn fmt_sig(x: f64) -> String {
-    let text = fmt_num(x);
-    if text.len() <= 12 || !x.is_finite() {
-        return text;
-    }
-    let sci = format!("{x:.5e}");
-    match sci.split_once('e') {
-        Some((m, e)) if m.contains('.') => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
-        _ => sci,
-    }
-}
-
-/// A bound for a message, to six significant digits, rounded towards the
-/// accepted side (down for a largest value, `up` for a smallest), so that
-/// the number shown is itself accepted.
-fn fmt_limit(x: f64, up: bool) -> String {
-    if !x.is_finite() || x == 0.0 {
-        return fmt_num(x);
-    }
-    let exp = x.abs().log10().floor();
-    if !(-4.0..9.0).contains(&exp) {
-        return fmt_num(x);
-    }
-    let decimals = (5.0 - exp).max(0.0);
-    let scale = 10f64.powf(decimals);
-    let scaled = x * scale;
-    let r = if up { scaled.ceil() } else { scaled.floor() };
-    // `r` is a whole number of units of the last digit: no rounding noise.
-    let text = format!("{:.*}", decimals as usize, r / scale);
-    if text.contains('.') {
-        text.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        text
     }
 }
 

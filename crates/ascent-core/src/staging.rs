@@ -120,7 +120,7 @@ pub fn attached_mass_kg(v: &Vehicle, s: &[StageFuel]) -> f64 {
             .sum::<f64>();
     // Masses the vehicle will jettison count as its carrier's until it goes
     // (walking ahead knows no altitudes or pressures: it keeps them on board).
-    let carried = |j: &&crate::sequence::Jettison| s.get(j.stage).is_some_and(|f| !f.separated);
+    let carried = |j: &&crate::vehicle::sequence::Jettison| s.get(j.stage).is_some_and(|f| !f.separated);
     let jettisons = &v.sequence.jettisons;
     if jettisons.is_empty() {
         m
@@ -298,6 +298,24 @@ pub fn burn_time_for_dv(v: &Vehicle, from: &[StageFuel], dv_m_s: f64) -> Option<
         time += b.duration_s;
     }
     None
+}
+
+impl Vehicle {
+    /// The burn groups in firing order: each is a half-open range of stage
+    /// indices that ignite together (a run of `burns_with_next` stages and the
+    /// stage after them).
+    /// (The staging model's rule, walked from the pad: `staging::next_group`.)
+    pub fn burn_groups(&self) -> Vec<std::ops::Range<usize>> {
+        let mut fuel = pad_state(self);
+        let mut groups = Vec::new();
+        while let Some(g) = next_group(self, &fuel) {
+            for f in &mut fuel[g.clone()] {
+                f.ignited = true;
+            }
+            groups.push(g);
+        }
+        groups
+    }
 }
 
 #[cfg(test)]

@@ -21,16 +21,17 @@
 mod circularise;
 pub mod peg;
 mod pitch;
+mod program;
 mod throttle;
 mod turn;
 
 pub use circularise::{null_radial_pitch, MAX_PITCH_RAD as CIRCULARISATION_MAX_PITCH_RAD};
 pub use pitch::{exponential_pitch, interpolate};
+pub use program::{Guidance, KickTrigger, TableAxis};
 pub use throttle::{compose, Piece, ThrottleCommand, ThrottleProfile};
 pub use throttle::{throttle, Q_LIMITER_GAIN};
 pub use turn::{ascent_steer, TurnMode};
 
-use crate::mission::TableAxis;
 use crate::Vec3;
 use std::f64::consts::FRAC_PI_2;
 

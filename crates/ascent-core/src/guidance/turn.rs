@@ -5,8 +5,8 @@
 //! pitch, follows the velocity (air-relative inside the atmosphere, inertial
 //! above it). Each switch is a located event of the flight.
 
+use super::Guidance;
 use super::Steer;
-use crate::mission::Guidance;
 use std::f64::consts::FRAC_PI_2;
 
 /// The phase of a gravity turn.

@@ -23,7 +23,8 @@
 //! (default 0) shifts a normal or truncated normal.
 
 use super::paths::FieldPath;
-use crate::file::{fmt_num, line_col, LoadError};
+use crate::check::fmt_num;
+use crate::file::{line_col, LoadError};
 use crate::mission::Mission;
 use crate::vehicle::Vehicle;
 use serde::Deserialize;

@@ -13,7 +13,7 @@
 
 use crate::atmosphere::Atmosphere;
 use crate::body::G0;
-use crate::file::echo;
+use crate::check::echo;
 use crate::mission::{Guidance, KickTrigger, Mission};
 use crate::vehicle::Vehicle;
 use std::fmt;

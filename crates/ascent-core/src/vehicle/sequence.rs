@@ -10,9 +10,9 @@
 //!
 //! **Units:** kg, s, Pa, m, g0 = 9.80665 m/s² for accelerations.
 
+use super::{Field, Place, Stage, VehicleError};
+use crate::check::{fmt_num, Problem};
 use crate::guidance::ThrottleProfile;
-use crate::mission::Problem;
-use crate::vehicle::{Field, Place, Stage, VehicleError};
 use serde::Serialize;
 
 /// Largest jettisoned mass, time, altitude or pressure accepted (as [`crate::vehicle::MAX_MASS_KG`]).
@@ -231,7 +231,7 @@ impl Sequence {
                                 bp,
                                 Field::BucketToQ,
                                 to_pa,
-                                Problem::Rule(format!("must not exceed from_q_pa = {}", crate::file::fmt_num(from_pa))),
+                                Problem::Rule(format!("must not exceed from_q_pa = {}", fmt_num(from_pa))),
                             ));
                         }
                     }
@@ -243,7 +243,7 @@ impl Sequence {
                                 bp,
                                 Field::BucketToTime,
                                 to_s,
-                                Problem::Rule(format!("must be after from_s = {}", crate::file::fmt_num(from_s))),
+                                Problem::Rule(format!("must be after from_s = {}", fmt_num(from_s))),
                             ));
                         }
                     }
