@@ -112,24 +112,26 @@ pub struct SimulateArgs {
 impl SimulateArgs {
     pub(crate) fn apply(&self, m: &mut Mission) -> Result<()> {
         match self.guidance {
-            Some(GuidanceArg::Exponential) if !matches!(m.guidance, Guidance::Exponential { .. }) => {
+            Some(GuidanceArg::Exponential) if !matches!(m.guidance, Guidance::Exponential(..)) => {
                 m.guidance = Guidance::default();
             }
-            Some(GuidanceArg::GravityTurn) if !matches!(m.guidance, Guidance::GravityTurn { .. }) => {
-                m.guidance =
-                    Guidance::GravityTurn { trigger: KickTrigger::Speed(50.0), kick_angle_rad: 5f64.to_radians() };
+            Some(GuidanceArg::GravityTurn) if !matches!(m.guidance, Guidance::GravityTurn(..)) => {
+                m.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+                    trigger: KickTrigger::Speed(50.0),
+                    kick_angle_rad: 5f64.to_radians(),
+                });
             }
             _ => {}
         }
         if let Some(tau) = self.tau {
             match &mut m.guidance {
-                Guidance::Exponential { tau_s } => *tau_s = tau,
+                Guidance::Exponential(ascent_core::guidance::Exponential { tau_s }) => *tau_s = tau,
                 _ => return bad("--tau applies to the exponential program (add --guidance exponential)"),
             }
         }
         if self.kick_speed.is_some() || self.kick_angle.is_some() {
             match &mut m.guidance {
-                Guidance::GravityTurn { trigger, kick_angle_rad } => {
+                Guidance::GravityTurn(ascent_core::guidance::GravityTurn { trigger, kick_angle_rad }) => {
                     if let Some(v) = self.kick_speed {
                         *trigger = KickTrigger::Speed(v);
                     }

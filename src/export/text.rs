@@ -140,15 +140,19 @@ fn why(f: &Flight, h: &Highlights) -> Vec<String> {
 
 fn guidance_text(g: &Guidance) -> String {
     match g {
-        Guidance::Exponential { tau_s } => format!("exponential pitch program, tau = {tau_s} s (S0-10)"),
-        Guidance::GravityTurn { trigger, kick_angle_rad } => {
+        Guidance::Exponential(ascent_core::guidance::Exponential { tau_s }) => {
+            format!("exponential pitch program, tau = {tau_s} s (S0-10)")
+        }
+        Guidance::GravityTurn(ascent_core::guidance::GravityTurn { trigger, kick_angle_rad }) => {
             let t = match trigger {
                 KickTrigger::Speed(v) => format!("at {v} m/s"),
                 KickTrigger::Altitude(h) => format!("at {}", km(*h)),
             };
             format!("gravity turn, {:.2} deg kick {t}", kick_angle_rad.to_degrees())
         }
-        Guidance::PitchTable { points, .. } => format!("pitch table ({} points)", points.len()),
+        Guidance::PitchTable(ascent_core::guidance::PitchTable { points, .. }) => {
+            format!("pitch table ({} points)", points.len())
+        }
     }
 }
 

@@ -8,7 +8,8 @@
 //! them. Numbers are written in Rust's shortest round-trip form, and angles
 //! as the degrees whose conversion gives back the very radians flown.
 
-use ascent_core::mission::{Cutoff, Guidance, KickTrigger, LaunchDirection, Mission, TableAxis, Upper};
+use ascent_core::guidance::law::FileValue;
+use ascent_core::mission::{Cutoff, LaunchDirection, Mission, Upper};
 use toml_edit::{value, Array, DocumentMut, InlineTable, Item, Table, Value};
 
 /// Degrees whose `to_radians()` is exactly `rad` (searched within a few
@@ -119,30 +120,27 @@ pub fn tuned(
             m.insert("upper", inline(&upper));
         }
     }
-    let guidance = match &mission.guidance {
-        Guidance::Exponential { tau_s } => inline(&[("program", "exponential".into()), ("tau_s", (*tau_s).into())]),
-        Guidance::GravityTurn { trigger, kick_angle_rad } => {
-            let kick = match trigger {
-                KickTrigger::Speed(v) => ("kick_speed_m_s", Value::from(*v)),
-                KickTrigger::Altitude(h) => ("kick_altitude_m", Value::from(*h)),
-            };
-            inline(&[("program", "gravity-turn".into()), kick, ("kick_angle_deg", degrees_for(*kick_angle_rad).into())])
-        }
-        Guidance::PitchTable { axis, points } => {
-            let mut pts = Array::new();
-            for &(x, p) in points {
-                let mut pair = Array::new();
-                pair.push(x);
-                pair.push(degrees_for(p));
-                pts.push(pair);
+    let law = mission.guidance.law();
+    let mut guidance: Vec<(&str, Value)> = vec![("program", law.program().into())];
+    for (key, v) in law.file_keys() {
+        let v = match v {
+            FileValue::Number(x) => Value::from(x),
+            FileValue::Radians(rad) => Value::from(degrees_for(rad)),
+            FileValue::Word(w) => Value::from(w),
+            FileValue::AngleTable(points) => {
+                let mut pts = Array::new();
+                for (x, p) in points {
+                    let mut pair = Array::new();
+                    pair.push(x);
+                    pair.push(degrees_for(p));
+                    pts.push(pair);
+                }
+                Value::Array(pts)
             }
-            let by = match axis {
-                TableAxis::Time => "time",
-                TableAxis::Altitude => "altitude",
-            };
-            inline(&[("program", "pitch-table".into()), ("by", by.into()), ("points", Value::Array(pts))])
-        }
-    };
+        };
+        guidance.push((key, v));
+    }
+    let guidance = inline(&guidance);
     m.insert("guidance", guidance);
     let t = &mission.throttle;
     if t.max_acceleration_g.is_none() && t.max_dynamic_pressure_pa.is_none() {
@@ -170,6 +168,7 @@ pub fn tuned(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ascent_core::mission::{Guidance, KickTrigger, TableAxis};
 
     #[test]
     fn degrees_round_trip_to_the_same_radians() {
@@ -184,10 +183,10 @@ mod tests {
     fn the_tuned_file_loads_as_the_mission_flown() {
         let z = ascent_core::file::load_str(ascent_core::file::ZMAP_TOML).unwrap();
         let mut m = z.mission.clone();
-        m.guidance = Guidance::GravityTurn {
+        m.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
             trigger: KickTrigger::Speed(41.123456789012345),
             kick_angle_rad: 6.7301f64.to_radians(),
-        };
+        });
         m.launch.azimuth_rad = 45.3f64.to_radians();
         m.throttle.max_dynamic_pressure_pa = Some(20_000.5);
         let text = tuned(ascent_core::file::ZMAP_TOML, &m, "kerbin-seed", Some(1234.5), "tuned\nby a test").unwrap();
@@ -209,10 +208,10 @@ mod tests {
     fn a_file_without_a_mission_or_with_mission_subtables_gets_the_mission_flown() {
         let z = ascent_core::file::load_str(ascent_core::file::ZMAP_TOML).unwrap();
         let mut m = z.mission.clone();
-        m.guidance = Guidance::PitchTable {
+        m.guidance = Guidance::PitchTable(ascent_core::guidance::PitchTable {
             axis: TableAxis::Altitude,
             points: vec![(0.0, 89.5f64.to_radians()), (1e4, 0.1f64.to_radians() / 3.0)],
-        };
+        });
         m.cutoff = Cutoff::FlatField;
         m.target = ascent_core::mission::Target { apoapsis_altitude_m: 1.0e5 / 3.0 + 9e4, periapsis_altitude_m: 8e4 };
         let subtables = format!(

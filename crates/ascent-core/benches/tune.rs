@@ -12,7 +12,10 @@ use std::hint::black_box;
 fn tunes(c: &mut Criterion) {
     let z = file::load_str(file::ZMAP_TOML).expect("the embedded vehicle loads");
     let mut turn = z.mission.clone();
-    turn.guidance = Guidance::GravityTurn { trigger: KickTrigger::Speed(50.0), kick_angle_rad: 5f64.to_radians() };
+    turn.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+        trigger: KickTrigger::Speed(50.0),
+        kick_angle_rad: 5f64.to_radians(),
+    });
     let mut slim = z.vehicle.clone();
     slim.aero.reference_area_m2 = std::f64::consts::PI * 1.25 * 1.25 / 4.0;
     let mut kerbin = z.mission.clone();

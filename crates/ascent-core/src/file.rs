@@ -11,7 +11,7 @@ use crate::atmosphere::Atmosphere;
 use crate::body::{Body, G0, PRESETS};
 use crate::check::truncate;
 pub use crate::check::{echo, fmt_num, MAX_ECHO_CHARS};
-use crate::guidance::ThrottleProfile;
+use crate::guidance::{Exponential, GravityTurn, PitchTable, ThrottleProfile};
 use crate::mission::{
     ClosedLoop, Cutoff, Guidance, KickTrigger, LaunchDirection, LaunchSite, Mission, TableAxis, Target,
 };
@@ -1309,7 +1309,7 @@ fn build_guidance(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result<Guidance, 
                 }
                 None => 170.0,
             };
-            Ok(Guidance::Exponential { tau_s: tau })
+            Ok(Guidance::Exponential(Exponential { tau_s: tau }))
         }
         "gravity-turn" => {
             only(ctx, &["kick_speed_m_s", "kick_altitude_m", "kick_angle_deg"])?;
@@ -1336,7 +1336,7 @@ fn build_guidance(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result<Guidance, 
                 }
                 None => 5f64.to_radians(),
             };
-            Ok(Guidance::GravityTurn { trigger, kick_angle_rad: angle })
+            Ok(Guidance::GravityTurn(GravityTurn { trigger, kick_angle_rad: angle }))
         }
         "pitch-table" => {
             only(ctx, &["by", "points"])?;
@@ -1367,7 +1367,7 @@ fn build_guidance(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result<Guidance, 
                 }
                 points.push((p[0], p[1].to_radians()));
             }
-            Ok(Guidance::PitchTable { axis, points })
+            Ok(Guidance::PitchTable(PitchTable { axis, points }))
         }
         other => Err(ctx.at(
             Some(g.program.span()),
@@ -1393,7 +1393,7 @@ mod tests {
         assert_relative_eq!(f.vehicle.payload_kg, 1840.0);
         assert_relative_eq!(f.vehicle.aero.drag_coefficient, 0.52);
         assert_relative_eq!(f.vehicle.aero.reference_area_m2, std::f64::consts::PI * 5.14 * 5.14 / 4.0);
-        assert_eq!(f.mission.guidance, Guidance::Exponential { tau_s: 170.0 });
+        assert_eq!(f.mission.guidance, Guidance::Exponential(crate::guidance::Exponential { tau_s: 170.0 }));
     }
 
     #[test]

@@ -8,7 +8,8 @@ use crate::atmosphere::Atmosphere;
 use crate::body::Body;
 pub use crate::check::Problem;
 use crate::check::{fmt_num, round_deg};
-pub use crate::guidance::{Guidance, KickTrigger, TableAxis};
+use crate::guidance::law::LawError;
+pub use crate::guidance::{Guidance, KickTrigger, TableAxis, MAX_PITCH_TABLE_POINTS};
 use crate::integrate::Method;
 use serde::Serialize;
 use thiserror::Error;
@@ -189,10 +190,6 @@ impl Default for Options {
     }
 }
 
-/// Largest number of points in a pitch table: each point is a breakpoint the
-/// flight steps to, so the table sizes the flight's segment limit.
-pub const MAX_PITCH_TABLE_POINTS: usize = 10_000;
-
 /// A body, mission or options value out of range. [`Mission::validate`],
 /// [`Body::validate`] and [`Options::validate`] are the one home of these
 /// rules; the file loader reports the same errors at the key's line and column.
@@ -220,6 +217,16 @@ pub enum MissionError {
     /// A malformed pitch table as a whole.
     #[error("guidance.points: {0}")]
     BadTable(String),
+}
+
+impl From<LawError> for MissionError {
+    fn from(e: LawError) -> Self {
+        match e {
+            LawError::OutOfRange { field, value, problem } => MissionError::OutOfRange { field, value, problem },
+            LawError::BadPoint { index, reason } => MissionError::BadPoint { index, reason },
+            LawError::BadTable(reason) => MissionError::BadTable(reason),
+        }
+    }
 }
 
 impl MissionError {
@@ -389,53 +396,7 @@ impl Mission {
         }
         // A bound orbit needs a finite apoapsis well inside any sensible range.
         check(t.apoapsis_altitude_m < 1e12, "target.apoapsis_m", t.apoapsis_altitude_m, "must be below 1e12 m")?;
-        match &self.guidance {
-            Guidance::Exponential { tau_s } => check(*tau_s > 0.0, "guidance.tau_s", *tau_s, "must be positive")?,
-            Guidance::GravityTurn { trigger, kick_angle_rad } => {
-                match *trigger {
-                    KickTrigger::Speed(v) => non_negative("guidance.kick_speed_m_s", v)?,
-                    KickTrigger::Altitude(h) => non_negative("guidance.kick_altitude_m", h)?,
-                }
-                positive("guidance.kick_angle_deg", kick_angle_rad.to_degrees())?;
-                check(
-                    *kick_angle_rad < std::f64::consts::FRAC_PI_2,
-                    "guidance.kick_angle_deg",
-                    kick_angle_rad.to_degrees(),
-                    "must be below 90",
-                )?;
-            }
-            Guidance::PitchTable { points, .. } => {
-                if points.is_empty() {
-                    return Err(MissionError::BadTable("must not be empty".into()));
-                }
-                if points.len() > MAX_PITCH_TABLE_POINTS {
-                    return Err(MissionError::BadTable(format!(
-                        "{} points: at most {MAX_PITCH_TABLE_POINTS} are accepted (each point is a breakpoint of the flight)",
-                        points.len()
-                    )));
-                }
-                for (i, &(x, p)) in points.iter().enumerate() {
-                    if !x.is_finite() || !p.is_finite() {
-                        return Err(MissionError::BadPoint {
-                            index: i,
-                            reason: "must be a pair of finite numbers [x, pitch_deg]".into(),
-                        });
-                    }
-                    if p.abs() > std::f64::consts::FRAC_PI_2 + 1e-12 {
-                        return Err(MissionError::BadPoint {
-                            index: i,
-                            reason: format!("pitch {}: must be within ±90 degrees", fmt_num(p.to_degrees())),
-                        });
-                    }
-                    if i > 0 && x <= points[i - 1].0 {
-                        return Err(MissionError::BadPoint {
-                            index: i,
-                            reason: format!("{} does not increase", fmt_num(x)),
-                        });
-                    }
-                }
-            }
-        }
+        self.guidance.law().validate()?;
         if let Some(a) = self.throttle.max_acceleration_g {
             positive("throttle.max_acceleration_g", a)?;
         }

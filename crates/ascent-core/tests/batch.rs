@@ -70,7 +70,8 @@ fn each_row_is_the_flight_of_a_freshly_edited_vehicle() {
         v.stages[1].propellant_kg = inputs[0];
         v.payload_kg = inputs[2];
         let mut m = z.mission.clone();
-        m.guidance = ascent_core::mission::Guidance::Exponential { tau_s: inputs[1] };
+        m.guidance =
+            ascent_core::mission::Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: inputs[1] });
         let options = Options { sample_interval_s: None, ..Options::default() };
         match flight::simulate_with(&v, &m, &options, &mut Discard) {
             Ok(f) => {

@@ -21,7 +21,7 @@ fn zmap_on_kerbin(target: Target, inclination_deg: Option<f64>) -> (Vehicle, Mis
     m.body = Body::kerbin();
     m.target = target;
     // A hand-picked open-loop phase (tuning is `studies/tune.rs`'s job).
-    m.guidance = Guidance::Exponential { tau_s: 60.0 };
+    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 60.0 });
     m.targeting.inclination_rad = inclination_deg.map(f64::to_radians);
     m.targeting.upper = Upper::ClosedLoop(ClosedLoop::default());
     (z.vehicle, m)
@@ -105,7 +105,7 @@ fn the_same_input_flies_the_same_flight_byte_for_byte() {
 #[test]
 fn an_unreachable_target_reports_the_dv_to_go() {
     let (v, mut m) = zmap_on_kerbin(Target::circular(2_000e3), None);
-    m.guidance = Guidance::Exponential { tau_s: 60.0 };
+    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 60.0 });
     let f = flight::simulate(&v, &m, &options()).expect("flies");
     let g = f.guidance.expect("engaged");
     assert_eq!(g.ended_by, GuidanceEnd::OutOfPropellant);
@@ -155,7 +155,7 @@ fn ignitions_are_read_checked_and_respected() {
     // it cannot relight: it is dropped and the kick stage lights instead.
     let z = file::load_str(file::ZMAP_TOML).expect("loads");
     let mut m = z.mission.clone();
-    m.guidance = Guidance::Exponential { tau_s: 60.0 };
+    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 60.0 });
     let free = flight::simulate(&z.vehicle, &m, &options()).expect("flies");
     let ignitions_of = |f: &Flight, stage: usize| {
         f.events.iter().filter(|e| e.name == EventName::Ignition && e.stage_index == Some(stage)).count()
@@ -188,7 +188,7 @@ fn the_budget_and_the_flight_agree_on_the_plane() {
     let mut m = z.mission.clone();
     m.body = Body::kerbin();
     m.launch.azimuth_rad = 45f64.to_radians();
-    m.guidance = Guidance::Exponential { tau_s: 60.0 };
+    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 60.0 });
     let f = flight::simulate(&z.vehicle, &m, &options()).expect("flies");
     let b = budget(&z.vehicle, &m, &BudgetOptions::default()).expect("budget");
     let i_budget = b.required.expect("a target").rotation.inclination_deg;
@@ -214,7 +214,7 @@ fn a_cut_off_never_fires_while_falling_into_the_ground() {
     let mut v = f.vehicle.clone();
     v.payload_kg = 24_500.0;
     let mut m = f.mission.clone();
-    if let Guidance::GravityTurn { kick_angle_rad, .. } = &mut m.guidance {
+    if let Guidance::GravityTurn(ascent_core::guidance::GravityTurn { kick_angle_rad, .. }) = &mut m.guidance {
         *kick_angle_rad = 4f64.to_radians();
     }
     m.throttle.max_dynamic_pressure_pa = Some(25e3);
@@ -238,7 +238,7 @@ fn a_falling_cut_off_whose_coast_clears_the_ground_goes_once_round_to_its_apoaps
     let mut v = z.vehicle.clone();
     v.payload_kg = 3100.0;
     let mut m = z.mission.clone();
-    m.guidance = Guidance::Exponential { tau_s: 36.724156 };
+    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 36.724156 });
     let fl = flight::simulate(&v, &m, &options()).expect("flies");
     assert_eq!(fl.outcome, Outcome::Orbit, "{:?}", fl.final_orbit);
     let at = |n: EventName| fl.events.iter().find(|e| e.name == n).map(|e| (e.t_s, e.altitude_m)).expect("event");
@@ -256,7 +256,7 @@ fn a_weak_last_stage_circularises_instead_of_pitching_up() {
     let w = file::load_str(include_str!("data/zmap-weak-kick.toml")).expect("loads");
     let mut m = w.mission.clone();
     m.body = Body::kerbin();
-    m.guidance = Guidance::Exponential { tau_s: 120.0 };
+    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 120.0 });
     let f = flight::simulate(&w.vehicle, &m, &Options::default()).expect("flies");
     assert_eq!(f.outcome, Outcome::Orbit, "{:?}", f.final_orbit);
     let kick_ignition = f.stages[3].ignition_t_s.expect("the kick stage burns");
@@ -266,7 +266,7 @@ fn a_weak_last_stage_circularises_instead_of_pitching_up() {
     assert!(kick.iter().all(|s| s.pitch_deg.abs() <= limit), "pitch above {limit}°");
     // The closed loop flies the same vehicle to the target.
     m.targeting.upper = Upper::ClosedLoop(ClosedLoop::default());
-    m.guidance = Guidance::Exponential { tau_s: 60.0 };
+    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 60.0 });
     let f = flight::simulate(&w.vehicle, &m, &options()).expect("flies");
     assert_on_target(&f, &m, "weak kick stage, closed loop");
 }

@@ -262,13 +262,24 @@ const MISSION_FIELDS: [MissionEdit; 14] = [
     ("azimuth", |m, x| m.launch.azimuth_rad = x),
     ("apoapsis", |m, x| m.target.apoapsis_altitude_m = x),
     ("periapsis", |m, x| m.target.periapsis_altitude_m = x),
-    ("tau", |m, x| m.guidance = Guidance::Exponential { tau_s: x }),
-    ("kick speed", |m, x| m.guidance = Guidance::GravityTurn { trigger: KickTrigger::Speed(x), kick_angle_rad: 0.1 }),
+    ("tau", |m, x| m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: x })),
+    ("kick speed", |m, x| {
+        m.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+            trigger: KickTrigger::Speed(x),
+            kick_angle_rad: 0.1,
+        })
+    }),
     ("kick angle", |m, x| {
-        m.guidance = Guidance::GravityTurn { trigger: KickTrigger::Altitude(100.0), kick_angle_rad: x }
+        m.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+            trigger: KickTrigger::Altitude(100.0),
+            kick_angle_rad: x,
+        })
     }),
     ("pitch table", |m, x| {
-        m.guidance = Guidance::PitchTable { axis: TableAxis::Time, points: vec![(0.0, 1.5), (x, x)] }
+        m.guidance = Guidance::PitchTable(ascent_core::guidance::PitchTable {
+            axis: TableAxis::Time,
+            points: vec![(0.0, 1.5), (x, x)],
+        })
     }),
     ("max q", |m, x| m.throttle.max_dynamic_pressure_pa = Some(x)),
     ("inclination", |m, x| m.targeting.inclination_rad = Some(x)),
@@ -375,7 +386,10 @@ fn hostile_missions_and_options_panic_nowhere() {
     }
     let tables = [vec![], vec![(0.0, f64::NAN)], vec![(5.0, 1.0), (1.0, 0.5)], vec![(0.0, 1.5); 10_000]];
     for (k, points) in tables.into_iter().enumerate() {
-        let m = Mission { guidance: Guidance::PitchTable { axis: TableAxis::Altitude, points }, ..m.clone() };
+        let m = Mission {
+            guidance: Guidance::PitchTable(ascent_core::guidance::PitchTable { axis: TableAxis::Altitude, points }),
+            ..m.clone()
+        };
         everything(&mut p, &format!("pitch table {k}"), v, &m, o, false);
     }
     for x in HOSTILE {

@@ -145,7 +145,10 @@ fn the_budget_identity_holds_with_and_without_drag_and_rotation() {
         Mission {
             body: Body::kerbin(),
             drag: true,
-            guidance: Guidance::GravityTurn { trigger: KickTrigger::Speed(60.0), kick_angle_rad: 0.12 },
+            guidance: Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+                trigger: KickTrigger::Speed(60.0),
+                kick_angle_rad: 0.12,
+            }),
             ..m.clone()
         },
         m.clone(),
@@ -229,7 +232,10 @@ fn single_stage(thrust_n: f64, propellant_kg: f64, dry_kg: f64, isp_s: f64) -> V
 fn vacuum_mission(body: Body) -> Mission {
     Mission {
         body: Body { atmosphere: Atmosphere::Vacuum, ..body },
-        guidance: Guidance::GravityTurn { trigger: KickTrigger::Speed(20.0), kick_angle_rad: 0.2 },
+        guidance: Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+            trigger: KickTrigger::Speed(20.0),
+            kick_angle_rad: 0.2,
+        }),
         ..zmap().1
     }
 }
@@ -264,7 +270,7 @@ fn an_eastward_launch_from_a_latitude_keeps_that_inclination() {
     m.body = Body::kerbin();
     m.drag = false;
     m.launch.latitude_rad = 20f64.to_radians();
-    m.guidance = Guidance::Exponential { tau_s: 170.0 };
+    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 170.0 });
     let f = fly(&v, &m, &Options::default());
     let o = f.final_orbit.unwrap();
     // Due east from 20°: the orbit's inclination is 20° (the plane only drifts

@@ -315,12 +315,14 @@ fn guidance() -> impl Strategy<Value = Guidance> {
                     }
                     points.push((x, pitch));
                 }
-                Guidance::PitchTable { axis, points }
+                Guidance::PitchTable(ascent_core::guidance::PitchTable { axis, points })
             });
     prop_oneof![
-        log_range(10.0, 1000.0).prop_map(|tau_s| Guidance::Exponential { tau_s }),
-        (trigger, 0.5f64..=60.0)
-            .prop_map(|(trigger, deg)| Guidance::GravityTurn { trigger, kick_angle_rad: deg.to_radians() }),
+        log_range(10.0, 1000.0).prop_map(|tau_s| Guidance::Exponential(ascent_core::guidance::Exponential { tau_s })),
+        (trigger, 0.5f64..=60.0).prop_map(|(trigger, deg)| Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+            trigger,
+            kick_angle_rad: deg.to_radians()
+        })),
         table,
     ]
 }
@@ -384,10 +386,12 @@ fn targeting() -> impl Strategy<Value = (Upper, Option<f64>, bool)> {
 /// pad at `altitude_m`.
 fn pitched_at_lift_off(guidance: &Guidance, altitude_m: f64) -> bool {
     match guidance {
-        Guidance::Exponential { .. } => false,
-        Guidance::GravityTurn { trigger: KickTrigger::Speed(v), .. } => *v <= 0.0,
-        Guidance::GravityTurn { trigger: KickTrigger::Altitude(h), .. } => *h <= altitude_m,
-        Guidance::PitchTable { axis, points } => {
+        Guidance::Exponential(..) => false,
+        Guidance::GravityTurn(ascent_core::guidance::GravityTurn { trigger: KickTrigger::Speed(v), .. }) => *v <= 0.0,
+        Guidance::GravityTurn(ascent_core::guidance::GravityTurn { trigger: KickTrigger::Altitude(h), .. }) => {
+            *h <= altitude_m
+        }
+        Guidance::PitchTable(ascent_core::guidance::PitchTable { axis, points }) => {
             let x = match axis {
                 TableAxis::Time => 0.0,
                 TableAxis::Altitude => altitude_m,

@@ -64,7 +64,10 @@ fn liftable() -> Vehicle {
 /// 45° above the horizon from the start: the vertical part of the thrust
 /// (42 kN) is below the weight (49 kN), the thrust (60 kN) is above it.
 fn pitch_45() -> Guidance {
-    Guidance::PitchTable { axis: TableAxis::Time, points: vec![(0.0, 45f64.to_radians())] }
+    Guidance::PitchTable(ascent_core::guidance::PitchTable {
+        axis: TableAxis::Time,
+        points: vec![(0.0, 45f64.to_radians())],
+    })
 }
 
 #[test]
@@ -104,7 +107,7 @@ fn regress_lift_off_from_zero_altitude_flies_underground() {
     // Thrust 48.6 kN against 49.05 kN at ignition: lift-off at 2.83 s, straight up, then the
     // fast exponential program (tau = 5 s) tips it over.
     let v = single_stage(1000.0, 4000.0, 16.2, 3000.0);
-    let m = mission(Guidance::Exponential { tau_s: 5.0 }, 0.0);
+    let m = mission(Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 5.0 }), 0.0);
     let f = flight::simulate(&v, &m, &Options { rtol: 1e-6, max_time_s: 100.0, ..Options::default() }).unwrap();
     assert_eq!(f.outcome, Outcome::Impact, "lowest altitude {} m", lowest_altitude(&f));
     assert!(lowest_altitude(&f) >= -1.0, "{} m below the ground", -lowest_altitude(&f));
@@ -128,7 +131,10 @@ fn regress_pitched_lift_off_from_zero_altitude_flies_underground() {
 /// at 500 m/s, the exponential program, a 1000 km target (no cut-off before burnout).
 fn rk4_case(step_s: f64) -> Result<Flight, flight::FlightError> {
     let v = single_stage(10.0, 2e5, 4e4, 500.0);
-    let m = Mission { target: Target::circular(1e6), ..mission(Guidance::Exponential { tau_s: 100.0 }, 0.0) };
+    let m = Mission {
+        target: Target::circular(1e6),
+        ..mission(Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 100.0 }), 0.0)
+    };
     flight::simulate(&v, &m, &Options { method: Method::Rk4 { step_s }, max_time_s: 20.0, ..Options::default() })
 }
 
@@ -162,7 +168,10 @@ fn regress_rk4_fixed_step_is_unstable_on_a_drag_dominated_vehicle() {
     // step too large for the dynamics) or at least not report a physically impossible flight.
     let mut v = single_stage(100.0, 50.0, 3.0 * 150.0 * 9.81 / 3000.0, 3000.0);
     v.aero = Aero::constant(1.0, 20.0);
-    let m = Mission { drag: true, ..mission(Guidance::Exponential { tau_s: 100.0 }, 1.0) };
+    let m = Mission {
+        drag: true,
+        ..mission(Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 100.0 }), 1.0)
+    };
     let o = Options { method: Method::Rk4 { step_s: 1.5 }, max_time_s: 100.0, ..Options::default() };
     let dv_max = 3000.0 * (150.0f64 / 100.0).ln();
     if let Ok(f) = flight::simulate(&v, &m, &o) {
@@ -191,7 +200,10 @@ fn regress_radial_bound_orbit_is_classified_parabolic() {
     assert!(el.period_s.is_finite(), "period = {}", el.period_s);
 
     // The flight: straight up on non-rotating Kerbin to a 10 km apoapsis, then the coast.
-    let up = Guidance::PitchTable { axis: TableAxis::Time, points: vec![(0.0, 90f64.to_radians())] };
+    let up = Guidance::PitchTable(ascent_core::guidance::PitchTable {
+        axis: TableAxis::Time,
+        points: vec![(0.0, 90f64.to_radians())],
+    });
     let m = Mission { target: Target::circular(10_000.0), ..mission(up, 0.0) };
     let f = flight::simulate(&liftable(), &m, &Options { max_time_s: 1000.0, ..Options::default() }).unwrap();
     let circ = f.circularisation.expect("a circularisation is planned at the cut-off");
@@ -207,7 +219,10 @@ fn regress_last_stage_separation_without_payload_leaves_zero_mass() {
     // 'propellant-exhausted' rows; the events and the end mass read 0 kg.
     let f = flight::simulate(
         &single_stage(1000.0, 1000.0, 20.0, 3000.0),
-        &Mission { target: Target::circular(1e8), ..mission(Guidance::Exponential { tau_s: 170.0 }, 0.0) },
+        &Mission {
+            target: Target::circular(1e8),
+            ..mission(Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 170.0 }), 0.0)
+        },
         &Options { max_time_s: 300.0, ..Options::default() },
     )
     .unwrap();
@@ -238,7 +253,10 @@ fn regress_dv_residual_exceeds_1e6_relative_on_a_short_burn() {
     // burn of 286 m/s in 5 steps ends 3.6e-4 m/s off (4.6 atol), above 2.9e-4. About 7 %
     // of random flights at rtol 1e-10..1e-8 fail the same way, all short (< 1 min) flights.
     let v = single_stage(100.0, 10.0, 3.0 * 110.0 * 9.81 / 3000.0, 3000.0);
-    let m = Mission { body: Body::earth().without_rotation(), ..mission(Guidance::Exponential { tau_s: 100.0 }, 0.0) };
+    let m = Mission {
+        body: Body::earth().without_rotation(),
+        ..mission(Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 100.0 }), 0.0)
+    };
     let f = flight::simulate(&v, &m, &Options { rtol: 1e-8, max_time_s: 100.0, ..Options::default() }).unwrap();
     let dv = f.delta_v;
     assert!(
@@ -292,7 +310,10 @@ fn regress_segment_starting_below_ground_never_impacts() {
         body: Body::kerbin(),
         launch: LaunchSite { latitude_rad: 0.0, altitude_m: 0.0, azimuth_rad: 0.0 },
         target: Target::circular(1.0),
-        guidance: Guidance::PitchTable { axis: TableAxis::Altitude, points: vec![(0.0, 1.487449187381073)] },
+        guidance: Guidance::PitchTable(ascent_core::guidance::PitchTable {
+            axis: TableAxis::Altitude,
+            points: vec![(0.0, 1.487449187381073)],
+        }),
         throttle: ThrottleLimits { max_acceleration_g: None, max_dynamic_pressure_pa: Some(500.0) },
         drag: true,
         cutoff: Cutoff::Keplerian,
@@ -352,10 +373,10 @@ fn regress_a_dip_below_the_ground_inside_one_step_is_an_impact_there() {
             azimuth_rad: 0.0,
         },
         target: Target::circular(71_171_434.525_932_13),
-        guidance: Guidance::PitchTable {
+        guidance: Guidance::PitchTable(ascent_core::guidance::PitchTable {
             axis: TableAxis::Altitude,
             points: vec![(14_356.039_356_060_54, 0.574_031_172_947_847)],
-        },
+        }),
         throttle: ThrottleLimits::default(),
         drag: false,
         cutoff: Cutoff::Keplerian,
@@ -406,7 +427,10 @@ fn regress_dv_residual_jumps_where_a_radial_flight_stops() {
         Aero::constant(0.0, 0.0),
     )
     .unwrap();
-    let up = Guidance::PitchTable { axis: TableAxis::Time, points: vec![(0.0, 90f64.to_radians())] };
+    let up = Guidance::PitchTable(ascent_core::guidance::PitchTable {
+        axis: TableAxis::Time,
+        points: vec![(0.0, 90f64.to_radians())],
+    });
     let m = Mission { target: Target::circular(1e6), ..mission(up, 10.0) };
     let f = flight::simulate(&v, &m, &Options { rtol: 1e-8, max_time_s: 1000.0, ..Options::default() }).unwrap();
     assert_eq!(f.outcome, Outcome::Impact);
@@ -454,10 +478,10 @@ fn regress_q_limiter_kink_is_stepped_over_at_loose_tolerance() {
         body: Body::earth(),
         launch: LaunchSite { latitude_rad: 0.0, altitude_m: 580.0, azimuth_rad: 0.0 },
         target: Target::circular(22_000.0),
-        guidance: Guidance::GravityTurn {
+        guidance: Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
             trigger: ascent_core::mission::KickTrigger::Altitude(0.0),
             kick_angle_rad: 0.6403175527386537,
-        },
+        }),
         throttle: ThrottleLimits { max_acceleration_g: None, max_dynamic_pressure_pa: Some(7500.0) },
         drag: false,
         cutoff: Cutoff::Keplerian,
@@ -501,10 +525,10 @@ fn regress_dv_identity_bound_on_a_hop_that_uses_little_of_the_vehicles_dv() {
     // plus what the step-size control allows, derived in `dv_tolerance`; and
     // the residual still falls as the tolerance does.
     let v = single_stage(10.0, 2087.783442933724, 41.144456001292006, 500.0);
-    let kick = Guidance::GravityTurn {
+    let kick = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
         trigger: ascent_core::mission::KickTrigger::Altitude(0.0),
         kick_angle_rad: 0.5f64.to_radians(),
-    };
+    });
     let m = Mission { target: Target::circular(1.0), ..mission(kick, 0.0) };
     let fly = |rtol| flight::simulate(&v, &m, &Options { rtol, max_time_s: 10.0, ..Options::default() }).unwrap();
     let f = fly(1e-8);
@@ -580,7 +604,7 @@ fn regress_rk4_unstable_step_hidden_by_a_spurious_event() {
         body: Body::kerbin_seed(),
         target: Target::circular(42721.440770076144),
         drag: true,
-        ..mission(Guidance::Exponential { tau_s: 10.0 }, 0.0)
+        ..mission(Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 10.0 }), 0.0)
     };
     let o = Options { method: Method::Rk4 { step_s: 1.2976757796787333 }, max_time_s: 4209.0, ..Options::default() };
     if let Ok(f) = flight::simulate(&v, &m, &o) {
@@ -594,7 +618,7 @@ fn regress_rk4_unstable_step_hidden_by_a_spurious_event() {
 #[test]
 fn regression_helpers_build_valid_inputs() {
     // The reproducers above are only meaningful if their inputs are valid.
-    for g in [pitch_45(), Guidance::Exponential { tau_s: 5.0 }] {
+    for g in [pitch_45(), Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 5.0 })] {
         assert!(mission(g, 0.0).validate().is_ok());
     }
     assert!(liftable().validate().is_ok());
@@ -674,10 +698,10 @@ fn regress_throttle_limiter_chatter_at_both_limits() {
             azimuth_rad: 3.7629338393320384,
         },
         target: Target { apoapsis_altitude_m: 3462.436056769687, periapsis_altitude_m: 383.98582155830866 },
-        guidance: Guidance::GravityTurn {
+        guidance: Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
             trigger: KickTrigger::Altitude(8510.770248876875),
             kick_angle_rad: 0.49616410179564957,
-        },
+        }),
         throttle: ThrottleLimits {
             max_acceleration_g: Some(6.817316184838587),
             max_dynamic_pressure_pa: Some(655.7355734228858),
@@ -752,7 +776,10 @@ fn regress_a_sample_below_the_ground_before_a_late_impact() {
             azimuth_rad: 10.372_220_113_384_055,
         },
         target: Target::circular(1.0),
-        guidance: Guidance::PitchTable { axis: TableAxis::Altitude, points: vec![(0.0, 1.343_120_862_354_418_9)] },
+        guidance: Guidance::PitchTable(ascent_core::guidance::PitchTable {
+            axis: TableAxis::Altitude,
+            points: vec![(0.0, 1.343_120_862_354_418_9)],
+        }),
         throttle: ThrottleLimits::default(),
         drag: false,
         cutoff: Cutoff::Keplerian,
@@ -827,10 +854,10 @@ fn regress_a_kink_a_few_ulps_past_the_step_start_is_not_redone_into_an_underflow
             azimuth_rad: 109.809_14f64.to_radians(),
         },
         target: Target::circular(7_490.838_784_544_507),
-        guidance: Guidance::GravityTurn {
+        guidance: Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
             trigger: ascent_core::mission::KickTrigger::Speed(269.695_460_317_257_1),
             kick_angle_rad: 0.5f64.to_radians(),
-        },
+        }),
         throttle: ThrottleLimits { max_acceleration_g: None, max_dynamic_pressure_pa: Some(10_110.201_805_545_004) },
         drag: false,
         cutoff: Cutoff::FlatField,
@@ -903,7 +930,7 @@ fn regress_rk4_step_longer_than_the_burn_puts_an_event_under_the_ground() {
         body: Body::kerbin(),
         launch: LaunchSite { latitude_rad: 0.0, altitude_m: 0.0, azimuth_rad: 0.0 },
         target: Target::circular(70.056_374_991_141_04),
-        guidance: Guidance::Exponential { tau_s: 10.000_000_000_000_002 },
+        guidance: Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 10.000_000_000_000_002 }),
         throttle: ThrottleLimits::default(),
         drag: true,
         cutoff: Cutoff::Keplerian,

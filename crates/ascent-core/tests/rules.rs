@@ -216,7 +216,10 @@ fn mission_rules_are_the_validators() {
     let pts: Vec<String> = (0..n).map(|i| format!("[{i}.0, 45.0]")).collect();
     let text = format!("{base}[mission]\nguidance = {{ program = \"pitch-table\", points = [{}] }}\n", pts.join(", "));
     let mut hand = m.clone();
-    hand.guidance = Guidance::PitchTable { axis: TableAxis::Time, points: (0..n).map(|i| (i as f64, 0.5)).collect() };
+    hand.guidance = Guidance::PitchTable(ascent_core::guidance::PitchTable {
+        axis: TableAxis::Time,
+        points: (0..n).map(|i| (i as f64, 0.5)).collect(),
+    });
     let (_, e) = same_mission_error(&text, &hand);
     assert!(e.reason().contains("at most 10000"), "{e}");
 }

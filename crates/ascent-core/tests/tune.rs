@@ -56,14 +56,16 @@ fn the_zmap_on_kerbin_seed_converges_with_more_propellant_than_the_seeds_tau() {
     assert_reached(&t, &z.mission);
     assert_eq!(t.parameters.len(), 1);
     assert_eq!(t.parameters[0].name, "tau_s");
-    let Guidance::Exponential { tau_s } = t.mission.guidance else { panic!("{:?}", t.mission.guidance) };
+    let Guidance::Exponential(ascent_core::guidance::Exponential { tau_s }) = t.mission.guidance else {
+        panic!("{:?}", t.mission.guidance)
+    };
     assert_eq!(tau_s, t.parameters[0].value);
     // The seed's τ = 170 s overshoots to 97 km with 205.6 kg left (5.6 in the
     // upper stage, the kick stage untouched); issue 9's hand-picked τ = 40 s
     // reaches 80.7 × 79.4 km with 597.7 kg. The tune must beat both.
     let (_, seed) = propellant_after(&z.vehicle, &z.mission);
     let mut hand = z.mission.clone();
-    hand.guidance = Guidance::Exponential { tau_s: 40.0 };
+    hand.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 40.0 });
     let (_, by_hand) = propellant_after(&z.vehicle, &hand);
     assert!(t.propellant_left_kg > by_hand && by_hand > seed, "{} {by_hand} {seed}", t.propellant_left_kg);
     // Everything else flies as given.
@@ -76,21 +78,30 @@ fn the_zmap_on_kerbin_seed_converges_with_more_propellant_than_the_seeds_tau() {
 fn the_zmap_on_kerbin_seed_converges_with_a_gravity_turn_and_a_pitch_table() {
     let z = zmap();
     let mut m = z.mission.clone();
-    m.guidance = Guidance::GravityTurn { trigger: KickTrigger::Speed(50.0), kick_angle_rad: 5f64.to_radians() };
+    m.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+        trigger: KickTrigger::Speed(50.0),
+        kick_angle_rad: 5f64.to_radians(),
+    });
     let t = run(&z.vehicle, &m);
     assert_reached(&t, &m);
     let names: Vec<&str> = t.parameters.iter().map(|p| p.name.as_str()).collect();
     assert_eq!(names, ["kick_speed_m_s", "kick_angle_deg"]);
-    m.guidance = Guidance::GravityTurn { trigger: KickTrigger::Altitude(1000.0), kick_angle_rad: 5f64.to_radians() };
+    m.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+        trigger: KickTrigger::Altitude(1000.0),
+        kick_angle_rad: 5f64.to_radians(),
+    });
     let t = run(&z.vehicle, &m);
     assert_reached(&t, &m);
     assert_eq!(t.parameters[0].name, "kick_altitude_m");
     let xs = [0.0, 5000.0, 15000.0, 30000.0, 60000.0];
-    m.guidance = Guidance::PitchTable { axis: TableAxis::Altitude, points: xs.iter().map(|&x| (x, 1.0)).collect() };
+    m.guidance = Guidance::PitchTable(ascent_core::guidance::PitchTable {
+        axis: TableAxis::Altitude,
+        points: xs.iter().map(|&x| (x, 1.0)).collect(),
+    });
     let t = run(&z.vehicle, &m);
     assert_reached(&t, &m);
     assert_eq!(t.parameters.len(), 5);
-    let Guidance::PitchTable { points, .. } = &t.mission.guidance else { panic!() };
+    let Guidance::PitchTable(ascent_core::guidance::PitchTable { points, .. }) = &t.mission.guidance else { panic!() };
     // The abscissae are kept; the pitches are the tuned values.
     for ((p, &x), par) in points.iter().zip(&xs).zip(&t.parameters) {
         assert_eq!(p.0, x);
@@ -105,7 +116,10 @@ fn the_slim_zmap_on_kerbin_with_drag_converges() {
     let t = run(&v, &m);
     assert_reached(&t, &m);
     let mut turn = m.clone();
-    turn.guidance = Guidance::GravityTurn { trigger: KickTrigger::Speed(50.0), kick_angle_rad: 5f64.to_radians() };
+    turn.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+        trigger: KickTrigger::Speed(50.0),
+        kick_angle_rad: 5f64.to_radians(),
+    });
     let t = run(&v, &turn);
     assert_reached(&t, &turn);
 }
@@ -190,7 +204,10 @@ fn the_knife_edge_gravity_turn_is_found() {
     let f = file::load_str(F9_LIKE).unwrap();
     let at = |deg: f64| {
         let mut m = f.mission.clone();
-        m.guidance = Guidance::GravityTurn { trigger: KickTrigger::Speed(50.0), kick_angle_rad: deg.to_radians() };
+        m.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+            trigger: KickTrigger::Speed(50.0),
+            kick_angle_rad: deg.to_radians(),
+        });
         propellant_after(&f.vehicle, &m).0
     };
     // The landscape: at a 50 m/s kick, 3.45° runs dry, 3.55° orbits, 3.6°

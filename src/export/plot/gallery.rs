@@ -53,8 +53,10 @@ fn a_kick_sweep_of_the_zmap_draws_its_campaign_page() {
             // circularisation was fixed).
             let mut vehicle = loaded.vehicle.clone();
             vehicle.payload_kg = 2200.0;
-            m.guidance =
-                Guidance::GravityTurn { trigger: KickTrigger::Speed(speed), kick_angle_rad: angle.to_radians() };
+            m.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+                trigger: KickTrigger::Speed(speed),
+                kick_angle_rad: angle.to_radians(),
+            });
             let f = flight::simulate_with(&vehicle, &m, &options, &mut flight::Discard).unwrap();
             outcomes.insert(format!("{:?}", f.outcome));
             plot.push(&point(&f, &[speed, angle]));

@@ -9,10 +9,9 @@ use super::report::Phase;
 use super::sequencer::Sequencer;
 use super::GROUND_M;
 use crate::dynamics::{position, EventKind, Segment};
-use crate::guidance::TurnMode;
-use crate::mission::{Cutoff, Guidance, KickTrigger, TableAxis};
+use crate::guidance::law::{Cue, Moment, Watch};
+use crate::mission::Cutoff;
 use serde::Serialize;
-use std::f64::consts::FRAC_PI_2;
 use std::fmt;
 
 /// What happened at a recorded event (serialised as its kebab-case name).
@@ -212,33 +211,24 @@ impl Sequencer<'_> {
                 if let Some(h) = self.engage_altitude() {
                     push(seg, EventKind::AltitudeUp(h), Tag::Engage);
                 }
-                match &self.mission.guidance {
-                    Guidance::GravityTurn { trigger, kick_angle_rad } => match self.turn {
-                        TurnMode::Vertical => match *trigger {
-                            KickTrigger::Speed(v) => push(seg, EventKind::SurfaceSpeed(v), Tag::Kick),
-                            KickTrigger::Altitude(h) => push(seg, EventKind::AltitudeUp(h), Tag::Kick),
-                        },
-                        TurnMode::PitchOver => {
-                            push(seg, EventKind::FlightPathAngleDown(FRAC_PI_2 - kick_angle_rad), Tag::CaughtUp)
-                        }
-                        TurnMode::Follow => {}
-                    },
-                    Guidance::PitchTable { axis, points } => {
-                        let now = match axis {
-                            TableAxis::Time => self.t - self.t_liftoff,
-                            TableAxis::Altitude => position(&self.y).norm() - body.radius_m,
-                        };
-                        // The next breakpoint: tables are strictly increasing.
-                        let next = points.partition_point(|(x, _)| *x <= now);
-                        if let Some(&(x, _)) = points.get(next) {
-                            let k = match axis {
-                                TableAxis::Time => EventKind::Time(x + self.t_liftoff),
-                                TableAxis::Altitude => EventKind::AltitudeUp(x),
-                            };
-                            push(seg, k, Tag::TableBreak);
-                        }
-                    }
-                    Guidance::Exponential { .. } => {}
+                let now = Moment {
+                    turn: self.turn,
+                    since_liftoff_s: self.t - self.t_liftoff,
+                    altitude_m: position(&self.y).norm() - body.radius_m,
+                };
+                if let Some((watch, cue)) = self.mission.guidance.law().next_event(&now) {
+                    let kind = match watch {
+                        Watch::SurfaceSpeedUp(v) => EventKind::SurfaceSpeed(v),
+                        Watch::AltitudeUp(h) => EventKind::AltitudeUp(h),
+                        Watch::FlightPathAngleDown(g) => EventKind::FlightPathAngleDown(g),
+                        Watch::SinceLiftoff(t) => EventKind::Time(t + self.t_liftoff),
+                    };
+                    let tag = match cue {
+                        Cue::Kick => Tag::Kick,
+                        Cue::CaughtUp => Tag::CaughtUp,
+                        Cue::TableBreak => Tag::TableBreak,
+                    };
+                    push(seg, kind, tag);
                 }
             }
             Phase::Coast => {

@@ -63,10 +63,7 @@ pub const MAX_SEGMENTS: usize = BASE_SEGMENTS;
 /// use: [`BASE_SEGMENTS`] plus 8 per stage and 2 per pitch-table point, so a
 /// vehicle with many stages or a long table never runs into it.
 pub fn segment_limit(vehicle: &Vehicle, mission: &Mission) -> usize {
-    let table = match &mission.guidance {
-        crate::mission::Guidance::PitchTable { points, .. } => points.len(),
-        _ => 0,
-    };
+    let table = mission.guidance.law().breakpoints();
     BASE_SEGMENTS + 8 * vehicle.stages.len() + 2 * table + vehicle.sequence.segment_allowance()
 }
 

@@ -16,7 +16,7 @@ use crate::dynamics::{
 };
 use crate::guidance::{ascent_steer, Steer, TurnMode};
 use crate::integrate::{self, Dense, Settings, Stats};
-use crate::mission::{Guidance, KickTrigger, Mission, Options};
+use crate::mission::{Mission, Options};
 use crate::orbit::Elements;
 use crate::staging::{next_group, pad_state, separating, StageFuel};
 use crate::vehicle::Vehicle;
@@ -451,14 +451,8 @@ impl<'a> Sequencer<'a> {
     pub(super) fn run(&mut self) -> Result<(), FlightError> {
         self.ignite_next_group();
         self.t_liftoff = 0.0;
-        if let Guidance::GravityTurn { trigger, .. } = &self.mission.guidance {
-            let already = match *trigger {
-                KickTrigger::Speed(v) => v <= 0.0,
-                KickTrigger::Altitude(h) => h <= self.mission.launch.altitude_m,
-            };
-            if already {
-                self.turn = TurnMode::PitchOver;
-            }
+        if self.mission.guidance.law().kicked_on_the_pad(self.mission.launch.altitude_m) {
+            self.turn = TurnMode::PitchOver;
         }
         // Lift-off check: does the thrust, held vertical on the pad, exceed
         // the weight at t = 0? The guidance takes over once it flies.

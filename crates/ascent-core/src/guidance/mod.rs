@@ -11,6 +11,9 @@
 //! |---|---|
 //! | `mod.rs` | [`Steer`], [`Context`], the local frame |
 //! | `pitch.rs` | open-loop pitch programs: seed 000's exponential (S0-10), tables |
+//! | `law.rs` | the [`Law`] trait every ascent program implements |
+//! | `program.rs` | the registry: [`Guidance`], one variant per law |
+//! | `exponential.rs`, `gravity_turn.rs`, `pitch_table.rs` | one module per ascent program |
 //! | `turn.rs` | the gravity turn's modes and the ascent's choice of law |
 //! | `circularise.rs` | the circularisation law (null the radial velocity at circular speed) |
 //! | `throttle.rs` | throttle limits (acceleration, dynamic pressure) |
@@ -19,14 +22,22 @@
 //! **Frame:** body-centred inertial. **Units:** rad, s, m.
 
 mod circularise;
+mod exponential;
+mod gravity_turn;
+pub mod law;
 pub mod peg;
 mod pitch;
+mod pitch_table;
 mod program;
 mod throttle;
 mod turn;
 
 pub use circularise::{null_radial_pitch, MAX_PITCH_RAD as CIRCULARISATION_MAX_PITCH_RAD};
+pub use exponential::Exponential;
+pub use gravity_turn::GravityTurn;
+pub use law::Law;
 pub use pitch::{exponential_pitch, interpolate};
+pub use pitch_table::{PitchTable, MAX_PITCH_TABLE_POINTS};
 pub use program::{Guidance, KickTrigger, TableAxis};
 pub use throttle::{compose, Piece, ThrottleCommand, ThrottleProfile};
 pub use throttle::{throttle, Q_LIMITER_GAIN};

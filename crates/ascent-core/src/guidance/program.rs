@@ -1,6 +1,14 @@
 //! The registry of the ascent programs: the guidance a vehicle file's
-//! `[mission.guidance]` table names with its `program` key.
+//! `[mission.guidance]` table names with its `program` key. Each law lives
+//! in its own module and implements [`Law`]; this file lists them, and is
+//! the one place that matches on [`Guidance`]'s variants (static dispatch on
+//! the hot path, `Clone`/`PartialEq`/`Serialize` for the mission).
+//!
+//! Registering a law: a variant below, and its arm in [`Guidance::law`],
+//! [`Guidance::law_mut`] and [`Guidance::ALL`].
 
+use super::law::Law;
+use super::{Exponential, GravityTurn, PitchTable};
 use serde::Serialize;
 
 /// What starts the pitch-over of a gravity turn.
@@ -31,30 +39,120 @@ pub enum TableAxis {
 #[serde(tag = "program", rename_all = "kebab-case")]
 pub enum Guidance {
     /// Seed 000's program α(t) = (π/2)·exp(−t/τ) (S0-10).
-    Exponential {
-        /// Time constant τ, s.
-        tau_s: f64,
-    },
-    /// Vertical rise, a pitch-over "kick", then thrust along the velocity
-    /// (surface-relative inside the atmosphere, inertial above it).
-    GravityTurn {
-        /// When the pitch-over starts.
-        trigger: KickTrigger,
-        /// Tilt from the vertical held until the velocity has turned as far, rad.
-        kick_angle_rad: f64,
-    },
-    /// Pitch interpolated linearly in a table of (time s or altitude m, pitch rad),
-    /// held constant beyond its ends.
-    PitchTable {
-        /// The table's abscissa.
-        axis: TableAxis,
-        /// (abscissa, pitch rad), abscissae strictly increasing.
-        points: Vec<(f64, f64)>,
-    },
+    Exponential(Exponential),
+    /// Vertical rise, a pitch-over "kick", then thrust along the velocity.
+    GravityTurn(GravityTurn),
+    /// Pitch interpolated linearly in a table, held constant beyond its ends.
+    PitchTable(PitchTable),
 }
 
 impl Default for Guidance {
     fn default() -> Self {
-        Guidance::Exponential { tau_s: 170.0 }
+        Guidance::Exponential(Exponential::default())
+    }
+}
+
+impl Guidance {
+    /// The `program` names of the registered laws, in the order messages list them.
+    pub const ALL: [&'static str; 3] = ["exponential", "gravity-turn", "pitch-table"];
+
+    /// The law, to ask.
+    pub fn law(&self) -> &dyn Law {
+        match self {
+            Guidance::Exponential(l) => l,
+            Guidance::GravityTurn(l) => l,
+            Guidance::PitchTable(l) => l,
+        }
+    }
+
+    /// The law's steering in gravity-turn mode `turn` ([`Law::steer`]),
+    /// dispatched statically: the flight asks at every segment.
+    pub fn steer(&self, turn: super::TurnMode, inside_atmosphere: bool, has_atmosphere: bool) -> super::Steer<'_> {
+        match self {
+            Guidance::Exponential(l) => l.steer(turn, inside_atmosphere, has_atmosphere),
+            Guidance::GravityTurn(l) => l.steer(turn, inside_atmosphere, has_atmosphere),
+            Guidance::PitchTable(l) => l.steer(turn, inside_atmosphere, has_atmosphere),
+        }
+    }
+
+    /// The law, to change its parameters.
+    pub fn law_mut(&mut self) -> &mut dyn Law {
+        match self {
+            Guidance::Exponential(l) => l,
+            Guidance::GravityTurn(l) => l,
+            Guidance::PitchTable(l) => l,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One value of every registered law.
+    fn each() -> Vec<Guidance> {
+        vec![
+            Guidance::default(),
+            Guidance::GravityTurn(GravityTurn::default()),
+            Guidance::GravityTurn(GravityTurn { trigger: KickTrigger::Altitude(900.0), kick_angle_rad: 0.1 }),
+            Guidance::PitchTable(PitchTable { axis: TableAxis::Time, points: vec![(0.0, 1.5), (60.0, 0.5)] }),
+        ]
+    }
+
+    #[test]
+    fn every_law_is_registered_under_the_program_name_its_json_carries() {
+        let mut seen = Vec::new();
+        for g in each() {
+            let name = g.law().program();
+            assert!(Guidance::ALL.contains(&name), "{name} is not listed in Guidance::ALL");
+            let json = serde_json::to_value(&g).unwrap();
+            assert_eq!(json["program"], name);
+            seen.push(name);
+        }
+        for name in Guidance::ALL {
+            assert!(seen.contains(&name), "{name} has no value in this test");
+        }
+    }
+
+    #[test]
+    fn every_parameter_reads_back_what_was_set_and_unknown_names_are_refused() {
+        for mut g in each() {
+            let before = g.clone();
+            assert!(!g.law_mut().set("no_such_key", 1.0));
+            assert_eq!(g, before);
+            for p in before.law().parameters() {
+                assert_eq!(g.law().get(&p.name), Some(p.value), "{}", p.name);
+                assert!(g.law_mut().set(&p.name, p.value + 1.0), "{}", p.name);
+                let got = g.law().get(&p.name).unwrap();
+                assert!((got - (p.value + 1.0)).abs() < 1e-9, "{}: {got}", p.name);
+            }
+            g.law().validate().unwrap();
+        }
+    }
+
+    #[test]
+    fn every_tunable_is_a_parameter_and_every_file_key_is_declared() {
+        let ctx = crate::guidance::law::TuneContext { first_burn_s: 100.0, pad_altitude_m: 0.0 };
+        for g in each() {
+            let law = g.law();
+            for t in law.tunables(&ctx) {
+                assert!(law.get(&t.name).is_some(), "{} tunes {} it does not have", law.program(), t.name);
+                assert!(t.lower < t.upper);
+            }
+            for (key, _) in law.file_keys() {
+                assert!(law.keys().contains(&key), "{} writes {key} it does not read", law.program());
+            }
+        }
+    }
+
+    #[test]
+    fn the_kick_is_the_gravity_turns_alone() {
+        use super::super::law::{Cue, Moment};
+        use super::super::TurnMode;
+        let now = Moment { turn: TurnMode::Vertical, since_liftoff_s: 0.0, altitude_m: 0.0 };
+        for g in each() {
+            let kick = matches!(g.law().next_event(&now), Some((_, Cue::Kick)));
+            assert_eq!(kick, g.law().program() == "gravity-turn");
+        }
     }
 }

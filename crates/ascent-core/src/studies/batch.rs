@@ -392,7 +392,7 @@ impl Work {
         m.body.atmosphere = base_m.body.atmosphere;
         // No field path sets a pitch table: only the other programs (whose
         // copy allocates nothing) are restored.
-        if !matches!(base_m.guidance, Guidance::PitchTable { .. }) {
+        if !matches!(base_m.guidance, Guidance::PitchTable(..)) {
             m.guidance = base_m.guidance.clone();
         }
     }

@@ -68,8 +68,9 @@
 //! `points[i].pitch_deg`), the mission carries radians as usual.
 
 use crate::flight::{self, Discard, Flight, FlightError, Outcome, Sample, TelemetrySink};
+use crate::guidance::law::TuneContext;
 use crate::integrate::IntegrateError;
-use crate::mission::{Guidance, KickTrigger, Mission, MissionError, Options, TableAxis};
+use crate::mission::{Mission, MissionError, Options};
 use crate::orbit::apsides;
 use crate::roots::{self, Bracket};
 use crate::staging::{self, StageFuel};
@@ -623,88 +624,98 @@ impl Axis {
     }
 }
 
-/// The program's parameters and how to put them into a mission.
+/// The program's parameters and how to put them into a mission: the law's
+/// tunables (its own ranges, [`crate::guidance::Law::tunables`]) and, for a
+/// table law, the abscissae of its knots.
 #[derive(Debug, Clone, PartialEq)]
-enum Space {
-    Exponential(Axis),
-    Turn { altitude: bool, trigger: Axis, angle: Axis },
-    Table { axis: TableAxis, xs: Vec<f64>, knots: Vec<Axis> },
+struct Space {
+    axes: Vec<Axis>,
+    knots: Option<Vec<f64>>,
+}
+
+/// How the search walks a space.
+enum Shape {
+    /// One parameter: a scan, then a golden-section search.
+    Line,
+    /// Two parameters (a gravity turn's trigger and angle): a grid, then Nelder–Mead.
+    Plane,
+    /// A table's knots: a scan of a one-parameter family, then its scale
+    /// (a long table) or Nelder–Mead on every knot.
+    Table,
 }
 
 /// Longest first burn considered, s (a bound on τ's range).
 const MAX_FIRST_BURN_S: f64 = 1e5;
 
-/// The search space of `mission`'s program, its ranges derived from
-/// `vehicle`:
-///
-/// * τ ∈ [0.05, 5] × T₁ (log), T₁ the burn time of the first group from the
-///   pad (the staging walk until the first group's last stage is empty);
-/// * kick speed ∈ [5, 300] m/s (log) or kick altitude ∈ pad + [50, 20 000] m
-///   (log); kick angle ∈ [0.1°, 45°] (log: the knife edge is relative);
-/// * each table knot's pitch ∈ [0°, 90°].
-fn space(vehicle: &Vehicle, mission: &Mission) -> Space {
-    match &mission.guidance {
-        Guidance::Exponential { .. } => {
-            let groups = vehicle.burn_groups();
-            let first_end = groups.first().map_or(0, |g| g.end);
-            let mut t1 = 0.0;
-            for b in staging::burns(vehicle, &staging::pad_state(vehicle)) {
-                if b.stages.iter().any(|&i| i >= first_end) {
-                    break;
-                }
-                t1 += b.duration_s;
-            }
-            let t1 = if t1.is_finite() && t1 > 0.0 { t1.min(MAX_FIRST_BURN_S) } else { 100.0 };
-            Space::Exponential(Axis { name: "tau_s".into(), lower: 0.05 * t1, upper: 5.0 * t1, log: true })
+/// The burn time T₁ of the first group from the pad (the staging walk
+/// until the first group's last stage is empty), s; 100 s when the walk
+/// gives none.
+fn first_burn_s(vehicle: &Vehicle) -> f64 {
+    let groups = vehicle.burn_groups();
+    let first_end = groups.first().map_or(0, |g| g.end);
+    let mut t1 = 0.0;
+    for b in staging::burns(vehicle, &staging::pad_state(vehicle)) {
+        if b.stages.iter().any(|&i| i >= first_end) {
+            break;
         }
-        Guidance::GravityTurn { trigger, .. } => {
-            let altitude = matches!(trigger, KickTrigger::Altitude(_));
-            let trigger = if altitude {
-                let pad = mission.launch.altitude_m;
-                Axis { name: "kick_altitude_m".into(), lower: pad + 50.0, upper: pad + 20_000.0, log: true }
-            } else {
-                Axis { name: "kick_speed_m_s".into(), lower: 5.0, upper: 300.0, log: true }
-            };
-            let angle = Axis { name: "kick_angle_deg".into(), lower: 0.1, upper: 45.0, log: true };
-            Space::Turn { altitude, trigger, angle }
-        }
-        Guidance::PitchTable { axis, points } => Space::Table {
-            axis: *axis,
-            xs: points.iter().map(|p| p.0).collect(),
-            knots: (0..points.len())
-                .map(|i| Axis { name: format!("points[{i}].pitch_deg"), lower: 0.0, upper: 90.0, log: false })
-                .collect(),
-        },
+        t1 += b.duration_s;
+    }
+    if t1.is_finite() && t1 > 0.0 {
+        t1.min(MAX_FIRST_BURN_S)
+    } else {
+        100.0
     }
 }
 
+/// The search space of `mission`'s program, its ranges derived from
+/// `vehicle` by the law ([`crate::guidance::Law::tunables`]).
+fn space(vehicle: &Vehicle, mission: &Mission) -> Space {
+    let law = mission.guidance.law();
+    let ctx = TuneContext { first_burn_s: first_burn_s(vehicle), pad_altitude_m: mission.launch.altitude_m };
+    let axes = law
+        .tunables(&ctx)
+        .into_iter()
+        .map(|t| Axis { name: t.name, lower: t.lower, upper: t.upper, log: t.log })
+        .collect();
+    Space { axes, knots: law.knots() }
+}
+
 impl Space {
+    fn shape(&self) -> Shape {
+        match (&self.knots, self.axes.len()) {
+            (Some(_), _) => Shape::Table,
+            (None, 2) => Shape::Plane,
+            (None, _) => Shape::Line,
+        }
+    }
+
+    /// A table too long to move every knot: the family's one coordinate.
+    fn long_table(&self) -> bool {
+        self.knots.is_some() && self.axes.len() > MAX_TUNED_KNOTS
+    }
+
     /// Number of coordinates the refinement moves.
     fn dims(&self) -> usize {
-        match self {
-            Space::Exponential(_) => 1,
-            Space::Turn { .. } => 2,
-            Space::Table { knots, .. } if knots.len() <= MAX_TUNED_KNOTS => knots.len(),
-            Space::Table { .. } => 1,
+        if self.long_table() {
+            1
+        } else {
+            self.axes.len()
         }
     }
 
     /// The parameter values at scaled point `u`.
     fn values(&self, u: &[f64]) -> Vec<f64> {
-        match self {
-            Space::Exponential(a) => vec![a.value(u[0])],
-            Space::Turn { trigger, angle, .. } => vec![trigger.value(u[0]), angle.value(u[1])],
-            Space::Table { knots, .. } if knots.len() <= MAX_TUNED_KNOTS => {
-                knots.iter().zip(u).map(|(a, &x)| a.value(x)).collect()
-            }
-            Space::Table { .. } => self.family(u[0]),
+        if self.long_table() {
+            self.family(u[0])
+        } else {
+            self.axes.iter().zip(u).map(|(a, &x)| a.value(x)).collect()
         }
     }
 
     /// A pitch table's scan family: pitch_i = 90°·exp(−(x_i − x_0)/s), s
     /// from 2 % to 5 × the table's span (log in `w` ∈ [0, 1]), deg.
     fn family(&self, w: f64) -> Vec<f64> {
-        let Space::Table { xs, .. } = self else { return Vec::new() };
+        let Some(xs) = &self.knots else { return Vec::new() };
         let (x0, x1) = (xs.first().copied().unwrap_or(0.0), xs.last().copied().unwrap_or(1.0));
         let span = if x1 > x0 { x1 - x0 } else { 1.0 };
         let s = 0.02 * span * 250f64.powf(w.clamp(0.0, 1.0));
@@ -713,60 +724,37 @@ impl Space {
 
     /// The scaled point of a family member (table knots of `family(w)`).
     fn family_point(&self, w: f64) -> Vec<f64> {
-        match self {
-            Space::Table { knots, .. } if knots.len() <= MAX_TUNED_KNOTS => {
-                self.family(w).iter().map(|p| (p / 90.0).clamp(0.0, 1.0)).collect()
-            }
-            _ => vec![w],
+        if self.knots.is_some() && !self.long_table() {
+            self.family(w).iter().map(|p| (p / 90.0).clamp(0.0, 1.0)).collect()
+        } else {
+            vec![w]
         }
     }
 
     /// The mission with the parameter values `x` (in the keys' units).
     fn mission(&self, base: &Mission, x: &[f64]) -> Mission {
         let mut m = base.clone();
-        m.guidance = match self {
-            Space::Exponential(_) => Guidance::Exponential { tau_s: x[0] },
-            Space::Turn { altitude, .. } => Guidance::GravityTurn {
-                trigger: if *altitude { KickTrigger::Altitude(x[0]) } else { KickTrigger::Speed(x[0]) },
-                kick_angle_rad: x[1].to_radians(),
-            },
-            Space::Table { axis, xs, .. } => Guidance::PitchTable {
-                axis: *axis,
-                points: xs.iter().zip(x).map(|(&a, &p)| (a, p.to_radians())).collect(),
-            },
-        };
+        let law = m.guidance.law_mut();
+        for (a, &v) in self.axes.iter().zip(x) {
+            law.set(&a.name, v);
+        }
         m
     }
 
     /// The scaled coordinates of the mission's own program, where the
     /// space has one coordinate per parameter (not a long table's family).
     fn units_of(&self, mission: &Mission) -> Option<Vec<f64>> {
-        match (self, &mission.guidance) {
-            (Space::Exponential(a), Guidance::Exponential { tau_s }) => Some(vec![a.unit(*tau_s)]),
-            (Space::Turn { trigger, angle, .. }, Guidance::GravityTurn { trigger: t, kick_angle_rad }) => {
-                let x = match t {
-                    KickTrigger::Speed(v) => *v,
-                    KickTrigger::Altitude(h) => *h,
-                };
-                Some(vec![trigger.unit(x), angle.unit(kick_angle_rad.to_degrees())])
-            }
-            (Space::Table { knots, .. }, Guidance::PitchTable { points, .. })
-                if knots.len() <= MAX_TUNED_KNOTS && knots.len() == points.len() =>
-            {
-                Some(knots.iter().zip(points).map(|(a, p)| a.unit(p.1.to_degrees())).collect())
-            }
-            _ => None,
+        if self.long_table() {
+            return None;
         }
+        let law = mission.guidance.law();
+        self.axes.iter().map(|a| law.get(&a.name).map(|x| a.unit(x))).collect()
     }
 
     /// The parameters reported for values `x`.
     fn parameters(&self, x: &[f64]) -> Vec<Parameter> {
-        let axes: Vec<&Axis> = match self {
-            Space::Exponential(a) => vec![a],
-            Space::Turn { trigger, angle, .. } => vec![trigger, angle],
-            Space::Table { knots, .. } => knots.iter().collect(),
-        };
-        axes.iter()
+        self.axes
+            .iter()
             .zip(x)
             .map(|(a, &v)| Parameter { name: a.name.clone(), value: v, lower: a.lower, upper: a.upper })
             .collect()
@@ -1022,13 +1010,13 @@ pub(crate) fn tune_by(
     if let Some(u) = s.space.units_of(mission) {
         s.eval(&u);
     }
-    match s.space.clone() {
-        Space::Exponential(_) => {
+    match s.space.shape() {
+        Shape::Line => {
             let n = SCAN_1D.min(scan_cap);
             let (lo, hi) = scan_1d(&mut s, n, &|w| vec![w]);
             iterations += golden(|u| s.try_eval(&[u]), lo, hi);
         }
-        Space::Turn { .. } => {
+        Shape::Plane => {
             let (nt, na) = SCAN_TURN;
             let (nt, na) = if nt * na <= scan_cap { (nt, na) } else { (2, (scan_cap / 2).max(2)) };
             let mut best = (f64::NEG_INFINITY, vec![0.5, 0.5]);
@@ -1052,11 +1040,11 @@ pub(crate) fn tune_by(
             };
             iterations += nelder_mead(&mut f, &best.1, step, &stop);
         }
-        Space::Table { .. } => {
+        Shape::Table => {
             let n = SCAN_FAMILY.min(scan_cap);
             let sp = s.space.clone();
             let (lo, hi) = scan_1d(&mut s, n, &|w| sp.family_point(w));
-            if sp.dims() == 1 && !matches!(&sp, Space::Table { knots, .. } if knots.len() == 1) {
+            if sp.dims() == 1 && sp.axes.len() != 1 {
                 // A long table: refine the family's scale.
                 iterations += golden(|w| s.try_eval(&sp.family_point(w)), lo, hi);
             } else {
@@ -1126,6 +1114,7 @@ fn scan_1d(s: &mut Search, n: usize, point: &dyn Fn(f64) -> Vec<f64>) -> (f64, f
 pub(crate) mod tests {
     use super::*;
     use crate::file;
+    use crate::mission::{Guidance, KickTrigger};
 
     #[test]
     fn apsides_dv_is_zero_on_target_and_a_hohmann_between_circles() {
@@ -1189,7 +1178,10 @@ pub(crate) mod tests {
         let z = file::load_str(file::ZMAP_TOML).unwrap();
         for guidance in [
             z.mission.guidance.clone(),
-            Guidance::GravityTurn { trigger: KickTrigger::Speed(50.0), kick_angle_rad: 0.1 },
+            Guidance::GravityTurn(crate::guidance::GravityTurn {
+                trigger: KickTrigger::Speed(50.0),
+                kick_angle_rad: 0.1,
+            }),
         ] {
             let m = Mission { guidance, ..z.mission.clone() };
             let e = tune_by(&z.vehicle, &m, &TuneOptions::default(), at_the_step_limit).unwrap_err();

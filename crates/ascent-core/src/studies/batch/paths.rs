@@ -14,7 +14,7 @@
 use crate::atmosphere::Atmosphere;
 use crate::body::G0;
 use crate::check::echo;
-use crate::mission::{Guidance, KickTrigger, Mission};
+use crate::mission::Mission;
 use crate::vehicle::Vehicle;
 use std::fmt;
 use thiserror::Error;
@@ -53,10 +53,12 @@ enum Setter {
     Latitude,
     LaunchAltitude,
     Azimuth,
-    Tau,
-    KickSpeed,
-    KickAltitude,
-    KickAngle,
+    /// A parameter of the guidance law: its key under `[mission.guidance]`,
+    /// and the program (and trigger) that has it, for the message.
+    Law {
+        key: &'static str,
+        wanted: &'static str,
+    },
     MaxAcceleration,
     MaxDynamicPressure,
     Gm,
@@ -107,10 +109,16 @@ const FIXED: [(&str, Setter); 23] = [
     ("mission.launch.latitude_deg", Setter::Latitude),
     ("mission.launch.altitude_m", Setter::LaunchAltitude),
     ("mission.launch.azimuth_deg", Setter::Azimuth),
-    ("mission.guidance.tau_s", Setter::Tau),
-    ("mission.guidance.kick_speed_m_s", Setter::KickSpeed),
-    ("mission.guidance.kick_altitude_m", Setter::KickAltitude),
-    ("mission.guidance.kick_angle_deg", Setter::KickAngle),
+    ("mission.guidance.tau_s", Setter::Law { key: "tau_s", wanted: "exponential" }),
+    (
+        "mission.guidance.kick_speed_m_s",
+        Setter::Law { key: "kick_speed_m_s", wanted: "gravity-turn with kick_speed_m_s" },
+    ),
+    (
+        "mission.guidance.kick_altitude_m",
+        Setter::Law { key: "kick_altitude_m", wanted: "gravity-turn with kick_altitude_m" },
+    ),
+    ("mission.guidance.kick_angle_deg", Setter::Law { key: "kick_angle_deg", wanted: "gravity-turn" }),
     ("mission.throttle.max_acceleration_g", Setter::MaxAcceleration),
     ("mission.throttle.max_dynamic_pressure_pa", Setter::MaxDynamicPressure),
     ("body.gm_m3_s2", Setter::Gm),
@@ -180,22 +188,7 @@ impl FieldPath {
             Setter::Latitude => mission.launch.latitude_rad.to_degrees(),
             Setter::LaunchAltitude => mission.launch.altitude_m,
             Setter::Azimuth => mission.launch.azimuth_rad.to_degrees(),
-            Setter::Tau => match mission.guidance {
-                Guidance::Exponential { tau_s } => tau_s,
-                _ => f64::NAN,
-            },
-            Setter::KickSpeed => match mission.guidance {
-                Guidance::GravityTurn { trigger: KickTrigger::Speed(v), .. } => v,
-                _ => f64::NAN,
-            },
-            Setter::KickAltitude => match mission.guidance {
-                Guidance::GravityTurn { trigger: KickTrigger::Altitude(h), .. } => h,
-                _ => f64::NAN,
-            },
-            Setter::KickAngle => match mission.guidance {
-                Guidance::GravityTurn { kick_angle_rad, .. } => kick_angle_rad.to_degrees(),
-                _ => f64::NAN,
-            },
+            Setter::Law { key, .. } => mission.guidance.law().get(key).unwrap_or(f64::NAN),
             Setter::MaxAcceleration => mission.throttle.max_acceleration_g.unwrap_or(f64::NAN),
             Setter::MaxDynamicPressure => mission.throttle.max_dynamic_pressure_pa.unwrap_or(f64::NAN),
             Setter::Gm => mission.body.mu_m3_s2,
@@ -247,25 +240,8 @@ impl FieldPath {
             Setter::Latitude => mission.launch.latitude_rad = value.to_radians(),
             Setter::LaunchAltitude => mission.launch.altitude_m = value,
             Setter::Azimuth => mission.launch.azimuth_rad = value.to_radians(),
-            Setter::Tau => {
-                if let Guidance::Exponential { tau_s } = &mut mission.guidance {
-                    *tau_s = value;
-                }
-            }
-            Setter::KickSpeed => {
-                if let Guidance::GravityTurn { trigger: KickTrigger::Speed(v), .. } = &mut mission.guidance {
-                    *v = value;
-                }
-            }
-            Setter::KickAltitude => {
-                if let Guidance::GravityTurn { trigger: KickTrigger::Altitude(h), .. } = &mut mission.guidance {
-                    *h = value;
-                }
-            }
-            Setter::KickAngle => {
-                if let Guidance::GravityTurn { kick_angle_rad, .. } = &mut mission.guidance {
-                    *kick_angle_rad = value.to_radians();
-                }
+            Setter::Law { key, .. } => {
+                mission.guidance.law_mut().set(key, value);
             }
             Setter::MaxAcceleration => mission.throttle.max_acceleration_g = Some(value),
             Setter::MaxDynamicPressure => mission.throttle.max_dynamic_pressure_pa = Some(value),
@@ -324,22 +300,10 @@ fn atmosphere_of(a: &Atmosphere) -> Option<(f64, f64, f64, f64)> {
 
 /// Why a field the mission does not have cannot be varied.
 fn inapplicable(s: Setter, m: &Mission) -> Option<String> {
-    let program = match m.guidance {
-        Guidance::Exponential { .. } => "exponential",
-        Guidance::GravityTurn { .. } => "gravity-turn",
-        Guidance::PitchTable { .. } => "pitch-table",
-    };
-    let wrong = |wanted: &str| Some(format!("the mission's guidance program is {program}, not {wanted}"));
+    let law = m.guidance.law();
     match s {
-        Setter::Tau if !matches!(m.guidance, Guidance::Exponential { .. }) => wrong("exponential"),
-        Setter::KickAngle if !matches!(m.guidance, Guidance::GravityTurn { .. }) => wrong("gravity-turn"),
-        Setter::KickSpeed if !matches!(m.guidance, Guidance::GravityTurn { trigger: KickTrigger::Speed(_), .. }) => {
-            wrong("gravity-turn with kick_speed_m_s")
-        }
-        Setter::KickAltitude
-            if !matches!(m.guidance, Guidance::GravityTurn { trigger: KickTrigger::Altitude(_), .. }) =>
-        {
-            wrong("gravity-turn with kick_altitude_m")
+        Setter::Law { key, wanted } if law.get(key).is_none() => {
+            Some(format!("the mission's guidance program is {}, not {wanted}", law.program()))
         }
         Setter::MaxAcceleration if m.throttle.max_acceleration_g.is_none() => {
             Some("the mission sets no throttle.max_acceleration_g".into())

@@ -1,0 +1,58 @@
+//! Seed 000's exponential pitch program α(t) = (π/2)·exp(−t/τ) (S0-10).
+
+use super::law::{check, FileValue, Law, LawError, Parameter, Tunable, TuneContext};
+use super::{Steer, TurnMode};
+use serde::Serialize;
+
+/// The exponential pitch program.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Exponential {
+    /// Time constant τ, s.
+    pub tau_s: f64,
+}
+
+impl Default for Exponential {
+    fn default() -> Self {
+        Exponential { tau_s: 170.0 }
+    }
+}
+
+impl Law for Exponential {
+    fn program(&self) -> &'static str {
+        "exponential"
+    }
+
+    fn keys(&self) -> &'static [&'static str] {
+        &["tau_s"]
+    }
+
+    fn steer(&self, _turn: TurnMode, _inside: bool, _has_atmosphere: bool) -> Steer<'_> {
+        Steer::Exponential(self.tau_s)
+    }
+
+    fn validate(&self) -> Result<(), LawError> {
+        check(self.tau_s > 0.0, "guidance.tau_s", self.tau_s, "must be positive")
+    }
+
+    fn parameters(&self) -> Vec<Parameter> {
+        vec![Parameter { name: "tau_s".into(), value: self.tau_s }]
+    }
+
+    fn file_keys(&self) -> Vec<(&'static str, FileValue)> {
+        vec![("tau_s", FileValue::Number(self.tau_s))]
+    }
+
+    fn set(&mut self, name: &str, value: f64) -> bool {
+        match name {
+            "tau_s" => self.tau_s = value,
+            _ => return false,
+        }
+        true
+    }
+
+    /// τ ∈ [0.05, 5] × T₁ (log), T₁ the first group's burn time.
+    fn tunables(&self, ctx: &TuneContext) -> Vec<Tunable> {
+        let t1 = ctx.first_burn_s;
+        vec![Tunable { name: "tau_s".into(), lower: 0.05 * t1, upper: 5.0 * t1, log: true }]
+    }
+}
