@@ -1,0 +1,176 @@
+//! The file as TOML gives it: serde's raw types, every value with its span.
+
+use serde::Deserialize;
+use toml::Spanned;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawFile {
+    pub(super) name: Option<String>,
+    pub(super) aero: Option<RawAero>,
+    pub(super) payload: Option<RawPayload>,
+    pub(super) stage: Option<Vec<Spanned<RawStage>>>,
+    pub(super) mission: Option<RawMission>,
+    pub(super) body: Option<Spanned<RawBody>>,
+    pub(super) jettison: Option<Vec<Spanned<RawJettison>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawJettison {
+    pub(super) name: Option<String>,
+    pub(super) mass_kg: Option<Spanned<f64>>,
+    pub(super) stage: Option<Spanned<String>>,
+    pub(super) at: Option<Spanned<RawAt>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawAt {
+    pub(super) time_s: Option<Spanned<f64>>,
+    pub(super) altitude_m: Option<Spanned<f64>>,
+    pub(super) dynamic_pressure_pa: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawBucket {
+    pub(super) level: Option<Spanned<f64>>,
+    pub(super) from_q_pa: Option<Spanned<f64>>,
+    pub(super) to_q_pa: Option<Spanned<f64>>,
+    pub(super) from_s: Option<Spanned<f64>>,
+    pub(super) to_s: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawCutoff {
+    pub(super) time_s: Option<Spanned<f64>>,
+    pub(super) acceleration_g: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawAero {
+    pub(super) drag_coefficient: Option<Spanned<f64>>,
+    /// Points [mach, drag_coefficient], Mach strictly increasing.
+    pub(super) drag_coefficient_table: Option<Spanned<Vec<Spanned<Vec<f64>>>>>,
+    pub(super) diameter_m: Option<Spanned<f64>>,
+    pub(super) reference_area_m2: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawPayload {
+    pub(super) mass_kg: Spanned<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawStage {
+    pub(super) name: Option<String>,
+    #[serde(default)]
+    pub(super) burns_with_next: bool,
+    pub(super) dry_mass_kg: Option<Spanned<f64>>,
+    pub(super) propellant_kg: Option<Spanned<f64>>,
+    pub(super) wet_mass_kg: Option<Spanned<f64>>,
+    pub(super) engines: Option<Vec<Spanned<RawEngine>>>,
+    pub(super) coast_before_s: Option<Spanned<f64>>,
+    pub(super) throttle: Option<Spanned<Vec<Vec<f64>>>>,
+    pub(super) throttle_bucket: Option<Spanned<RawBucket>>,
+    pub(super) ignitions: Option<Spanned<i64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawEngine {
+    pub(super) count: Option<Spanned<i64>>,
+    pub(super) mass_flow_kg_s: Option<Spanned<f64>>,
+    pub(super) thrust_vac_n: Option<Spanned<f64>>,
+    pub(super) isp_sl_s: Option<Spanned<f64>>,
+    pub(super) isp_vac_s: Option<Spanned<f64>>,
+    pub(super) exhaust_velocity_sl_m_s: Option<Spanned<f64>>,
+    pub(super) exhaust_velocity_vac_m_s: Option<Spanned<f64>>,
+    pub(super) cutoff: Option<Spanned<RawCutoff>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawMission {
+    pub(super) body: Option<Spanned<String>>,
+    pub(super) rotation: Option<bool>,
+    pub(super) drag: Option<bool>,
+    pub(super) cutoff: Option<Spanned<String>>,
+    pub(super) target: Option<RawTarget>,
+    pub(super) launch: Option<RawLaunch>,
+    pub(super) guidance: Option<Spanned<RawGuidance>>,
+    pub(super) throttle: Option<RawThrottle>,
+    pub(super) upper: Option<RawUpper>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawUpper {
+    pub(super) mode: Spanned<String>,
+    pub(super) engage_altitude_m: Option<Spanned<f64>>,
+    pub(super) cycle_s: Option<Spanned<f64>>,
+    pub(super) coast: Option<bool>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawTarget {
+    pub(super) apoapsis_m: Option<Spanned<f64>>,
+    pub(super) periapsis_m: Option<Spanned<f64>>,
+    pub(super) altitude_m: Option<Spanned<f64>>,
+    pub(super) inclination_deg: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawLaunch {
+    pub(super) latitude_deg: Option<Spanned<f64>>,
+    pub(super) altitude_m: Option<Spanned<f64>>,
+    pub(super) azimuth_deg: Option<Spanned<f64>>,
+    pub(super) direction: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawGuidance {
+    pub(super) program: Spanned<String>,
+    pub(super) tau_s: Option<Spanned<f64>>,
+    pub(super) kick_speed_m_s: Option<Spanned<f64>>,
+    pub(super) kick_altitude_m: Option<Spanned<f64>>,
+    pub(super) kick_angle_deg: Option<Spanned<f64>>,
+    pub(super) by: Option<Spanned<String>>,
+    pub(super) points: Option<Spanned<Vec<Vec<f64>>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawThrottle {
+    pub(super) max_acceleration_g: Option<Spanned<f64>>,
+    pub(super) max_dynamic_pressure_pa: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawBody {
+    pub(super) name: Spanned<String>,
+    pub(super) gm_m3_s2: Spanned<f64>,
+    pub(super) radius_m: Spanned<f64>,
+    pub(super) rotation_period_s: Option<Spanned<f64>>,
+    pub(super) atmosphere: Option<RawAtmosphere>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawAtmosphere {
+    /// `exponential` (the default), `us1976` or `kerbin-ksp`.
+    pub(super) model: Option<Spanned<String>>,
+    pub(super) density_kg_m3: Option<Spanned<f64>>,
+    pub(super) pressure_pa: Option<Spanned<f64>>,
+    pub(super) scale_height_m: Option<Spanned<f64>>,
+    pub(super) top_m: Option<Spanned<f64>>,
+}
