@@ -159,39 +159,7 @@ pub(super) fn build_atmosphere(ctx: &mut Ctx, a: &RawAtmosphere) -> Result<Atmos
 }
 
 pub(super) fn build_mission(ctx: &mut Ctx, m: &RawMission, body: Body) -> Result<Mission, LoadError> {
-    let target = match &m.target {
-        None => Target::circular(80_000.0),
-        Some(t) => {
-            if let Some(a) = &t.altitude_m {
-                if t.apoapsis_m.is_some() || t.periapsis_m.is_some() {
-                    return Err(ctx.at(
-                        Some(a.span()),
-                        "mission.target: give altitude_m, or apoapsis_m and periapsis_m, not both".into(),
-                    ));
-                }
-                ctx.note("mission.target.apoapsis_m".into(), "altitude_m", a);
-                ctx.note("mission.target.periapsis_m".into(), "altitude_m", a);
-                Target::circular(*a.get_ref())
-            } else {
-                let Some(a) = &t.apoapsis_m else {
-                    return Err(ctx.at(None, "mission.target: missing apoapsis_m (or altitude_m)".into()));
-                };
-                ctx.note("mission.target.apoapsis_m".into(), "apoapsis_m", a);
-                let apo = *a.get_ref();
-                let peri = match &t.periapsis_m {
-                    Some(p) => {
-                        ctx.note("mission.target.periapsis_m".into(), "periapsis_m", p);
-                        *p.get_ref()
-                    }
-                    None => {
-                        ctx.note("mission.target.periapsis_m".into(), "apoapsis_m", a);
-                        apo
-                    }
-                };
-                Target { apoapsis_altitude_m: apo, periapsis_altitude_m: peri }
-            }
-        }
-    };
+    let target = build_target(ctx, m.target.as_ref())?;
     let mut targeting = Targeting::default();
     if let Some(i) = m.target.as_ref().and_then(|t| t.inclination_deg.as_ref()) {
         ctx.note("mission.target.inclination_deg".into(), "inclination_deg", i);
@@ -212,44 +180,7 @@ pub(super) fn build_mission(ctx: &mut Ctx, m: &RawMission, body: Body) -> Result
         })?;
     }
     if let Some(u) = &m.upper {
-        targeting.upper = match u.mode.get_ref().as_str() {
-            "seed" => {
-                if u.coast.is_some() {
-                    return Err(
-                        ctx.at(Some(u.mode.span()), "mission.upper: coast belongs to mode = \"closed-loop\"".into())
-                    );
-                }
-                if let Some(x) = u.engage_altitude_m.as_ref().or(u.cycle_s.as_ref()) {
-                    return Err(ctx.at(
-                        Some(x.span()),
-                        "mission.upper: engage_altitude_m and cycle_s belong to mode = \"closed-loop\"".into(),
-                    ));
-                }
-                Upper::Seed
-            }
-            "closed-loop" => {
-                let mut c = ClosedLoop::default();
-                if let Some(h) = &u.engage_altitude_m {
-                    ctx.note("mission.upper.engage_altitude_m".into(), "engage_altitude_m", h);
-                    c.engage_altitude_m = Some(*h.get_ref());
-                }
-                if let Some(t) = &u.cycle_s {
-                    ctx.note("mission.upper.cycle_s".into(), "cycle_s", t);
-                    c.cycle_s = *t.get_ref();
-                }
-                c.coast = u.coast.unwrap_or(false);
-                Upper::ClosedLoop(c)
-            }
-            other => {
-                let mut e = ctx.at(
-                    Some(u.mode.span()),
-                    format!("mission.upper: mode = \"{}\": must be \"seed\" or \"closed-loop\"", truncate(other)),
-                );
-                e.field = Some("mission.upper.mode".into());
-                e.value = Some(truncate(other));
-                return Err(e);
-            }
-        };
+        targeting.upper = build_upper(ctx, u)?;
     }
     let mut launch = LaunchSite::default();
     if let Some(l) = &m.launch {
@@ -294,6 +225,88 @@ pub(super) fn build_mission(ctx: &mut Ctx, m: &RawMission, body: Body) -> Result
         })?,
     };
     Ok(Mission { body, launch, target, guidance, throttle, drag: m.drag.unwrap_or(true), cutoff, targeting })
+}
+
+/// The target orbit: `altitude_m`, or `apoapsis_m` and `periapsis_m`
+/// (80 km circular without a `[mission.target]`).
+fn build_target(ctx: &mut Ctx, t: Option<&RawTarget>) -> Result<Target, LoadError> {
+    let target = match t {
+        None => Target::circular(80_000.0),
+        Some(t) => {
+            if let Some(a) = &t.altitude_m {
+                if t.apoapsis_m.is_some() || t.periapsis_m.is_some() {
+                    return Err(ctx.at(
+                        Some(a.span()),
+                        "mission.target: give altitude_m, or apoapsis_m and periapsis_m, not both".into(),
+                    ));
+                }
+                ctx.note("mission.target.apoapsis_m".into(), "altitude_m", a);
+                ctx.note("mission.target.periapsis_m".into(), "altitude_m", a);
+                Target::circular(*a.get_ref())
+            } else {
+                let Some(a) = &t.apoapsis_m else {
+                    return Err(ctx.at(None, "mission.target: missing apoapsis_m (or altitude_m)".into()));
+                };
+                ctx.note("mission.target.apoapsis_m".into(), "apoapsis_m", a);
+                let apo = *a.get_ref();
+                let peri = match &t.periapsis_m {
+                    Some(p) => {
+                        ctx.note("mission.target.periapsis_m".into(), "periapsis_m", p);
+                        *p.get_ref()
+                    }
+                    None => {
+                        ctx.note("mission.target.periapsis_m".into(), "apoapsis_m", a);
+                        apo
+                    }
+                };
+                Target { apoapsis_altitude_m: apo, periapsis_altitude_m: peri }
+            }
+        }
+    };
+    Ok(target)
+}
+
+/// The vacuum phase's guidance of `[mission.upper]`.
+fn build_upper(ctx: &mut Ctx, u: &RawUpper) -> Result<Upper, LoadError> {
+    let upper = match u.mode.get_ref().as_str() {
+        "seed" => {
+            if u.coast.is_some() {
+                return Err(
+                    ctx.at(Some(u.mode.span()), "mission.upper: coast belongs to mode = \"closed-loop\"".into())
+                );
+            }
+            if let Some(x) = u.engage_altitude_m.as_ref().or(u.cycle_s.as_ref()) {
+                return Err(ctx.at(
+                    Some(x.span()),
+                    "mission.upper: engage_altitude_m and cycle_s belong to mode = \"closed-loop\"".into(),
+                ));
+            }
+            Upper::Seed
+        }
+        "closed-loop" => {
+            let mut c = ClosedLoop::default();
+            if let Some(h) = &u.engage_altitude_m {
+                ctx.note("mission.upper.engage_altitude_m".into(), "engage_altitude_m", h);
+                c.engage_altitude_m = Some(*h.get_ref());
+            }
+            if let Some(t) = &u.cycle_s {
+                ctx.note("mission.upper.cycle_s".into(), "cycle_s", t);
+                c.cycle_s = *t.get_ref();
+            }
+            c.coast = u.coast.unwrap_or(false);
+            Upper::ClosedLoop(c)
+        }
+        other => {
+            let mut e = ctx.at(
+                Some(u.mode.span()),
+                format!("mission.upper: mode = \"{}\": must be \"seed\" or \"closed-loop\"", truncate(other)),
+            );
+            e.field = Some("mission.upper.mode".into());
+            e.value = Some(truncate(other));
+            return Err(e);
+        }
+    };
+    Ok(upper)
 }
 
 /// A launch direction by name: `northerly` or `southerly`.
@@ -377,34 +390,7 @@ pub(super) fn build_guidance(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result
         }
         "pitch-table" => {
             only(ctx, &["by", "points"])?;
-            let axis = match &g.by {
-                None => TableAxis::Time,
-                Some(b) => match b.get_ref().as_str() {
-                    "time" => TableAxis::Time,
-                    "altitude" => TableAxis::Altitude,
-                    other => {
-                        return Err(ctx.at(
-                            Some(b.span()),
-                            format!("{place}: by = \"{}\": must be \"time\" or \"altitude\"", truncate(other)),
-                        ))
-                    }
-                },
-            };
-            let Some(pts) = &g.points else {
-                return Err(ctx.at(Some(sp.span()), format!("{place}: missing points = [[x, pitch_deg], …]")));
-            };
-            ctx.note_table("mission.guidance.points".into(), "points", pts.span());
-            let mut points = Vec::with_capacity(pts.get_ref().len().min(MAX_PITCH_TABLE_POINTS + 1));
-            for (i, p) in pts.get_ref().iter().enumerate() {
-                if p.len() != 2 {
-                    return Err(ctx.at(
-                        Some(pts.span()),
-                        format!("{place}: points[{i}] must be a pair of finite numbers [x, pitch_deg]"),
-                    ));
-                }
-                points.push((p[0], p[1].to_radians()));
-            }
-            Ok(Guidance::PitchTable(PitchTable { axis, points }))
+            build_pitch_table(ctx, sp)
         }
         other => Err(ctx.at(
             Some(g.program.span()),
@@ -414,4 +400,38 @@ pub(super) fn build_guidance(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result
             ),
         )),
     }
+}
+
+/// The `by` and `points` of a pitch table.
+fn build_pitch_table(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result<Guidance, LoadError> {
+    let g = sp.get_ref();
+    let place = "mission.guidance";
+    let axis = match &g.by {
+        None => TableAxis::Time,
+        Some(b) => match b.get_ref().as_str() {
+            "time" => TableAxis::Time,
+            "altitude" => TableAxis::Altitude,
+            other => {
+                return Err(ctx.at(
+                    Some(b.span()),
+                    format!("{place}: by = \"{}\": must be \"time\" or \"altitude\"", truncate(other)),
+                ))
+            }
+        },
+    };
+    let Some(pts) = &g.points else {
+        return Err(ctx.at(Some(sp.span()), format!("{place}: missing points = [[x, pitch_deg], …]")));
+    };
+    ctx.note_table("mission.guidance.points".into(), "points", pts.span());
+    let mut points = Vec::with_capacity(pts.get_ref().len().min(MAX_PITCH_TABLE_POINTS + 1));
+    for (i, p) in pts.get_ref().iter().enumerate() {
+        if p.len() != 2 {
+            return Err(ctx.at(
+                Some(pts.span()),
+                format!("{place}: points[{i}] must be a pair of finite numbers [x, pitch_deg]"),
+            ));
+        }
+        points.push((p[0], p[1].to_radians()));
+    }
+    Ok(Guidance::PitchTable(PitchTable { axis, points }))
 }

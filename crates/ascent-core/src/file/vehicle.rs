@@ -33,6 +33,55 @@ pub(super) fn build_vehicle(ctx: &mut Ctx, raw: &RawFile) -> Result<Vehicle, Loa
         return Err(ctx.at(None, "missing table [aero] (drag_coefficient and diameter_m or reference_area_m2)".into()));
     };
     let (drag_coefficient, drag_table) = aero_drag(ctx, aero)?;
+    let area = aero_area(ctx, aero)?;
+    let payload = match &raw.payload {
+        Some(p) => {
+            ctx.note("payload.mass_kg".into(), "mass_kg", &p.mass_kg);
+            *p.mass_kg.get_ref()
+        }
+        None => 0.0,
+    };
+    let raw_stages = raw.stage.as_deref().unwrap_or(&[]);
+    let n = raw_stages.len();
+    let mut stages = Vec::with_capacity(n.min(MAX_STAGES + 1));
+    let mut stage_events = Vec::with_capacity(n.min(MAX_STAGES + 1));
+    for (i, sp) in raw_stages.iter().enumerate() {
+        let s = sp.get_ref();
+        let (_, path) = stage_of(i, s);
+        ctx.note_table(path.clone(), "stage", sp.span());
+        ctx.note_table(format!("{path}.engines"), "engines", sp.span());
+        ctx.note_table(format!("{path}.burns_with_next"), "burns_with_next", sp.span());
+        if i >= MAX_STAGES {
+            // The validator refuses the count; the rest need not be built.
+            stages.push(Stage {
+                name: stage_name(i, s),
+                dry_mass_kg: 1.0,
+                propellant_kg: 1.0,
+                engines: Vec::new(),
+                burns_with_next: false,
+                ignitions: None,
+            });
+            break;
+        }
+        let (stage, events) = build_stage(ctx, i, sp)?;
+        stages.push(stage);
+        stage_events.push(events);
+    }
+    let jettisons = build_jettisons(ctx, raw, &stages)?;
+    if stage_events.iter().all(StageEvents::is_default) {
+        stage_events.clear();
+    }
+    Ok(Vehicle {
+        name,
+        stages,
+        payload_kg: payload,
+        aero: Aero { drag_coefficient, reference_area_m2: area, drag_coefficient_table: drag_table },
+        sequence: Sequence { jettisons, stages: stage_events },
+    })
+}
+
+/// The reference area from `diameter_m` or `reference_area_m2`, m².
+fn aero_area(ctx: &mut Ctx, aero: &RawAero) -> Result<f64, LoadError> {
     let area = match (&aero.diameter_m, &aero.reference_area_m2) {
         (Some(d), None) => {
             ctx.note_as(
@@ -63,112 +112,85 @@ pub(super) fn build_vehicle(ctx: &mut Ctx, raw: &RawFile) -> Result<Vehicle, Loa
         }
         (None, None) => return Err(ctx.at(None, "aero: missing diameter_m or reference_area_m2".into())),
     };
-    let payload = match &raw.payload {
-        Some(p) => {
-            ctx.note("payload.mass_kg".into(), "mass_kg", &p.mass_kg);
-            *p.mass_kg.get_ref()
-        }
-        None => 0.0,
+    Ok(area)
+}
+
+/// Stage `i` of the file (below [`MAX_STAGES`]) and its event plan.
+fn build_stage(ctx: &mut Ctx, i: usize, sp: &Spanned<RawStage>) -> Result<(Stage, StageEvents), LoadError> {
+    let s = sp.get_ref();
+    let (place, path) = stage_of(i, s);
+    let here = Some(sp.span());
+    let Some(dry) = &s.dry_mass_kg else {
+        return Err(ctx.at(here, format!("{place}: missing dry_mass_kg")));
     };
-    let raw_stages = raw.stage.as_deref().unwrap_or(&[]);
-    let n = raw_stages.len();
-    let mut stages = Vec::with_capacity(n.min(MAX_STAGES + 1));
-    let mut stage_events = Vec::with_capacity(n.min(MAX_STAGES + 1));
-    for (i, sp) in raw_stages.iter().enumerate() {
-        let s = sp.get_ref();
-        let (place, path) = stage_of(i, s);
-        ctx.note_table(path.clone(), "stage", sp.span());
-        ctx.note_table(format!("{path}.engines"), "engines", sp.span());
-        ctx.note_table(format!("{path}.burns_with_next"), "burns_with_next", sp.span());
-        if i >= MAX_STAGES {
-            // The validator refuses the count; the rest need not be built.
-            stages.push(Stage {
-                name: stage_name(i, s),
-                dry_mass_kg: 1.0,
-                propellant_kg: 1.0,
-                engines: Vec::new(),
-                burns_with_next: false,
-                ignitions: None,
-            });
-            break;
+    ctx.note(format!("{path}.dry_mass_kg"), "dry_mass_kg", dry);
+    let dry_kg = *dry.get_ref();
+    let prop_kg = match (&s.propellant_kg, &s.wet_mass_kg) {
+        (Some(p), None) => {
+            ctx.note(format!("{path}.propellant_kg"), "propellant_kg", p);
+            *p.get_ref()
         }
-        let here = Some(sp.span());
-        let Some(dry) = &s.dry_mass_kg else {
-            return Err(ctx.at(here, format!("{place}: missing dry_mass_kg")));
-        };
-        ctx.note(format!("{path}.dry_mass_kg"), "dry_mass_kg", dry);
-        let dry_kg = *dry.get_ref();
-        let prop_kg = match (&s.propellant_kg, &s.wet_mass_kg) {
-            (Some(p), None) => {
-                ctx.note(format!("{path}.propellant_kg"), "propellant_kg", p);
-                *p.get_ref()
+        (None, Some(w)) => {
+            let dry_shown = if dry_kg.is_finite() { dry_kg } else { 0.0 };
+            ctx.note_as(format!("{path}.propellant_kg"), "wet_mass_kg", w, Box::new(move |x| x + dry_shown));
+            if let Some(src) = ctx.srcs.get_mut(&format!("{path}.propellant_kg")) {
+                src.wet_over_dry = Some(dry_kg);
             }
-            (None, Some(w)) => {
-                let dry_shown = if dry_kg.is_finite() { dry_kg } else { 0.0 };
-                ctx.note_as(format!("{path}.propellant_kg"), "wet_mass_kg", w, Box::new(move |x| x + dry_shown));
-                if let Some(src) = ctx.srcs.get_mut(&format!("{path}.propellant_kg")) {
-                    src.wet_over_dry = Some(dry_kg);
-                }
-                *w.get_ref() - dry_kg
-            }
-            (Some(p), Some(_)) => {
-                return Err(ctx.at(Some(p.span()), format!("{place}: give propellant_kg or wet_mass_kg, not both")))
-            }
-            (None, None) => return Err(ctx.at(here, format!("{place}: missing propellant_kg (or wet_mass_kg)"))),
-        };
-        let raw_engines = s.engines.as_deref().unwrap_or(&[]);
-        let mut engines = Vec::with_capacity(raw_engines.len());
-        for (j, ep) in raw_engines.iter().enumerate() {
-            let eplace = Place::Engine { stage: i, name: stage_name(i, s), engine: j };
-            engines.push(build_engine(ctx, ep, &eplace)?);
+            *w.get_ref() - dry_kg
         }
-        stage_events.push(build_stage_events(ctx, i, s)?);
-        let ignitions = match &s.ignitions {
-            None => None,
-            Some(n) => {
-                let value = *n.get_ref();
-                let key = format!("{path}.ignitions");
-                ctx.srcs.insert(
-                    key.clone(),
-                    Src {
-                        span: n.span(),
-                        key: "ignitions",
-                        value: Some(value as f64),
-                        to_user: Box::new(same),
-                        wet_over_dry: None,
-                    },
+        (Some(p), Some(_)) => {
+            return Err(ctx.at(Some(p.span()), format!("{place}: give propellant_kg or wet_mass_kg, not both")))
+        }
+        (None, None) => return Err(ctx.at(here, format!("{place}: missing propellant_kg (or wet_mass_kg)"))),
+    };
+    let raw_engines = s.engines.as_deref().unwrap_or(&[]);
+    let mut engines = Vec::with_capacity(raw_engines.len());
+    for (j, ep) in raw_engines.iter().enumerate() {
+        let eplace = Place::Engine { stage: i, name: stage_name(i, s), engine: j };
+        engines.push(build_engine(ctx, ep, &eplace)?);
+    }
+    let events = build_stage_events(ctx, i, s)?;
+    let ignitions = stage_ignitions(ctx, &place, &path, s)?;
+    let stage = Stage {
+        name: stage_name(i, s),
+        dry_mass_kg: dry_kg,
+        propellant_kg: prop_kg,
+        engines,
+        burns_with_next: s.burns_with_next,
+        ignitions,
+    };
+    Ok((stage, events))
+}
+
+/// A stage's `ignitions`, checked against [`MAX_IGNITIONS`].
+fn stage_ignitions(ctx: &mut Ctx, place: &str, path: &str, s: &RawStage) -> Result<Option<u32>, LoadError> {
+    let ignitions = match &s.ignitions {
+        None => None,
+        Some(n) => {
+            let value = *n.get_ref();
+            let key = format!("{path}.ignitions");
+            ctx.srcs.insert(
+                key.clone(),
+                Src {
+                    span: n.span(),
+                    key: "ignitions",
+                    value: Some(value as f64),
+                    to_user: Box::new(same),
+                    wet_over_dry: None,
+                },
+            );
+            if !(1..=i64::from(MAX_IGNITIONS)).contains(&value) {
+                let mut e = ctx.at_field(
+                    &key,
+                    format!("{place}: ignitions = {value}: must be a whole number from 1 to {MAX_IGNITIONS}"),
                 );
-                if !(1..=i64::from(MAX_IGNITIONS)).contains(&value) {
-                    let mut e = ctx.at_field(
-                        &key,
-                        format!("{place}: ignitions = {value}: must be a whole number from 1 to {MAX_IGNITIONS}"),
-                    );
-                    e.field = Some(key);
-                    return Err(e);
-                }
-                u32::try_from(value).ok()
+                e.field = Some(key);
+                return Err(e);
             }
-        };
-        stages.push(Stage {
-            name: stage_name(i, s),
-            dry_mass_kg: dry_kg,
-            propellant_kg: prop_kg,
-            engines,
-            burns_with_next: s.burns_with_next,
-            ignitions,
-        });
-    }
-    let jettisons = build_jettisons(ctx, raw, &stages)?;
-    if stage_events.iter().all(StageEvents::is_default) {
-        stage_events.clear();
-    }
-    Ok(Vehicle {
-        name,
-        stages,
-        payload_kg: payload,
-        aero: Aero { drag_coefficient, reference_area_m2: area, drag_coefficient_table: drag_table },
-        sequence: Sequence { jettisons, stages: stage_events },
-    })
+            u32::try_from(value).ok()
+        }
+    };
+    Ok(ignitions)
 }
 
 /// An error at `span` with its field path and value (for the file's own grammar).
