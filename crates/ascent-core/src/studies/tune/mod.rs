@@ -221,52 +221,8 @@ pub(crate) fn tune_by(
             let (lo, hi) = scan_1d(&mut s, n, &|w| vec![w]);
             iterations += golden(|u| s.try_eval(&[u]), lo, hi);
         }
-        Shape::Plane => {
-            let (nt, na) = SCAN_TURN;
-            let (nt, na) = if nt * na <= scan_cap { (nt, na) } else { (2, (scan_cap / 2).max(2)) };
-            let mut best = (f64::NEG_INFINITY, vec![0.5, 0.5]);
-            for i in 0..nt {
-                for k in 0..na {
-                    let u = vec![i as f64 / (nt - 1) as f64, k as f64 / (na - 1) as f64];
-                    let m = s.eval(&u);
-                    if m > best.0 {
-                        best = (m, u);
-                    }
-                }
-            }
-            let step = 1.0 / (na - 1) as f64;
-            let cap = s.cap;
-            let flown = std::cell::Cell::new(0usize);
-            let stop = || flown.get() >= cap;
-            let mut f = |u: &[f64]| {
-                let m = s.eval(u);
-                flown.set(s.flown);
-                m
-            };
-            iterations += nelder_mead(&mut f, &best.1, step, &stop);
-        }
-        Shape::Table => {
-            let n = SCAN_FAMILY.min(scan_cap);
-            let sp = s.space.clone();
-            let (lo, hi) = scan_1d(&mut s, n, &|w| sp.family_point(w));
-            if sp.dims() == 1 && sp.axes.len() != 1 {
-                // A long table: refine the family's scale.
-                iterations += golden(|w| s.try_eval(&sp.family_point(w)), lo, hi);
-            } else {
-                let start = sp.family_point(0.5 * (lo + hi));
-                let start =
-                    s.best.as_ref().map_or(start, |(x, _)| x.iter().map(|p| (p / 90.0).clamp(0.0, 1.0)).collect());
-                let cap = s.cap;
-                let flown = std::cell::Cell::new(0usize);
-                let stop = || flown.get() >= cap;
-                let mut f = |u: &[f64]| {
-                    let m = s.eval(u);
-                    flown.set(s.flown);
-                    m
-                };
-                iterations += nelder_mead(&mut f, &start, 0.05, &stop);
-            }
-        }
+        Shape::Plane => iterations += search_plane(&mut s, scan_cap),
+        Shape::Table => iterations += search_table(&mut s, scan_cap),
     }
     let flown = s.flown;
     if s.step_limited {
@@ -298,6 +254,57 @@ pub(crate) fn tune_by(
     })
 }
 
+/// Two parameters: a grid over the scaled square, then Nelder–Mead from
+/// its best point; the refinement's iterations.
+fn search_plane(s: &mut Search, scan_cap: usize) -> u32 {
+    let (nt, na) = SCAN_TURN;
+    let (nt, na) = if nt * na <= scan_cap { (nt, na) } else { (2, (scan_cap / 2).max(2)) };
+    let mut best = (f64::NEG_INFINITY, vec![0.5, 0.5]);
+    for i in 0..nt {
+        for k in 0..na {
+            let u = vec![i as f64 / (nt - 1) as f64, k as f64 / (na - 1) as f64];
+            let m = s.eval(&u);
+            if m > best.0 {
+                best = (m, u);
+            }
+        }
+    }
+    let step = 1.0 / (na - 1) as f64;
+    let cap = s.cap;
+    let flown = std::cell::Cell::new(0usize);
+    let stop = || flown.get() >= cap;
+    let mut f = |u: &[f64]| {
+        let m = s.eval(u);
+        flown.set(s.flown);
+        m
+    };
+    nelder_mead(&mut f, &best.1, step, &stop)
+}
+
+/// A table: a scan of the one-parameter family, then its scale (a long
+/// table) or Nelder–Mead on every knot; the refinement's iterations.
+fn search_table(s: &mut Search, scan_cap: usize) -> u32 {
+    let n = SCAN_FAMILY.min(scan_cap);
+    let sp = s.space.clone();
+    let (lo, hi) = scan_1d(s, n, &|w| sp.family_point(w));
+    if sp.dims() == 1 && sp.axes.len() != 1 {
+        // A long table: refine the family's scale.
+        golden(|w| s.try_eval(&sp.family_point(w)), lo, hi)
+    } else {
+        let start = sp.family_point(0.5 * (lo + hi));
+        let start = s.best.as_ref().map_or(start, |(x, _)| x.iter().map(|p| (p / 90.0).clamp(0.0, 1.0)).collect());
+        let cap = s.cap;
+        let flown = std::cell::Cell::new(0usize);
+        let stop = || flown.get() >= cap;
+        let mut f = |u: &[f64]| {
+            let m = s.eval(u);
+            flown.set(s.flown);
+            m
+        };
+        nelder_mead(&mut f, &start, 0.05, &stop)
+    }
+}
+
 /// Scan `n` points w = 0 … 1 through `point(w)`; the scaled bracket
 /// [w_{k−1}, w_{k+1}] around the best (clamped at the ends).
 fn scan_1d(s: &mut Search, n: usize, point: &dyn Fn(f64) -> Vec<f64>) -> (f64, f64) {
@@ -318,8 +325,8 @@ fn scan_1d(s: &mut Search, n: usize, point: &dyn Fn(f64) -> Vec<f64>) -> (f64, f
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::integrate::IntegrateError;
     use crate::file;
+    use crate::integrate::IntegrateError;
     use crate::mission::{Guidance, KickTrigger};
 
     #[test]
