@@ -156,21 +156,8 @@ impl Sequence {
         4 * self.jettisons.len() + 2 * per_stage
     }
 
-    /// Check the plan against the vehicle's `stages` (the burn groups come
-    /// from `burns_with_next`): values in range, stage and engine indices
-    /// that exist, coasts only before a burn group that follows another,
-    /// at least one engine group of each stage without a cut-off.
-    pub fn validate(&self, stages: &[Stage]) -> Result<(), VehicleError> {
-        let n = stages.len();
-        if self.jettisons.len() > MAX_JETTISONS {
-            let j = &self.jettisons[MAX_JETTISONS];
-            return Err(value(
-                Place::Jettison { index: MAX_JETTISONS, name: j.name.clone() },
-                Field::JettisonMass,
-                j.mass_kg,
-                Problem::Rule(format!("at most {MAX_JETTISONS} jettisons are accepted")),
-            ));
-        }
+    /// The jettisons' values, and the stages they name (of `n`).
+    fn check_jettisons(&self, n: usize) -> Result<(), VehicleError> {
         for (k, j) in self.jettisons.iter().enumerate() {
             let place = Place::Jettison { index: k, name: j.name.clone() };
             range(&place, Field::JettisonMass, j.mass_kg, false)?;
@@ -189,6 +176,25 @@ impl Sequence {
                 JettisonAt::DynamicPressureBelow(q) => range(&at, Field::AtDynamicPressure, q, false)?,
             }
         }
+        Ok(())
+    }
+
+    /// Check the plan against the vehicle's `stages` (the burn groups come
+    /// from `burns_with_next`): values in range, stage and engine indices
+    /// that exist, coasts only before a burn group that follows another,
+    /// at least one engine group of each stage without a cut-off.
+    pub fn validate(&self, stages: &[Stage]) -> Result<(), VehicleError> {
+        let n = stages.len();
+        if self.jettisons.len() > MAX_JETTISONS {
+            let j = &self.jettisons[MAX_JETTISONS];
+            return Err(value(
+                Place::Jettison { index: MAX_JETTISONS, name: j.name.clone() },
+                Field::JettisonMass,
+                j.mass_kg,
+                Problem::Rule(format!("at most {MAX_JETTISONS} jettisons are accepted")),
+            ));
+        }
+        self.check_jettisons(n)?;
         if self.stages.len() > n {
             return Err(VehicleError::Value {
                 place: Place::Vehicle,
@@ -220,34 +226,7 @@ impl Sequence {
                 check_profile(&place, p)?;
             }
             if let Some(b) = &ev.bucket {
-                let bp = Place::Bucket { stage: i, name: st.name.clone() };
-                level(&bp, Field::BucketLevel, b.level)?;
-                match b.window {
-                    BucketWindow::DynamicPressure { from_pa, to_pa } => {
-                        range(&bp, Field::BucketFromQ, from_pa, false)?;
-                        range(&bp, Field::BucketToQ, to_pa, false)?;
-                        if to_pa > from_pa {
-                            return Err(value(
-                                bp,
-                                Field::BucketToQ,
-                                to_pa,
-                                Problem::Rule(format!("must not exceed from_q_pa = {}", fmt_num(from_pa))),
-                            ));
-                        }
-                    }
-                    BucketWindow::Time { from_s, to_s } => {
-                        range(&bp, Field::BucketFromTime, from_s, true)?;
-                        range(&bp, Field::BucketToTime, to_s, true)?;
-                        if to_s <= from_s {
-                            return Err(value(
-                                bp,
-                                Field::BucketToTime,
-                                to_s,
-                                Problem::Rule(format!("must be after from_s = {}", fmt_num(from_s))),
-                            ));
-                        }
-                    }
-                }
+                check_bucket(&Place::Bucket { stage: i, name: st.name.clone() }, b)?;
             }
             for c in &ev.cutoffs {
                 let cp = Place::Cutoff { stage: i, name: st.name.clone(), engine: c.engine };
@@ -281,6 +260,38 @@ impl Sequence {
         }
         Ok(())
     }
+}
+
+/// A throttle bucket's level and window.
+fn check_bucket(bp: &Place, b: &ThrottleBucket) -> Result<(), VehicleError> {
+    level(bp, Field::BucketLevel, b.level)?;
+    match b.window {
+        BucketWindow::DynamicPressure { from_pa, to_pa } => {
+            range(bp, Field::BucketFromQ, from_pa, false)?;
+            range(bp, Field::BucketToQ, to_pa, false)?;
+            if to_pa > from_pa {
+                return Err(value(
+                    bp.clone(),
+                    Field::BucketToQ,
+                    to_pa,
+                    Problem::Rule(format!("must not exceed from_q_pa = {}", fmt_num(from_pa))),
+                ));
+            }
+        }
+        BucketWindow::Time { from_s, to_s } => {
+            range(bp, Field::BucketFromTime, from_s, true)?;
+            range(bp, Field::BucketToTime, to_s, true)?;
+            if to_s <= from_s {
+                return Err(value(
+                    bp.clone(),
+                    Field::BucketToTime,
+                    to_s,
+                    Problem::Rule(format!("must be after from_s = {}", fmt_num(from_s))),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn value(place: Place, field: Field, value: f64, problem: Problem) -> VehicleError {

@@ -164,6 +164,59 @@ pub fn peak_acceleration_g(vehicle: &Vehicle, mission: &Mission, options: &Optio
     Ok(sink.peak_g)
 }
 
+/// How far flight `f` ended from `mission`'s target orbit, and what that
+/// was measured on (its final orbit, or its end state's conic).
+fn miss_of(mission: &Mission, f: &Flight) -> (ShortfallBasis, Miss) {
+    let body = &mission.body;
+    let mu = body.mu_m3_s2;
+    let rt_a = body.radius_m + mission.target.apoapsis_altitude_m;
+    let rt_p = body.radius_m + mission.target.periapsis_altitude_m;
+    let (basis, rp, ra, incl) = match (&f.final_orbit, f.outcome) {
+        (Some(o), Outcome::Orbit) => (
+            ShortfallBasis::FinalOrbit,
+            body.radius_m + o.periapsis_altitude_m,
+            body.radius_m + o.apoapsis_altitude_m,
+            o.inclination_deg,
+        ),
+        _ => {
+            let r = Vec3::from(f.end_position_m);
+            let v = Vec3::from(f.end_velocity_m_s);
+            let energy = 0.5 * v.norm_squared() - mu / r.norm();
+            let h = r.cross(&v).norm();
+            let (rp, ra) = apsides(energy, h, mu);
+            let incl = f.final_orbit.map_or(f64::NAN, |o| o.inclination_deg);
+            (ShortfallBasis::EndState, rp, ra, incl)
+        }
+    };
+    let mut dv = apsides_dv(mu, rp.max(1.0), ra, rt_p, rt_a);
+    let target_incl = target_inclination_deg(mission);
+    // A plane error costs the single-impulse plane change at the target
+    // orbit's mean circular speed, 2·v·sin(Δi/2) (the isosceles velocity
+    // triangle of a turn of the velocity by Δi at constant speed).
+    if let (Some(i), true) = (target_incl, incl.is_finite()) {
+        let v_circ = (2.0 * mu / (rt_a + rt_p)).sqrt();
+        dv += 2.0 * v_circ * ((incl - i).to_radians().abs() / 2.0).sin();
+    }
+    // A flight that ran dry under the closed loop: its guidance knows the
+    // Δv still to go along the planned path (losses to come included),
+    // a better figure than the end state's conic.
+    if let (Some(g), Outcome::OutOfPropellant) = (&f.guidance, f.outcome) {
+        if g.dv_to_go_m_s.is_finite() && g.dv_to_go_m_s > 0.0 {
+            dv = g.dv_to_go_m_s;
+        }
+    }
+    if dv.is_nan() || dv > MAX_MISS_DV_M_S {
+        dv = MAX_MISS_DV_M_S;
+    }
+    let miss = Miss {
+        apoapsis_m: ra - rt_a,
+        periapsis_m: rp - rt_p,
+        inclination_deg: target_incl.map(|i| incl - i),
+        dv_m_s: dv,
+    };
+    (basis, miss)
+}
+
 /// A flight and its judgement.
 #[derive(Clone)]
 pub(super) struct Judged {
@@ -186,53 +239,8 @@ pub(super) struct Judge<'a> {
 
 impl Judge<'_> {
     pub(super) fn judge(&self, mission: &Mission, f: Flight, peak_g: f64) -> Judged {
-        let body = &mission.body;
-        let mu = body.mu_m3_s2;
-        let rt_a = body.radius_m + mission.target.apoapsis_altitude_m;
-        let rt_p = body.radius_m + mission.target.periapsis_altitude_m;
-        let (basis, rp, ra, incl) = match (&f.final_orbit, f.outcome) {
-            (Some(o), Outcome::Orbit) => (
-                ShortfallBasis::FinalOrbit,
-                body.radius_m + o.periapsis_altitude_m,
-                body.radius_m + o.apoapsis_altitude_m,
-                o.inclination_deg,
-            ),
-            _ => {
-                let r = Vec3::from(f.end_position_m);
-                let v = Vec3::from(f.end_velocity_m_s);
-                let energy = 0.5 * v.norm_squared() - mu / r.norm();
-                let h = r.cross(&v).norm();
-                let (rp, ra) = apsides(energy, h, mu);
-                let incl = f.final_orbit.map_or(f64::NAN, |o| o.inclination_deg);
-                (ShortfallBasis::EndState, rp, ra, incl)
-            }
-        };
-        let mut dv = apsides_dv(mu, rp.max(1.0), ra, rt_p, rt_a);
-        let target_incl = target_inclination_deg(mission);
-        // A plane error costs the single-impulse plane change at the target
-        // orbit's mean circular speed, 2·v·sin(Δi/2) (the isosceles velocity
-        // triangle of a turn of the velocity by Δi at constant speed).
-        if let (Some(i), true) = (target_incl, incl.is_finite()) {
-            let v_circ = (2.0 * mu / (rt_a + rt_p)).sqrt();
-            dv += 2.0 * v_circ * ((incl - i).to_radians().abs() / 2.0).sin();
-        }
-        // A flight that ran dry under the closed loop: its guidance knows the
-        // Δv still to go along the planned path (losses to come included),
-        // a better figure than the end state's conic.
-        if let (Some(g), Outcome::OutOfPropellant) = (&f.guidance, f.outcome) {
-            if g.dv_to_go_m_s.is_finite() && g.dv_to_go_m_s > 0.0 {
-                dv = g.dv_to_go_m_s;
-            }
-        }
-        if dv.is_nan() || dv > MAX_MISS_DV_M_S {
-            dv = MAX_MISS_DV_M_S;
-        }
-        let miss = Miss {
-            apoapsis_m: ra - rt_a,
-            periapsis_m: rp - rt_p,
-            inclination_deg: target_incl.map(|i| incl - i),
-            dv_m_s: dv,
-        };
+        let (basis, miss) = miss_of(mission, &f);
+        let dv = miss.dv_m_s;
         let tol = self.options.tolerance_m;
         let excess = |m: f64| if m.is_finite() { (m.abs() - tol).max(0.0) / tol } else { 1e3 };
         let mut off = excess(miss.apoapsis_m) + excess(miss.periapsis_m);
