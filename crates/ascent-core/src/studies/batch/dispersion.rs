@@ -149,15 +149,6 @@ pub fn load_dispersions(text: &str, vehicle: &Vehicle, mission: &Mission) -> Res
                 format!("dispersion[{i}]: {key} = {}: {reason}", fmt_num(*v.get_ref())),
             )
         };
-        let missing = |key: &str| {
-            error(
-                text,
-                Some(d.kind.span()),
-                Some(here(key)),
-                None,
-                format!("dispersion[{i}]: kind = \"{}\" needs {key}", d.kind.get_ref()),
-            )
-        };
         let path = d.field.get_ref();
         let field = FieldPath::resolve(path, vehicle, mission).map_err(|e| {
             error(
@@ -187,67 +178,88 @@ pub fn load_dispersions(text: &str, vehicle: &Vehicle, mission: &Mission) -> Res
                 return Err(num(key, v, "must be a finite number"));
             }
         }
-        let mean = d.mean.as_ref().map_or(0.0, |m| *m.get_ref());
-        let unused = |key: &str, v: &Option<Spanned<f64>>| match v {
-            Some(v) => Err(num(key, v, &format!("does not apply to kind = \"{}\"", d.kind.get_ref()))),
-            None => Ok(()),
-        };
-        let distribution = match d.kind.get_ref().as_str() {
-            "normal" => {
-                unused("min", &d.min)?;
-                unused("max", &d.max)?;
-                let s = d.sigma.as_ref().ok_or_else(|| missing("sigma"))?;
-                if *s.get_ref() < 0.0 {
-                    return Err(num("sigma", s, "must be zero or positive"));
-                }
-                Distribution::Normal { mean, sigma: *s.get_ref() }
-            }
-            "uniform" => {
-                unused("sigma", &d.sigma)?;
-                unused("mean", &d.mean)?;
-                let lo = d.min.as_ref().ok_or_else(|| missing("min"))?;
-                let hi = d.max.as_ref().ok_or_else(|| missing("max"))?;
-                if hi.get_ref() <= lo.get_ref() {
-                    return Err(num("max", hi, &format!("must exceed min = {}", fmt_num(*lo.get_ref()))));
-                }
-                Distribution::Uniform { min: *lo.get_ref(), max: *hi.get_ref() }
-            }
-            "truncated-normal" => {
-                let s = d.sigma.as_ref().ok_or_else(|| missing("sigma"))?;
-                let lo = d.min.as_ref().ok_or_else(|| missing("min"))?;
-                let hi = d.max.as_ref().ok_or_else(|| missing("max"))?;
-                let sigma = *s.get_ref();
-                if sigma <= 0.0 {
-                    return Err(num("sigma", s, "must be positive"));
-                }
-                if *lo.get_ref() > mean {
-                    return Err(num("min", lo, &format!("must be at most the mean {}", fmt_num(mean))));
-                }
-                if *hi.get_ref() < mean {
-                    return Err(num("max", hi, &format!("must be at least the mean {}", fmt_num(mean))));
-                }
-                if hi.get_ref() - lo.get_ref() < sigma / 10.0 {
-                    return Err(num(
-                        "max",
-                        hi,
-                        "max − min must be at least sigma/10 (else almost every draw is rejected)",
-                    ));
-                }
-                Distribution::TruncatedNormal { mean, sigma, min: *lo.get_ref(), max: *hi.get_ref() }
-            }
-            other => {
-                return Err(error(
-                    text,
-                    Some(d.kind.span()),
-                    Some(here("kind")),
-                    Some(other.to_string()),
-                    format!("dispersion[{i}]: kind = \"{other}\": must be normal, uniform or truncated-normal"),
-                ))
-            }
-        };
+        let distribution = distribution(text, i, d)?;
         out.push(Dispersion { field, distribution, relative: d.relative });
     }
     Ok(out)
+}
+
+/// The distribution of dispersion `i`: its kind and the keys that kind takes.
+fn distribution(text: &str, i: usize, d: &RawDispersion) -> Result<Distribution, LoadError> {
+    let here = |key: &str| format!("dispersion[{i}].{key}");
+    let num = |key: &str, v: &Spanned<f64>, reason: &str| {
+        error(
+            text,
+            Some(v.span()),
+            Some(here(key)),
+            Some(fmt_num(*v.get_ref())),
+            format!("dispersion[{i}]: {key} = {}: {reason}", fmt_num(*v.get_ref())),
+        )
+    };
+    let missing = |key: &str| {
+        error(
+            text,
+            Some(d.kind.span()),
+            Some(here(key)),
+            None,
+            format!("dispersion[{i}]: kind = \"{}\" needs {key}", d.kind.get_ref()),
+        )
+    };
+    let mean = d.mean.as_ref().map_or(0.0, |m| *m.get_ref());
+    let unused = |key: &str, v: &Option<Spanned<f64>>| match v {
+        Some(v) => Err(num(key, v, &format!("does not apply to kind = \"{}\"", d.kind.get_ref()))),
+        None => Ok(()),
+    };
+    let distribution = match d.kind.get_ref().as_str() {
+        "normal" => {
+            unused("min", &d.min)?;
+            unused("max", &d.max)?;
+            let s = d.sigma.as_ref().ok_or_else(|| missing("sigma"))?;
+            if *s.get_ref() < 0.0 {
+                return Err(num("sigma", s, "must be zero or positive"));
+            }
+            Distribution::Normal { mean, sigma: *s.get_ref() }
+        }
+        "uniform" => {
+            unused("sigma", &d.sigma)?;
+            unused("mean", &d.mean)?;
+            let lo = d.min.as_ref().ok_or_else(|| missing("min"))?;
+            let hi = d.max.as_ref().ok_or_else(|| missing("max"))?;
+            if hi.get_ref() <= lo.get_ref() {
+                return Err(num("max", hi, &format!("must exceed min = {}", fmt_num(*lo.get_ref()))));
+            }
+            Distribution::Uniform { min: *lo.get_ref(), max: *hi.get_ref() }
+        }
+        "truncated-normal" => {
+            let s = d.sigma.as_ref().ok_or_else(|| missing("sigma"))?;
+            let lo = d.min.as_ref().ok_or_else(|| missing("min"))?;
+            let hi = d.max.as_ref().ok_or_else(|| missing("max"))?;
+            let sigma = *s.get_ref();
+            if sigma <= 0.0 {
+                return Err(num("sigma", s, "must be positive"));
+            }
+            if *lo.get_ref() > mean {
+                return Err(num("min", lo, &format!("must be at most the mean {}", fmt_num(mean))));
+            }
+            if *hi.get_ref() < mean {
+                return Err(num("max", hi, &format!("must be at least the mean {}", fmt_num(mean))));
+            }
+            if hi.get_ref() - lo.get_ref() < sigma / 10.0 {
+                return Err(num("max", hi, "max − min must be at least sigma/10 (else almost every draw is rejected)"));
+            }
+            Distribution::TruncatedNormal { mean, sigma, min: *lo.get_ref(), max: *hi.get_ref() }
+        }
+        other => {
+            return Err(error(
+                text,
+                Some(d.kind.span()),
+                Some(here("kind")),
+                Some(other.to_string()),
+                format!("dispersion[{i}]: kind = \"{other}\": must be normal, uniform or truncated-normal"),
+            ))
+        }
+    };
+    Ok(distribution)
 }
 
 /// SplitMix64's finaliser (Steele, Lea & Flood 2014): a bijective mix of 64 bits.
