@@ -42,6 +42,46 @@ fn inline(pairs: &[(&str, Value)]) -> Item {
     value(t)
 }
 
+/// `[mission.guidance]`: the law's `program` and its own file keys.
+fn guidance(mission: &Mission) -> Item {
+    let law = mission.guidance.law();
+    let mut guidance: Vec<(&str, Value)> = vec![("program", law.program().into())];
+    for (key, v) in law.file_keys() {
+        let v = match v {
+            FileValue::Number(x) => Value::from(x),
+            FileValue::Radians(rad) => Value::from(degrees_for(rad)),
+            FileValue::Word(w) => Value::from(w),
+            FileValue::AngleTable(points) => {
+                let mut pts = Array::new();
+                for (x, p) in points {
+                    let mut pair = Array::new();
+                    pair.push(x);
+                    pair.push(degrees_for(p));
+                    pts.push(pair);
+                }
+                Value::Array(pts)
+            }
+        };
+        guidance.push((key, v));
+    }
+    inline(&guidance)
+}
+
+/// `[payload] mass_kg = p`, in the user's table when there is one.
+fn set_payload(doc: &mut DocumentMut, p: f64) {
+    let payload = doc.entry("payload").or_insert_with(toml_edit::table);
+    match payload.as_table_like_mut() {
+        Some(t) => {
+            t.insert("mass_kg", value(p));
+        }
+        None => {
+            let mut t = Table::new();
+            t.insert("mass_kg", value(p));
+            *payload = Item::Table(t);
+        }
+    }
+}
+
 /// The tuned file: `text` (the vehicle file as loaded) with its mission set
 /// to `mission`. `body_name` is the body as the user selected it (a preset
 /// or the file's own `[body]`); `payload_kg` rewrites `[payload]` when the
@@ -56,17 +96,7 @@ pub fn tuned(
 ) -> Result<String, toml_edit::TomlError> {
     let mut doc: DocumentMut = text.parse()?;
     if let Some(p) = payload_kg {
-        let payload = doc.entry("payload").or_insert_with(toml_edit::table);
-        match payload.as_table_like_mut() {
-            Some(t) => {
-                t.insert("mass_kg", value(p));
-            }
-            None => {
-                let mut t = Table::new();
-                t.insert("mass_kg", value(p));
-                *payload = Item::Table(t);
-            }
-        }
+        set_payload(&mut doc, p);
     }
     let entry = doc.entry("mission").or_insert_with(toml_edit::table);
     if entry.as_table_like_mut().is_none() {
@@ -120,28 +150,7 @@ pub fn tuned(
             m.insert("upper", inline(&upper));
         }
     }
-    let law = mission.guidance.law();
-    let mut guidance: Vec<(&str, Value)> = vec![("program", law.program().into())];
-    for (key, v) in law.file_keys() {
-        let v = match v {
-            FileValue::Number(x) => Value::from(x),
-            FileValue::Radians(rad) => Value::from(degrees_for(rad)),
-            FileValue::Word(w) => Value::from(w),
-            FileValue::AngleTable(points) => {
-                let mut pts = Array::new();
-                for (x, p) in points {
-                    let mut pair = Array::new();
-                    pair.push(x);
-                    pair.push(degrees_for(p));
-                    pts.push(pair);
-                }
-                Value::Array(pts)
-            }
-        };
-        guidance.push((key, v));
-    }
-    let guidance = inline(&guidance);
-    m.insert("guidance", guidance);
+    m.insert("guidance", guidance(mission));
     let t = &mission.throttle;
     if t.max_acceleration_g.is_none() && t.max_dynamic_pressure_pa.is_none() {
         m.remove("throttle");
