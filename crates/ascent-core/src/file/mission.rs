@@ -8,7 +8,7 @@ use crate::atmosphere::Atmosphere;
 use crate::body::Body;
 use crate::check::fmt_num;
 use crate::check::truncate;
-use crate::guidance::{Exponential, GravityTurn, PitchTable};
+use crate::guidance::{Exponential, GravityTurn, Law, PitchTable};
 use crate::mission::MAX_PITCH_TABLE_POINTS;
 use crate::mission::{
     ClosedLoop, Cutoff, Guidance, KickTrigger, LaunchDirection, LaunchSite, Mission, TableAxis, Target,
@@ -331,14 +331,17 @@ pub(super) fn build_guidance(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result
     let g = sp.get_ref();
     let program = g.program.get_ref().as_str();
     let place = "mission.guidance";
-    let given: [(&str, Option<Range<usize>>); 6] = [
-        ("tau_s", g.tau_s.as_ref().map(|s| s.span())),
-        ("kick_speed_m_s", g.kick_speed_m_s.as_ref().map(|s| s.span())),
-        ("kick_altitude_m", g.kick_altitude_m.as_ref().map(|s| s.span())),
-        ("kick_angle_deg", g.kick_angle_deg.as_ref().map(|s| s.span())),
-        ("by", g.by.as_ref().map(|s| s.span())),
-        ("points", g.points.as_ref().map(|s| s.span())),
+    let spans = [
+        g.tau_s.as_ref().map(|s| s.span()),
+        g.kick_speed_m_s.as_ref().map(|s| s.span()),
+        g.kick_altitude_m.as_ref().map(|s| s.span()),
+        g.kick_angle_deg.as_ref().map(|s| s.span()),
+        g.by.as_ref().map(|s| s.span()),
+        g.points.as_ref().map(|s| s.span()),
     ];
+    // One span per key: a field added to `RawGuidance` without its key is a type error here.
+    let given: [(&str, Option<Range<usize>>); GUIDANCE_KEYS.len()] =
+        std::array::from_fn(|i| (GUIDANCE_KEYS[i], spans[i].clone()));
     let only = |ctx: &Ctx, allowed: &[&str]| -> Result<(), LoadError> {
         for (key, span) in given.iter().cloned() {
             if let Some(span) = span {
@@ -351,7 +354,7 @@ pub(super) fn build_guidance(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result
     };
     match program {
         "exponential" => {
-            only(ctx, &["tau_s"])?;
+            only(ctx, Exponential::default().keys())?;
             let tau = match &g.tau_s {
                 Some(t) => {
                     ctx.note("mission.guidance.tau_s".into(), "tau_s", t);
@@ -362,7 +365,7 @@ pub(super) fn build_guidance(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result
             Ok(Guidance::Exponential(Exponential { tau_s: tau }))
         }
         "gravity-turn" => {
-            only(ctx, &["kick_speed_m_s", "kick_altitude_m", "kick_angle_deg"])?;
+            only(ctx, GravityTurn::default().keys())?;
             let trigger = match (&g.kick_speed_m_s, &g.kick_altitude_m) {
                 (Some(v), None) => {
                     ctx.note("mission.guidance.kick_speed_m_s".into(), "kick_speed_m_s", v);
@@ -389,7 +392,7 @@ pub(super) fn build_guidance(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result
             Ok(Guidance::GravityTurn(GravityTurn { trigger, kick_angle_rad: angle }))
         }
         "pitch-table" => {
-            only(ctx, &["by", "points"])?;
+            only(ctx, PitchTable { axis: TableAxis::Time, points: Vec::new() }.keys())?;
             build_pitch_table(ctx, sp)
         }
         other => Err(ctx.at(
@@ -401,6 +404,12 @@ pub(super) fn build_guidance(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result
         )),
     }
 }
+
+/// The keys of `[mission.guidance]` the parser reads besides `program`, in
+/// the order of `RawGuidance`'s fields; each is declared by a law
+/// ([`crate::guidance::Law::keys`], checked by a test).
+pub(super) const GUIDANCE_KEYS: [&str; 6] =
+    ["tau_s", "kick_speed_m_s", "kick_altitude_m", "kick_angle_deg", "by", "points"];
 
 /// The `by` and `points` of a pitch table.
 fn build_pitch_table(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result<Guidance, LoadError> {

@@ -158,4 +158,27 @@ mod tests {
         assert_eq!(line_col("ab\ncd", 4), (2, 2));
         assert_eq!(line_col("é\nx", 3), (2, 1));
     }
+
+    #[test]
+    fn every_guidance_key_the_parser_reads_is_declared_by_a_law_and_each_law_key_is_read() {
+        use crate::guidance::Law;
+        let laws: [&dyn Law; 3] = [
+            &crate::guidance::Exponential::default(),
+            &crate::guidance::GravityTurn::default(),
+            &crate::guidance::PitchTable { axis: crate::guidance::TableAxis::Time, points: Vec::new() },
+        ];
+        assert_eq!(laws.map(|l| l.program()), Guidance::ALL);
+        for key in mission::GUIDANCE_KEYS {
+            assert!(laws.iter().any(|l| l.keys().contains(&key)), "{key} is read but no law declares it");
+        }
+        for law in laws {
+            for key in law.keys() {
+                assert!(
+                    mission::GUIDANCE_KEYS.contains(key),
+                    "{} declares {key}, the parser never reads it",
+                    law.program()
+                );
+            }
+        }
+    }
 }
