@@ -9,6 +9,7 @@ use crate::input::Loaded;
 use crate::message::{bad, bad_flag, echo};
 use anyhow::Result;
 use ascent_core::body::PRESETS;
+use ascent_core::guidance::{Exponential, GravityTurn};
 use ascent_core::mission::{ClosedLoop, Cutoff, Guidance, KickTrigger, LaunchDirection, Mission, Target, Upper};
 
 /// The file's mission with the mission flags applied (not yet validated).
@@ -121,23 +122,26 @@ fn upper_flags(a: &UpperArgs, m: &mut Mission) -> Result<()> {
 /// The flight flags (guidance, upper stage, cut-off, throttle) applied to `m`.
 pub(super) fn flight_flags(a: &FlightArgs, m: &mut Mission) -> Result<()> {
     match a.guidance {
-        Some(GuidanceArg::Exponential) if !matches!(m.guidance, Guidance::Exponential { .. }) => {
+        Some(GuidanceArg::Exponential) if !matches!(m.guidance, Guidance::Exponential(..)) => {
             m.guidance = Guidance::default();
         }
-        Some(GuidanceArg::GravityTurn) if !matches!(m.guidance, Guidance::GravityTurn { .. }) => {
-            m.guidance = Guidance::GravityTurn { trigger: KickTrigger::Speed(50.0), kick_angle_rad: 5f64.to_radians() };
+        Some(GuidanceArg::GravityTurn) if !matches!(m.guidance, Guidance::GravityTurn(..)) => {
+            m.guidance = Guidance::GravityTurn(GravityTurn {
+                trigger: KickTrigger::Speed(50.0),
+                kick_angle_rad: 5f64.to_radians(),
+            });
         }
         _ => {}
     }
     if let Some(tau) = a.tau {
         match &mut m.guidance {
-            Guidance::Exponential { tau_s } => *tau_s = tau,
+            Guidance::Exponential(Exponential { tau_s }) => *tau_s = tau,
             _ => return bad("--tau applies to the exponential program (add --guidance exponential)"),
         }
     }
     if a.kick_speed.is_some() || a.kick_angle.is_some() {
         match &mut m.guidance {
-            Guidance::GravityTurn { trigger, kick_angle_rad } => {
+            Guidance::GravityTurn(GravityTurn { trigger, kick_angle_rad }) => {
                 if let Some(v) = a.kick_speed {
                     *trigger = KickTrigger::Speed(v);
                 }

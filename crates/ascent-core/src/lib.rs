@@ -24,6 +24,7 @@
 
 pub mod atmosphere;
 pub mod body;
+pub mod check;
 pub mod constants;
 pub mod dynamics;
 pub mod environment;
@@ -36,10 +37,11 @@ pub mod integrate;
 pub mod mission;
 pub mod orbit;
 pub mod roots;
-pub mod sequence;
 pub mod staging;
 pub mod studies;
 pub mod vehicle;
+
+pub use vehicle::sequence;
 
 /// A 3-vector of f64 (positions in m, velocities in m/s, …).
 pub type Vec3 = nalgebra::Vector3<f64>;

@@ -9,9 +9,8 @@ use super::names::{Phase, Tag};
 use super::sequencer::Sequencer;
 use crate::dynamics::{position, EventKind, Segment};
 use crate::environment::Environment;
-use crate::guidance::TurnMode;
-use crate::mission::{Cutoff, Guidance, KickTrigger, TableAxis};
-use std::f64::consts::FRAC_PI_2;
+use crate::guidance::law::{Cue, Moment, Watch};
+use crate::mission::Cutoff;
 
 /// Push an event function onto `seg` and its tag onto `tags`.
 fn push(seg: &mut Segment, tags: &mut Vec<Tag>, k: EventKind, tag: Tag) {
@@ -110,33 +109,24 @@ impl Sequencer<'_> {
         if let Some(h) = self.engage_altitude() {
             push(seg, tags, EventKind::AltitudeUp(h), Tag::Engage);
         }
-        match &self.mission.guidance {
-            Guidance::GravityTurn { trigger, kick_angle_rad } => match self.turn {
-                TurnMode::Vertical => match *trigger {
-                    KickTrigger::Speed(v) => push(seg, tags, EventKind::SurfaceSpeed(v), Tag::Kick),
-                    KickTrigger::Altitude(h) => push(seg, tags, EventKind::AltitudeUp(h), Tag::Kick),
-                },
-                TurnMode::PitchOver => {
-                    push(seg, tags, EventKind::FlightPathAngleDown(FRAC_PI_2 - kick_angle_rad), Tag::CaughtUp)
-                }
-                TurnMode::Follow => {}
-            },
-            Guidance::PitchTable { axis, points } => {
-                let now = match axis {
-                    TableAxis::Time => self.t - self.t_liftoff,
-                    TableAxis::Altitude => position(&self.y).norm() - self.body.radius_m,
-                };
-                // The next breakpoint: tables are strictly increasing.
-                let next = points.partition_point(|(x, _)| *x <= now);
-                if let Some(&(x, _)) = points.get(next) {
-                    let k = match axis {
-                        TableAxis::Time => EventKind::Time(x + self.t_liftoff),
-                        TableAxis::Altitude => EventKind::AltitudeUp(x),
-                    };
-                    push(seg, tags, k, Tag::TableBreak);
-                }
-            }
-            Guidance::Exponential { .. } => {}
+        let now = Moment {
+            turn: self.turn,
+            since_liftoff_s: self.t - self.t_liftoff,
+            altitude_m: position(&self.y).norm() - self.body.radius_m,
+        };
+        if let Some((watch, cue)) = self.mission.guidance.law().next_event(&now) {
+            let kind = match watch {
+                Watch::SurfaceSpeedUp(v) => EventKind::SurfaceSpeed(v),
+                Watch::AltitudeUp(h) => EventKind::AltitudeUp(h),
+                Watch::FlightPathAngleDown(g) => EventKind::FlightPathAngleDown(g),
+                Watch::SinceLiftoff(t) => EventKind::Time(t + self.t_liftoff),
+            };
+            let tag = match cue {
+                Cue::Kick => Tag::Kick,
+                Cue::CaughtUp => Tag::CaughtUp,
+                Cue::TableBreak => Tag::TableBreak,
+            };
+            push(seg, tags, kind, tag);
         }
     }
 
