@@ -15,6 +15,7 @@ mod plot_off;
 mod safety;
 mod shard;
 mod simulate;
+mod structure;
 mod sweep;
 mod tune;
 
