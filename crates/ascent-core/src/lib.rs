@@ -41,7 +41,5 @@ pub mod staging;
 pub mod studies;
 pub mod vehicle;
 
-pub use vehicle::sequence;
-
 /// A 3-vector of f64 (positions in m, velocities in m/s, …).
 pub type Vec3 = nalgebra::Vector3<f64>;

@@ -322,7 +322,7 @@ fn many_plans_fly_and_add_up() {
 
 #[test]
 fn a_plan_is_checked_by_the_vehicle_rules() {
-    use ascent_core::sequence::{Jettison, JettisonAt, Sequence, StageEvents};
+    use ascent_core::vehicle::sequence::{Jettison, JettisonAt, Sequence, StageEvents};
     use ascent_core::vehicle::VehicleError;
     let v = file::load_str(&zmap("", "", "")).unwrap().vehicle;
     let bad_stage = Sequence {

@@ -23,7 +23,7 @@ use ascent_core::body::G0;
 use ascent_core::file::{load_str, VehicleFile};
 use ascent_core::flight::{self, EventName, EventRecord, Outcome};
 use ascent_core::mission::Options;
-use ascent_core::sequence::JettisonAt;
+use ascent_core::vehicle::sequence::JettisonAt;
 use std::fs;
 use std::path::Path;
 

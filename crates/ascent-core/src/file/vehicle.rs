@@ -8,7 +8,7 @@ use crate::body::G0;
 use crate::check::truncate;
 use crate::guidance::ThrottleProfile;
 use crate::mission::Problem;
-use crate::sequence::{
+use crate::vehicle::sequence::{
     BucketWindow, CutoffAt, EngineCutoff, Jettison, JettisonAt, Sequence, StageEvents, ThrottleBucket, MAX_JETTISONS,
     MAX_PROFILE_POINTS,
 };

@@ -13,7 +13,7 @@ use super::plan::JettisonState;
 use super::profile::push;
 use super::sequencer::Sequencer;
 use crate::dynamics::{EventKind, Segment};
-use crate::sequence::JettisonAt;
+use crate::vehicle::sequence::JettisonAt;
 
 impl Sequencer<'_> {
     /// Mass still to be jettisoned, on stages still attached, kg.

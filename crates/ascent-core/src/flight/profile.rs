@@ -1,4 +1,4 @@
-//! The sequencer's side of a vehicle's event plan ([`crate::sequence`]):
+//! The sequencer's side of a vehicle's event plan ([`crate::vehicle::sequence`]):
 //! stage throttle profiles and buckets (the segment's commanded throttle),
 //! engine groups shutting down early, and coasts before a stage ignites.
 //! Jettisons are in `jettison.rs`.
@@ -16,7 +16,7 @@ use super::sequencer::Sequencer;
 use crate::body::G0;
 use crate::dynamics::{EventKind, Segment};
 use crate::guidance::ThrottleCommand;
-use crate::sequence::{BucketWindow, CutoffAt};
+use crate::vehicle::sequence::{BucketWindow, CutoffAt};
 
 /// Push an event function and its tag.
 pub(super) fn push(seg: &mut Segment, tags: &mut Vec<Tag>, k: EventKind) {
