@@ -11,6 +11,7 @@ mod ctx;
 mod error;
 mod mission;
 mod raw;
+pub mod schema;
 mod vehicle;
 
 use crate::body::{Body, PRESETS};

@@ -34,6 +34,10 @@ impl Law for GravityTurn {
         &["kick_speed_m_s", "kick_altitude_m", "kick_angle_deg"]
     }
 
+    fn alternatives(&self) -> &'static [&'static str] {
+        &["kick_speed_m_s", "kick_altitude_m"]
+    }
+
     fn steer(&self, turn: TurnMode, inside_atmosphere: bool, has_atmosphere: bool) -> Steer<'_> {
         match turn {
             TurnMode::Vertical => Steer::Vertical,

@@ -123,6 +123,13 @@ pub trait Law {
     /// The keys of `[mission.guidance]` the law reads, besides `program`.
     fn keys(&self) -> &'static [&'static str];
 
+    /// Keys of [`Law::keys`] of which the law takes exactly one (the gravity
+    /// turn's kick trigger, `kick_speed_m_s` or `kick_altitude_m`): numbers
+    /// even when this value of the law has no such parameter.
+    fn alternatives(&self) -> &'static [&'static str] {
+        &[]
+    }
+
     /// The steering law in force in gravity-turn mode `turn` (laws without
     /// modes ignore it); `inside_atmosphere` picks air-relative over
     /// inertial following (`has_atmosphere` false: inertial is the same).

@@ -5,7 +5,7 @@
 //! the hot path, `Clone`/`PartialEq`/`Serialize` for the mission).
 //!
 //! Registering a law: a variant below, and its arm in [`Guidance::law`],
-//! [`Guidance::law_mut`] and [`Guidance::ALL`].
+//! [`Guidance::law_mut`], [`Guidance::ALL`] and [`Guidance::registered`].
 
 use super::law::Law;
 use super::{Exponential, GravityTurn, PitchTable};
@@ -55,6 +55,16 @@ impl Default for Guidance {
 impl Guidance {
     /// The `program` names of the registered laws, in the order messages list them.
     pub const ALL: [&'static str; 3] = ["exponential", "gravity-turn", "pitch-table"];
+
+    /// One value of each registered law, in the order of [`Guidance::ALL`]
+    /// (the vehicle-file schema asks them their keys).
+    pub fn registered() -> Vec<Guidance> {
+        vec![
+            Guidance::Exponential(Exponential::default()),
+            Guidance::GravityTurn(GravityTurn::default()),
+            Guidance::PitchTable(PitchTable { axis: TableAxis::Time, points: Vec::new() }),
+        ]
+    }
 
     /// The law, to ask.
     pub fn law(&self) -> &dyn Law {

@@ -4,6 +4,10 @@
 //! `mission.guidance.tau_s`, `body.atmosphere.density_factor`, …), resolved
 //! once to a typed setter.
 //!
+//! The keys and their getters and setters are the vehicle-file schema's
+//! (`file::schema`): this module only parses the indices and names of a
+//! path and says why a key the mission lacks cannot be varied.
+//!
 //! Values are in the unit the key names (`_deg` in degrees, `_s` of an Isp in
 //! seconds); the setter converts to the model's SI/radian value. A setter
 //! only writes the number: the variant is then checked by the one home of
@@ -12,8 +16,8 @@
 //! after `isp_vac_s` of the same engine keeps the new Isp's mass flow right.
 
 use crate::atmosphere::Atmosphere;
-use crate::body::G0;
 use crate::check::echo;
+use crate::file::schema::{self, Access, Slot};
 use crate::mission::Mission;
 use crate::vehicle::Vehicle;
 use std::fmt;
@@ -23,52 +27,8 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq)]
 pub struct FieldPath {
     text: String,
-    setter: Setter,
-}
-
-/// Which engine field of an engine group.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum EngineKey {
-    MassFlow,
-    VeSl,
-    VeVac,
-    IspSl,
-    IspVac,
-    /// Vacuum thrust of one engine: sets the mass flow, keeping the exhaust velocity.
-    ThrustVac,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Setter {
-    Payload,
-    DragCoefficient,
-    ReferenceArea,
-    Diameter,
-    DryMass(usize),
-    Propellant(usize),
-    Engine(usize, usize, EngineKey),
-    TargetApoapsis,
-    TargetPeriapsis,
-    TargetAltitude,
-    Latitude,
-    LaunchAltitude,
-    Azimuth,
-    /// A parameter of the guidance law: its key under `[mission.guidance]`,
-    /// and the program (and trigger) that has it, for the message.
-    Law {
-        key: &'static str,
-        wanted: &'static str,
-    },
-    MaxAcceleration,
-    MaxDynamicPressure,
-    Gm,
-    Radius,
-    RotationPeriod,
-    Density,
-    DensityFactor,
-    Pressure,
-    ScaleHeight,
-    AtmosphereTop,
+    access: Access,
+    at: Slot,
 }
 
 /// A path that names no numeric field of this vehicle and mission.
@@ -89,47 +49,6 @@ impl fmt::Display for FieldPath {
     }
 }
 
-const ENGINE_KEYS: [(&str, EngineKey); 6] = [
-    ("mass_flow_kg_s", EngineKey::MassFlow),
-    ("exhaust_velocity_sl_m_s", EngineKey::VeSl),
-    ("exhaust_velocity_vac_m_s", EngineKey::VeVac),
-    ("isp_sl_s", EngineKey::IspSl),
-    ("isp_vac_s", EngineKey::IspVac),
-    ("thrust_vac_n", EngineKey::ThrustVac),
-];
-
-const FIXED: [(&str, Setter); 23] = [
-    ("payload.mass_kg", Setter::Payload),
-    ("aero.drag_coefficient", Setter::DragCoefficient),
-    ("aero.reference_area_m2", Setter::ReferenceArea),
-    ("aero.diameter_m", Setter::Diameter),
-    ("mission.target.apoapsis_m", Setter::TargetApoapsis),
-    ("mission.target.periapsis_m", Setter::TargetPeriapsis),
-    ("mission.target.altitude_m", Setter::TargetAltitude),
-    ("mission.launch.latitude_deg", Setter::Latitude),
-    ("mission.launch.altitude_m", Setter::LaunchAltitude),
-    ("mission.launch.azimuth_deg", Setter::Azimuth),
-    ("mission.guidance.tau_s", Setter::Law { key: "tau_s", wanted: "exponential" }),
-    (
-        "mission.guidance.kick_speed_m_s",
-        Setter::Law { key: "kick_speed_m_s", wanted: "gravity-turn with kick_speed_m_s" },
-    ),
-    (
-        "mission.guidance.kick_altitude_m",
-        Setter::Law { key: "kick_altitude_m", wanted: "gravity-turn with kick_altitude_m" },
-    ),
-    ("mission.guidance.kick_angle_deg", Setter::Law { key: "kick_angle_deg", wanted: "gravity-turn" }),
-    ("mission.throttle.max_acceleration_g", Setter::MaxAcceleration),
-    ("mission.throttle.max_dynamic_pressure_pa", Setter::MaxDynamicPressure),
-    ("body.gm_m3_s2", Setter::Gm),
-    ("body.radius_m", Setter::Radius),
-    ("body.rotation_period_s", Setter::RotationPeriod),
-    ("body.atmosphere.density_kg_m3", Setter::Density),
-    ("body.atmosphere.density_factor", Setter::DensityFactor),
-    ("body.atmosphere.pressure_pa", Setter::Pressure),
-    ("body.atmosphere.scale_height_m", Setter::ScaleHeight),
-];
-
 impl FieldPath {
     /// Resolve `path` against `vehicle` and `mission` (the base a batch flies).
     ///
@@ -140,20 +59,18 @@ impl FieldPath {
     /// fly nothing different).
     pub fn resolve(path: &str, vehicle: &Vehicle, mission: &Mission) -> Result<FieldPath, PathError> {
         let fail = |reason: String| PathError { path: path.to_string(), reason, known: known(vehicle) };
-        let setter = if let Some(rest) = path.strip_prefix("stage") {
+        let (access, at) = if let Some(rest) = path.strip_prefix("stage") {
             stage_setter(rest, vehicle).map_err(fail)?
-        } else if path == "body.atmosphere.top_m" {
-            Setter::AtmosphereTop
         } else {
-            match FIXED.iter().find(|(k, _)| *k == path) {
-                Some((_, s)) => *s,
+            match schema::fixed_numbers().into_iter().find(|(k, _)| k == path) {
+                Some((_, a)) => (a, Slot::default()),
                 None => return Err(fail("unknown field".into())),
             }
         };
-        if let Some(reason) = inapplicable(setter, mission) {
+        if let Some(reason) = inapplicable(access, mission) {
             return Err(fail(reason));
         }
-        Ok(FieldPath { text: path.to_string(), setter })
+        Ok(FieldPath { text: path.to_string(), access, at })
     }
 
     /// The path as written.
@@ -164,157 +81,40 @@ impl FieldPath {
     /// The field's value in `vehicle`/`mission`, in the unit its key names
     /// (`body.atmosphere.density_factor` is 1 on the base).
     pub fn get(&self, vehicle: &Vehicle, mission: &Mission) -> f64 {
-        let atm = atmosphere(mission);
-        match self.setter {
-            Setter::Payload => vehicle.payload_kg,
-            Setter::DragCoefficient => vehicle.aero.drag_coefficient,
-            Setter::ReferenceArea => vehicle.aero.reference_area_m2,
-            Setter::Diameter => (4.0 * vehicle.aero.reference_area_m2 / std::f64::consts::PI).sqrt(),
-            Setter::DryMass(i) => vehicle.stages.get(i).map_or(f64::NAN, |s| s.dry_mass_kg),
-            Setter::Propellant(i) => vehicle.stages.get(i).map_or(f64::NAN, |s| s.propellant_kg),
-            Setter::Engine(i, j, k) => {
-                let Some(e) = vehicle.stages.get(i).and_then(|s| s.engines.get(j)) else { return f64::NAN };
-                match k {
-                    EngineKey::MassFlow => e.mass_flow_kg_s,
-                    EngineKey::VeSl => e.exhaust_velocity_sl_m_s,
-                    EngineKey::VeVac => e.exhaust_velocity_vac_m_s,
-                    EngineKey::IspSl => e.exhaust_velocity_sl_m_s / G0,
-                    EngineKey::IspVac => e.exhaust_velocity_vac_m_s / G0,
-                    EngineKey::ThrustVac => e.mass_flow_kg_s * e.exhaust_velocity_vac_m_s,
-                }
-            }
-            Setter::TargetApoapsis | Setter::TargetAltitude => mission.target.apoapsis_altitude_m,
-            Setter::TargetPeriapsis => mission.target.periapsis_altitude_m,
-            Setter::Latitude => mission.launch.latitude_rad.to_degrees(),
-            Setter::LaunchAltitude => mission.launch.altitude_m,
-            Setter::Azimuth => mission.launch.azimuth_rad.to_degrees(),
-            Setter::Law { key, .. } => mission.guidance.law().get(key).unwrap_or(f64::NAN),
-            Setter::MaxAcceleration => mission.throttle.max_acceleration_g.unwrap_or(f64::NAN),
-            Setter::MaxDynamicPressure => mission.throttle.max_dynamic_pressure_pa.unwrap_or(f64::NAN),
-            Setter::Gm => mission.body.mu_m3_s2,
-            Setter::Radius => mission.body.radius_m,
-            Setter::RotationPeriod => 2.0 * std::f64::consts::PI / mission.body.rotation_rate_rad_s,
-            Setter::DensityFactor => 1.0,
-            Setter::Density => atm.map_or(f64::NAN, |a| a.0),
-            Setter::Pressure => atm.map_or(f64::NAN, |a| a.1),
-            Setter::ScaleHeight => atm.map_or(f64::NAN, |a| a.2),
-            Setter::AtmosphereTop => atm.map_or(f64::NAN, |a| a.3),
-        }
+        self.access.get(self.at, vehicle, mission)
     }
 
     /// Write `value` (in the key's unit) into `vehicle`/`mission`. `base` is
     /// the batch's unmodified mission, which a factor multiplies.
     pub fn set(&self, vehicle: &mut Vehicle, mission: &mut Mission, base: &Mission, value: f64) {
-        match self.setter {
-            Setter::Payload => vehicle.payload_kg = value,
-            Setter::DragCoefficient => vehicle.aero.drag_coefficient = value,
-            Setter::ReferenceArea => vehicle.aero.reference_area_m2 = value,
-            Setter::Diameter => vehicle.aero.reference_area_m2 = std::f64::consts::PI * value * value / 4.0,
-            Setter::DryMass(i) => {
-                if let Some(s) = vehicle.stages.get_mut(i) {
-                    s.dry_mass_kg = value;
-                }
-            }
-            Setter::Propellant(i) => {
-                if let Some(s) = vehicle.stages.get_mut(i) {
-                    s.propellant_kg = value;
-                }
-            }
-            Setter::Engine(i, j, k) => {
-                let Some(e) = vehicle.stages.get_mut(i).and_then(|s| s.engines.get_mut(j)) else { return };
-                match k {
-                    EngineKey::MassFlow => e.mass_flow_kg_s = value,
-                    EngineKey::VeSl => e.exhaust_velocity_sl_m_s = value,
-                    EngineKey::VeVac => e.exhaust_velocity_vac_m_s = value,
-                    EngineKey::IspSl => e.exhaust_velocity_sl_m_s = value * G0,
-                    EngineKey::IspVac => e.exhaust_velocity_vac_m_s = value * G0,
-                    EngineKey::ThrustVac => e.mass_flow_kg_s = value / e.exhaust_velocity_vac_m_s,
-                }
-            }
-            Setter::TargetApoapsis => mission.target.apoapsis_altitude_m = value,
-            Setter::TargetPeriapsis => mission.target.periapsis_altitude_m = value,
-            Setter::TargetAltitude => {
-                mission.target.apoapsis_altitude_m = value;
-                mission.target.periapsis_altitude_m = value;
-            }
-            Setter::Latitude => mission.launch.latitude_rad = value.to_radians(),
-            Setter::LaunchAltitude => mission.launch.altitude_m = value,
-            Setter::Azimuth => mission.launch.azimuth_rad = value.to_radians(),
-            Setter::Law { key, .. } => {
-                mission.guidance.law_mut().set(key, value);
-            }
-            Setter::MaxAcceleration => mission.throttle.max_acceleration_g = Some(value),
-            Setter::MaxDynamicPressure => mission.throttle.max_dynamic_pressure_pa = Some(value),
-            Setter::Gm => mission.body.mu_m3_s2 = value,
-            Setter::Radius => mission.body.radius_m = value,
-            // A period of ±inf (or a rate of 0) is no rotation; 0 s gives an
-            // infinite rate, which the body's rule refuses.
-            Setter::RotationPeriod => mission.body.rotation_rate_rad_s = 2.0 * std::f64::consts::PI / value,
-            Setter::DensityFactor => match (&mut mission.body.atmosphere, &base.body.atmosphere) {
-                (Atmosphere::Exponential { surface_density_kg_m3, .. }, b) => {
-                    *surface_density_kg_m3 = atmosphere_of(b).map_or(f64::NAN, |a| a.0) * value
-                }
-                (
-                    Atmosphere::Us1976 { density_factor, .. } | Atmosphere::KerbinKsp { density_factor },
-                    Atmosphere::Us1976 { density_factor: b, .. } | Atmosphere::KerbinKsp { density_factor: b },
-                ) => *density_factor = b * value,
-                _ => {}
-            },
-            Setter::Density | Setter::Pressure | Setter::ScaleHeight | Setter::AtmosphereTop => {
-                let base_density = atmosphere(base).map_or(f64::NAN, |a| a.0);
-                if let Atmosphere::Exponential {
-                    surface_density_kg_m3,
-                    surface_pressure_pa,
-                    scale_height_m,
-                    top_altitude_m,
-                } = &mut mission.body.atmosphere
-                {
-                    match self.setter {
-                        Setter::Density => *surface_density_kg_m3 = value,
-                        Setter::DensityFactor => *surface_density_kg_m3 = base_density * value,
-                        Setter::Pressure => *surface_pressure_pa = value,
-                        Setter::ScaleHeight => *scale_height_m = value,
-                        _ => *top_altitude_m = value,
-                    }
-                }
-            }
-        }
-    }
-}
-
-/// (density, pressure, scale height, top) of an exponential atmosphere.
-fn atmosphere(m: &Mission) -> Option<(f64, f64, f64, f64)> {
-    atmosphere_of(&m.body.atmosphere)
-}
-
-/// (density, pressure, scale height, top) of an exponential atmosphere.
-fn atmosphere_of(a: &Atmosphere) -> Option<(f64, f64, f64, f64)> {
-    match *a {
-        Atmosphere::Exponential { surface_density_kg_m3, surface_pressure_pa, scale_height_m, top_altitude_m } => {
-            Some((surface_density_kg_m3, surface_pressure_pa, scale_height_m, top_altitude_m))
-        }
-        // The tabulated models (US76, KSP's curves) have no free numbers to vary.
-        Atmosphere::Vacuum | Atmosphere::Us1976 { .. } | Atmosphere::KerbinKsp { .. } => None,
+        self.access.set(self.at, vehicle, mission, base, value)
     }
 }
 
 /// Why a field the mission does not have cannot be varied.
-fn inapplicable(s: Setter, m: &Mission) -> Option<String> {
+fn inapplicable(a: Access, m: &Mission) -> Option<String> {
     let law = m.guidance.law();
-    match s {
-        Setter::Law { key, wanted } if law.get(key).is_none() => {
+    let exponential = schema::exponential_numbers(&m.body.atmosphere);
+    match a {
+        Access::Law(key) if law.get(key).is_none() => {
+            let declared = schema::law_keys().into_iter().find(|l| l.key == key);
+            let wanted = match declared {
+                Some(l) if l.exclusive => format!("{} with {key}", l.program),
+                Some(l) => l.program.to_string(),
+                None => key.to_string(),
+            };
             Some(format!("the mission's guidance program is {}, not {wanted}", law.program()))
         }
-        Setter::MaxAcceleration if m.throttle.max_acceleration_g.is_none() => {
+        Access::MaxAcceleration if m.throttle.max_acceleration_g.is_none() => {
             Some("the mission sets no throttle.max_acceleration_g".into())
         }
-        Setter::MaxDynamicPressure if m.throttle.max_dynamic_pressure_pa.is_none() => {
+        Access::MaxDynamicPressure if m.throttle.max_dynamic_pressure_pa.is_none() => {
             Some("the mission sets no throttle.max_dynamic_pressure_pa".into())
         }
-        Setter::DensityFactor if matches!(m.body.atmosphere, Atmosphere::Vacuum) => {
+        Access::DensityFactor if matches!(m.body.atmosphere, Atmosphere::Vacuum) => {
             Some(format!("the body {} has no atmosphere", m.body.name))
         }
-        Setter::Density | Setter::Pressure | Setter::ScaleHeight | Setter::AtmosphereTop if atmosphere(m).is_none() => {
+        Access::Density | Access::Pressure | Access::ScaleHeight | Access::AtmosphereTop if exponential.is_none() => {
             Some(format!(
                 "the body {} has no atmosphere with this number (vacuum, or a tabulated model: vary body.atmosphere.density_factor)",
                 m.body.name
@@ -325,7 +125,7 @@ fn inapplicable(s: Setter, m: &Mission) -> Option<String> {
 }
 
 /// `[1].propellant_kg`, `.core.engines[0].isp_vac_s` → setter.
-fn stage_setter(rest: &str, v: &Vehicle) -> Result<Setter, String> {
+fn stage_setter(rest: &str, v: &Vehicle) -> Result<(Access, Slot), String> {
     let n = v.stages.len();
     let (index, rest) = if let Some(r) = rest.strip_prefix('[') {
         let (num, r) = r.split_once(']').ok_or("expected stage[INDEX]")?;
@@ -353,10 +153,8 @@ fn stage_setter(rest: &str, v: &Vehicle) -> Result<Setter, String> {
         return Err("unknown field".into());
     };
     let key = rest.strip_prefix('.').ok_or("expected a key after the stage")?;
-    match key {
-        "dry_mass_kg" => return Ok(Setter::DryMass(index)),
-        "propellant_kg" => return Ok(Setter::Propellant(index)),
-        _ => {}
+    if let Some((_, a)) = schema::stage_numbers().find(|(k, _)| *k == key) {
+        return Ok((a, Slot { stage: index, engine: 0 }));
     }
     let r =
         key.strip_prefix("engines[").ok_or_else(|| format!("stage[{index}] has no numeric field `{}`", echo(key)))?;
@@ -367,16 +165,15 @@ fn stage_setter(rest: &str, v: &Vehicle) -> Result<Setter, String> {
         return Err(format!("no stage[{index}].engines[{j}]: the stage has {m} engine groups"));
     }
     let k = r.strip_prefix('.').ok_or("expected a key after the engine group")?;
-    match ENGINE_KEYS.iter().find(|(name, _)| *name == k) {
-        Some((_, key)) => Ok(Setter::Engine(index, j, *key)),
+    match schema::engine_numbers().find(|(name, _)| *name == k) {
+        Some((_, a)) => Ok((a, Slot { stage: index, engine: j })),
         None => Err(format!("an engine group has no numeric field `{}`", echo(k))),
     }
 }
 
 /// What exists, as one line for a message.
 fn known(v: &Vehicle) -> String {
-    let mut out: Vec<String> = FIXED.iter().map(|(k, _)| k.to_string()).collect();
-    out.push("body.atmosphere.top_m".into());
+    let mut out: Vec<String> = schema::fixed_numbers().into_iter().map(|(k, _)| k).collect();
     // At most this many stage names (each cut by `echo`): a vehicle may
     // have up to 256 stages.
     const NAMES: usize = 8;
@@ -386,12 +183,16 @@ fn known(v: &Vehicle) -> String {
     }
     out.push(match v.stages.len().checked_sub(1) {
         None => "no stage fields (the vehicle has no stages)".to_string(),
-        Some(last) => format!(
-            "stage[I].dry_mass_kg, stage[I].propellant_kg (I = 0 to {last}, or stage.NAME with NAME one of {})",
-            names.join(", ")
-        ),
+        Some(last) => {
+            let keys: Vec<String> = schema::stage_numbers().map(|(k, _)| format!("stage[I].{k}")).collect();
+            format!(
+                "{} (I = 0 to {last}, or stage.NAME with NAME one of {})",
+                keys.join(", "),
+                names.join(", ")
+            )
+        }
     });
-    let keys: Vec<&str> = ENGINE_KEYS.iter().map(|(k, _)| *k).collect();
+    let keys: Vec<&str> = schema::engine_numbers().map(|(k, _)| k).collect();
     out.push(format!("stage[I].engines[J].{{{}}}", keys.join(", ")));
     out.join(", ")
 }

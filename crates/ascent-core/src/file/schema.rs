@@ -1,0 +1,357 @@
+//! The one declaration of the vehicle file's keys: each key's path as the
+//! file spells it (`stage[].engines[].isp_vac_s`), its kind and unit, the
+//! rule its value must meet, a one-line doc, and how a number is read from
+//! and written to the built [`Vehicle`](crate::vehicle::Vehicle)/[`Mission`](crate::mission::Mission) (in the key's unit).
+//!
+//! The keys of `[mission.guidance]` besides `program` are the laws' own
+//! ([`Law::keys`](crate::guidance::law::Law::keys), `get`, `set`): [`law_keys`] asks the
+//! registered laws instead of listing them again.
+//!
+//! Users: the sweep's field paths and the dispersions (through them) resolve
+//! a path here, the file writer of the binary writes the mission's numbers
+//! with [`Access::get_si`], and the tests check that the set of keys the
+//! parser's raw types accept is the set declared here, and that every
+//! declared number round-trips parse → write → parse.
+
+use crate::atmosphere::Atmosphere;
+use crate::mission::Guidance;
+
+/// The rule a number's value must meet (checked by the one home of the
+/// rules, `Vehicle::validate`/`Mission::validate`, or by the parser).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bound {
+    /// Finite and > 0.
+    Positive,
+    /// Finite and ≥ 0.
+    NonNegative,
+    /// Any finite number.
+    Finite,
+    /// Finite and in [lo, hi].
+    Range(f64, f64),
+    /// Finite and non-zero (a sign carries a meaning).
+    NonZero,
+}
+
+/// What a key holds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Kind {
+    /// A number in `unit` (`"kg"`, `"deg"`, `"1"` for none).
+    Number {
+        /// The unit its name ends with.
+        unit: &'static str,
+        /// Its rule.
+        bound: Bound,
+    },
+    /// A whole number from `min` to `max`.
+    Whole {
+        /// Smallest value.
+        min: i64,
+        /// Largest value.
+        max: i64,
+    },
+    /// `true` or `false`.
+    Flag,
+    /// One of these words.
+    Word(&'static [&'static str]),
+    /// Free text (a name).
+    Text,
+    /// A table of number rows (`[[t_s, level], …]`).
+    Table,
+}
+
+/// Which engine field of an engine group.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EngineKey {
+    /// kg/s.
+    MassFlow,
+    /// Sea-level exhaust velocity, m/s.
+    VeSl,
+    /// Vacuum exhaust velocity, m/s.
+    VeVac,
+    /// Sea-level Isp, s.
+    IspSl,
+    /// Vacuum Isp, s.
+    IspVac,
+    /// Vacuum thrust of one engine: sets the mass flow, keeping the exhaust velocity.
+    ThrustVac,
+}
+
+/// How a number is read from and written to the built vehicle and mission.
+/// `None`: the key is read by the parser only (not a field path).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[allow(missing_docs)]
+pub enum Access {
+    None,
+    Payload,
+    DragCoefficient,
+    ReferenceArea,
+    Diameter,
+    DryMass,
+    Propellant,
+    Engine(EngineKey),
+    TargetApoapsis,
+    TargetPeriapsis,
+    TargetAltitude,
+    Latitude,
+    LaunchAltitude,
+    Azimuth,
+    MaxAcceleration,
+    MaxDynamicPressure,
+    Gm,
+    Radius,
+    RotationPeriod,
+    Density,
+    DensityFactor,
+    Pressure,
+    ScaleHeight,
+    AtmosphereTop,
+    /// A parameter of the guidance law under `[mission.guidance]`.
+    Law(&'static str),
+}
+
+/// One declared key.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Key {
+    /// The path as the file spells it; `[]` stands for an index.
+    pub path: &'static str,
+    /// What it holds.
+    pub kind: Kind,
+    /// One line of doc.
+    pub doc: &'static str,
+    /// How a number reaches the model.
+    pub access: Access,
+    /// Sibling keys that cannot be given with it (either one of a pair).
+    pub excludes: &'static [&'static str],
+    /// In the file (`false`: a field path only, `body.atmosphere.density_factor`).
+    pub in_file: bool,
+}
+
+const fn num(path: &'static str, unit: &'static str, bound: Bound, access: Access, doc: &'static str) -> Key {
+    Key { path, kind: Kind::Number { unit, bound }, doc, access, excludes: &[], in_file: true }
+}
+
+const fn other(path: &'static str, kind: Kind, doc: &'static str) -> Key {
+    Key { path, kind, doc, access: Access::None, excludes: &[], in_file: true }
+}
+
+const fn excl(mut k: Key, excludes: &'static [&'static str]) -> Key {
+    k.excludes = excludes;
+    k
+}
+
+use Access as A;
+use Bound::*;
+use EngineKey as E;
+
+/// The prefix of a stage's keys and of an engine group's.
+pub const STAGE: &str = "stage[].";
+/// The prefix of an engine group's keys.
+pub const ENGINE: &str = "stage[].engines[].";
+/// The prefix of the guidance law's keys.
+pub const GUIDANCE: &str = "mission.guidance.";
+
+/// Every key of the vehicle file but the guidance law's own, in the order
+/// the field-path messages list them (the laws' keys come after
+/// `mission.launch.azimuth_deg`).
+pub const KEYS: &[Key] = &[
+    other("name", Kind::Text, "The vehicle's name."),
+    num("payload.mass_kg", "kg", NonNegative, A::Payload, "Payload above the last stage."),
+    num("aero.drag_coefficient", "1", NonNegative, A::DragCoefficient, "Constant drag coefficient."),
+    other("aero.drag_coefficient_table", Kind::Table, "Points [mach, drag_coefficient], Mach increasing."),
+    excl(
+        num("aero.reference_area_m2", "m2", Positive, A::ReferenceArea, "Drag reference area."),
+        &["diameter_m"],
+    ),
+    excl(
+        num("aero.diameter_m", "m", Positive, A::Diameter, "Diameter; the reference area is pi d^2 / 4."),
+        &["reference_area_m2"],
+    ),
+    num("mission.target.apoapsis_m", "m", Positive, A::TargetApoapsis, "Target apoapsis altitude."),
+    num("mission.target.periapsis_m", "m", Positive, A::TargetPeriapsis, "Target periapsis altitude."),
+    excl(
+        num("mission.target.altitude_m", "m", Positive, A::TargetAltitude, "Circular target: both apsides."),
+        &["apoapsis_m", "periapsis_m"],
+    ),
+    num("mission.launch.latitude_deg", "deg", Range(-90.0, 90.0), A::Latitude, "Latitude of the pad."),
+    num("mission.launch.altitude_m", "m", NonNegative, A::LaunchAltitude, "Altitude of the pad."),
+    num("mission.launch.azimuth_deg", "deg", Finite, A::Azimuth, "Launch azimuth, from north."),
+    num("mission.throttle.max_acceleration_g", "g", Positive, A::MaxAcceleration, "Acceleration limit."),
+    num("mission.throttle.max_dynamic_pressure_pa", "Pa", Positive, A::MaxDynamicPressure, "Max-q limit."),
+    num("body.gm_m3_s2", "m3/s2", Positive, A::Gm, "Gravitational parameter of the body."),
+    num("body.radius_m", "m", Positive, A::Radius, "Radius of the body's sphere."),
+    num("body.rotation_period_s", "s", NonZero, A::RotationPeriod, "Sidereal rotation period (negative: retrograde)."),
+    num("body.atmosphere.density_kg_m3", "kg/m3", Positive, A::Density, "Surface density (exponential)."),
+    Key {
+        in_file: false,
+        ..num("body.atmosphere.density_factor", "1", Positive, A::DensityFactor, "Factor on the base's density.")
+    },
+    num("body.atmosphere.pressure_pa", "Pa", Positive, A::Pressure, "Surface pressure (exponential)."),
+    num("body.atmosphere.scale_height_m", "m", Positive, A::ScaleHeight, "Scale height (exponential)."),
+    num("body.atmosphere.top_m", "m", Positive, A::AtmosphereTop, "Altitude of the atmosphere's top."),
+    other("body.name", Kind::Text, "The body's name."),
+    other("body.atmosphere.model", Kind::Word(&["exponential", "us1976", "kerbin-ksp"]), "Atmosphere model."),
+    other("mission.body", Kind::Text, "A preset body, or the file's own [body]."),
+    other("mission.rotation", Kind::Flag, "Whether the body rotates."),
+    other("mission.drag", Kind::Flag, "Whether drag is flown."),
+    other("mission.cutoff", Kind::Word(&["keplerian", "flat-field"]), "How the cut-off is decided."),
+    num("mission.target.inclination_deg", "deg", Range(0.0, 180.0), A::None, "Target inclination."),
+    other("mission.launch.direction", Kind::Word(&["northerly", "southerly"]), "Direction of the launch."),
+    other("mission.guidance.program", Kind::Word(&Guidance::ALL), "The guidance law."),
+    other("mission.upper.mode", Kind::Word(&["seed", "closed-loop"]), "Upper-stage guidance."),
+    num("mission.upper.engage_altitude_m", "m", NonNegative, A::None, "Altitude where the closed loop engages."),
+    num("mission.upper.cycle_s", "s", Positive, A::None, "Guidance cycle of the closed loop."),
+    other("mission.upper.coast", Kind::Flag, "Whether the closed loop may coast."),
+    other("stage[].name", Kind::Text, "The stage's name."),
+    other("stage[].burns_with_next", Kind::Flag, "Burns in parallel with the next stage."),
+    num("stage[].dry_mass_kg", "kg", Positive, A::DryMass, "Dry mass of the stage."),
+    num("stage[].propellant_kg", "kg", Positive, A::Propellant, "Propellant of the stage."),
+    num("stage[].wet_mass_kg", "kg", Positive, A::None, "Dry mass plus propellant."),
+    num("stage[].coast_before_s", "s", NonNegative, A::None, "Coast before the stage ignites."),
+    other("stage[].throttle", Kind::Table, "Throttle schedule [t_s, level]."),
+    other("stage[].ignitions", Kind::Whole { min: 1, max: crate::file::MAX_IGNITIONS as i64 }, "Ignitions."),
+    num("stage[].throttle_bucket.level", "1", Range(0.0, 1.0), A::None, "Throttle level of the bucket."),
+    num("stage[].throttle_bucket.from_q_pa", "Pa", Positive, A::None, "Bucket starts at this q."),
+    num("stage[].throttle_bucket.to_q_pa", "Pa", Positive, A::None, "Bucket ends at this q."),
+    num("stage[].throttle_bucket.from_s", "s", NonNegative, A::None, "Bucket starts at this time."),
+    num("stage[].throttle_bucket.to_s", "s", NonNegative, A::None, "Bucket ends at this time."),
+    other("stage[].engines[].count", Kind::Whole { min: 1, max: i64::MAX }, "Engines in the group."),
+    excl(
+        num(
+            "stage[].engines[].mass_flow_kg_s",
+            "kg/s",
+            Positive,
+            A::Engine(E::MassFlow),
+            "Mass flow of one engine.",
+        ),
+        &["thrust_vac_n"],
+    ),
+    excl(
+        num(
+            "stage[].engines[].exhaust_velocity_sl_m_s",
+            "m/s",
+            NonNegative,
+            A::Engine(E::VeSl),
+            "Sea-level exhaust velocity.",
+        ),
+        &["isp_sl_s"],
+    ),
+    excl(
+        num(
+            "stage[].engines[].exhaust_velocity_vac_m_s",
+            "m/s",
+            Positive,
+            A::Engine(E::VeVac),
+            "Vacuum exhaust velocity.",
+        ),
+        &["isp_vac_s"],
+    ),
+    excl(
+        num("stage[].engines[].isp_sl_s", "s", NonNegative, A::Engine(E::IspSl), "Sea-level Isp."),
+        &["exhaust_velocity_sl_m_s"],
+    ),
+    excl(
+        num("stage[].engines[].isp_vac_s", "s", Positive, A::Engine(E::IspVac), "Vacuum Isp."),
+        &["exhaust_velocity_vac_m_s"],
+    ),
+    excl(
+        num("stage[].engines[].thrust_vac_n", "N", Positive, A::Engine(E::ThrustVac), "Vacuum thrust of one engine."),
+        &["mass_flow_kg_s"],
+    ),
+    num("stage[].engines[].cutoff.time_s", "s", Positive, A::None, "Cut the engines at this burn time."),
+    num("stage[].engines[].cutoff.acceleration_g", "g", Positive, A::None, "Cut the engines at this acceleration."),
+    other("jettison[].name", Kind::Text, "The jettisoned part's name."),
+    num("jettison[].mass_kg", "kg", Positive, A::None, "Its mass."),
+    other("jettison[].stage", Kind::Text, "The stage it rides on."),
+    num("jettison[].at.time_s", "s", NonNegative, A::None, "Jettisoned at this time."),
+    num("jettison[].at.altitude_m", "m", NonNegative, A::None, "Jettisoned at this altitude."),
+    num("jettison[].at.dynamic_pressure_pa", "Pa", NonNegative, A::None, "Jettisoned below this q."),
+];
+
+/// One value of every registered law (the schema asks them their keys).
+fn laws() -> Vec<Guidance> {
+    Guidance::registered()
+}
+
+/// A key of a law under `[mission.guidance]`: (key, program, numeric,
+/// exclusive). `exclusive`: the law takes one of several such keys
+/// (`Law::alternatives`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LawKey {
+    /// The key, relative to `[mission.guidance]`.
+    pub key: &'static str,
+    /// The `program` of the law that reads it.
+    pub program: &'static str,
+    /// A number (a field path), not a word or table.
+    pub numeric: bool,
+    /// One of the law's alternative keys (`kick_speed_m_s` or `kick_altitude_m`).
+    pub exclusive: bool,
+}
+
+/// Every key of every registered law, in the registry's order, each once.
+pub fn law_keys() -> Vec<LawKey> {
+    let mut out: Vec<LawKey> = Vec::new();
+    for g in laws() {
+        let law = g.law();
+        for &key in law.keys() {
+            if out.iter().any(|k| k.key == key) {
+                continue;
+            }
+            let exclusive = law.alternatives().contains(&key);
+            let numeric = exclusive || law.get(key).is_some();
+            out.push(LawKey { key, program: law.program(), numeric, exclusive });
+        }
+    }
+    out
+}
+
+/// The declared key at `path` (its spelling with `[]`), not the laws'.
+pub fn key(path: &str) -> Option<&'static Key> {
+    KEYS.iter().find(|k| k.path == path)
+}
+
+/// The keys of a stage (relative, `dry_mass_kg`) that are field paths.
+pub fn stage_numbers() -> impl Iterator<Item = (&'static str, Access)> {
+    relative(STAGE)
+}
+
+/// The keys of an engine group (relative, `isp_vac_s`) that are field paths.
+pub fn engine_numbers() -> impl Iterator<Item = (&'static str, Access)> {
+    relative(ENGINE)
+}
+
+fn relative(prefix: &'static str) -> impl Iterator<Item = (&'static str, Access)> {
+    KEYS.iter()
+        .filter(|k| k.access != Access::None)
+        .filter_map(move |k| k.path.strip_prefix(prefix).filter(|r| !r.contains('.')).map(|r| (r, k.access)))
+}
+
+/// The field paths outside the stages, in the order messages list them:
+/// the declared numbers up to `mission.launch.azimuth_deg`, the laws'
+/// numbers, then the rest.
+pub fn fixed_numbers() -> Vec<(String, Access)> {
+    let top = KEYS.iter().filter(|k| k.access != Access::None && !k.path.starts_with("stage["));
+    let mut out = Vec::new();
+    for k in top {
+        out.push((k.path.to_string(), k.access));
+        if k.path == "mission.launch.azimuth_deg" {
+            for l in law_keys().into_iter().filter(|l| l.numeric) {
+                out.push((format!("{GUIDANCE}{}", l.key), Access::Law(l.key)));
+            }
+        }
+    }
+    out
+}
+
+/// (density, pressure, scale height, top) of an exponential atmosphere.
+pub fn exponential_numbers(a: &Atmosphere) -> Option<(f64, f64, f64, f64)> {
+    match *a {
+        Atmosphere::Exponential { surface_density_kg_m3, surface_pressure_pa, scale_height_m, top_altitude_m } => {
+            Some((surface_density_kg_m3, surface_pressure_pa, scale_height_m, top_altitude_m))
+        }
+        // The tabulated models (US76, KSP's curves) have no free numbers to vary.
+        Atmosphere::Vacuum | Atmosphere::Us1976 { .. } | Atmosphere::KerbinKsp { .. } => None,
+    }
+}
+
+mod access;
+pub use access::Slot;

@@ -1,0 +1,159 @@
+//! How a declared number is read from and written to the built vehicle and
+//! mission, in the key's unit (`_deg` in degrees, an Isp in seconds).
+//!
+//! A setter only writes the number: the variant is then checked by the one
+//! home of the rules (`Vehicle::validate`, `Mission::validate`).
+
+use super::{exponential_numbers, Access, EngineKey};
+use crate::atmosphere::Atmosphere;
+use crate::body::G0;
+use crate::mission::Mission;
+use crate::vehicle::Vehicle;
+
+/// Where a stage or engine key is: 0-based stage and engine-group indices
+/// (ignored by the other keys).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Slot {
+    /// Stage index.
+    pub stage: usize,
+    /// Engine-group index within the stage.
+    pub engine: usize,
+}
+
+impl Access {
+    /// The number in `vehicle`/`mission`, in the key's unit
+    /// (`body.atmosphere.density_factor` is 1 on the base); NaN when the
+    /// slot or the variant has none.
+    pub fn get(self, at: Slot, vehicle: &Vehicle, mission: &Mission) -> f64 {
+        let atm = exponential_numbers(&mission.body.atmosphere);
+        match self {
+            Access::None => f64::NAN,
+            Access::Payload => vehicle.payload_kg,
+            Access::DragCoefficient => vehicle.aero.drag_coefficient,
+            Access::ReferenceArea => vehicle.aero.reference_area_m2,
+            Access::Diameter => (4.0 * vehicle.aero.reference_area_m2 / std::f64::consts::PI).sqrt(),
+            Access::DryMass => vehicle.stages.get(at.stage).map_or(f64::NAN, |s| s.dry_mass_kg),
+            Access::Propellant => vehicle.stages.get(at.stage).map_or(f64::NAN, |s| s.propellant_kg),
+            Access::Engine(k) => {
+                let Some(e) = vehicle.stages.get(at.stage).and_then(|s| s.engines.get(at.engine)) else {
+                    return f64::NAN;
+                };
+                match k {
+                    EngineKey::MassFlow => e.mass_flow_kg_s,
+                    EngineKey::VeSl => e.exhaust_velocity_sl_m_s,
+                    EngineKey::VeVac => e.exhaust_velocity_vac_m_s,
+                    EngineKey::IspSl => e.exhaust_velocity_sl_m_s / G0,
+                    EngineKey::IspVac => e.exhaust_velocity_vac_m_s / G0,
+                    EngineKey::ThrustVac => e.mass_flow_kg_s * e.exhaust_velocity_vac_m_s,
+                }
+            }
+            Access::TargetApoapsis | Access::TargetAltitude => mission.target.apoapsis_altitude_m,
+            Access::TargetPeriapsis => mission.target.periapsis_altitude_m,
+            Access::Latitude => mission.launch.latitude_rad.to_degrees(),
+            Access::LaunchAltitude => mission.launch.altitude_m,
+            Access::Azimuth => mission.launch.azimuth_rad.to_degrees(),
+            Access::Law(key) => mission.guidance.law().get(key).unwrap_or(f64::NAN),
+            Access::MaxAcceleration => mission.throttle.max_acceleration_g.unwrap_or(f64::NAN),
+            Access::MaxDynamicPressure => mission.throttle.max_dynamic_pressure_pa.unwrap_or(f64::NAN),
+            Access::Gm => mission.body.mu_m3_s2,
+            Access::Radius => mission.body.radius_m,
+            Access::RotationPeriod => 2.0 * std::f64::consts::PI / mission.body.rotation_rate_rad_s,
+            Access::DensityFactor => 1.0,
+            Access::Density => atm.map_or(f64::NAN, |a| a.0),
+            Access::Pressure => atm.map_or(f64::NAN, |a| a.1),
+            Access::ScaleHeight => atm.map_or(f64::NAN, |a| a.2),
+            Access::AtmosphereTop => atm.map_or(f64::NAN, |a| a.3),
+        }
+    }
+
+    /// The number as the model holds it: radians for a `_deg` key (a
+    /// writer writes the degrees that convert back to these very radians),
+    /// else [`Access::get`].
+    pub fn get_si(self, at: Slot, vehicle: &Vehicle, mission: &Mission) -> f64 {
+        match self {
+            Access::Latitude => mission.launch.latitude_rad,
+            Access::Azimuth => mission.launch.azimuth_rad,
+            _ => self.get(at, vehicle, mission),
+        }
+    }
+
+    /// Write `value` (in the key's unit) into `vehicle`/`mission`. `base`
+    /// is the unmodified mission, which a factor multiplies.
+    pub fn set(self, at: Slot, vehicle: &mut Vehicle, mission: &mut Mission, base: &Mission, value: f64) {
+        match self {
+            Access::None => {}
+            Access::Payload => vehicle.payload_kg = value,
+            Access::DragCoefficient => vehicle.aero.drag_coefficient = value,
+            Access::ReferenceArea => vehicle.aero.reference_area_m2 = value,
+            Access::Diameter => vehicle.aero.reference_area_m2 = std::f64::consts::PI * value * value / 4.0,
+            Access::DryMass => {
+                if let Some(s) = vehicle.stages.get_mut(at.stage) {
+                    s.dry_mass_kg = value;
+                }
+            }
+            Access::Propellant => {
+                if let Some(s) = vehicle.stages.get_mut(at.stage) {
+                    s.propellant_kg = value;
+                }
+            }
+            Access::Engine(k) => {
+                let Some(e) = vehicle.stages.get_mut(at.stage).and_then(|s| s.engines.get_mut(at.engine)) else {
+                    return;
+                };
+                match k {
+                    EngineKey::MassFlow => e.mass_flow_kg_s = value,
+                    EngineKey::VeSl => e.exhaust_velocity_sl_m_s = value,
+                    EngineKey::VeVac => e.exhaust_velocity_vac_m_s = value,
+                    EngineKey::IspSl => e.exhaust_velocity_sl_m_s = value * G0,
+                    EngineKey::IspVac => e.exhaust_velocity_vac_m_s = value * G0,
+                    EngineKey::ThrustVac => e.mass_flow_kg_s = value / e.exhaust_velocity_vac_m_s,
+                }
+            }
+            Access::TargetApoapsis => mission.target.apoapsis_altitude_m = value,
+            Access::TargetPeriapsis => mission.target.periapsis_altitude_m = value,
+            Access::TargetAltitude => {
+                mission.target.apoapsis_altitude_m = value;
+                mission.target.periapsis_altitude_m = value;
+            }
+            Access::Latitude => mission.launch.latitude_rad = value.to_radians(),
+            Access::LaunchAltitude => mission.launch.altitude_m = value,
+            Access::Azimuth => mission.launch.azimuth_rad = value.to_radians(),
+            Access::Law(key) => {
+                mission.guidance.law_mut().set(key, value);
+            }
+            Access::MaxAcceleration => mission.throttle.max_acceleration_g = Some(value),
+            Access::MaxDynamicPressure => mission.throttle.max_dynamic_pressure_pa = Some(value),
+            Access::Gm => mission.body.mu_m3_s2 = value,
+            Access::Radius => mission.body.radius_m = value,
+            // A period of ±inf (or a rate of 0) is no rotation; 0 s gives an
+            // infinite rate, which the body's rule refuses.
+            Access::RotationPeriod => mission.body.rotation_rate_rad_s = 2.0 * std::f64::consts::PI / value,
+            Access::DensityFactor => match (&mut mission.body.atmosphere, &base.body.atmosphere) {
+                (Atmosphere::Exponential { surface_density_kg_m3, .. }, b) => {
+                    *surface_density_kg_m3 = exponential_numbers(b).map_or(f64::NAN, |a| a.0) * value
+                }
+                (
+                    Atmosphere::Us1976 { density_factor, .. } | Atmosphere::KerbinKsp { density_factor },
+                    Atmosphere::Us1976 { density_factor: b, .. } | Atmosphere::KerbinKsp { density_factor: b },
+                ) => *density_factor = b * value,
+                _ => {}
+            },
+            Access::Density | Access::Pressure | Access::ScaleHeight | Access::AtmosphereTop => {
+                if let Atmosphere::Exponential {
+                    surface_density_kg_m3,
+                    surface_pressure_pa,
+                    scale_height_m,
+                    top_altitude_m,
+                } = &mut mission.body.atmosphere
+                {
+                    match self {
+                        Access::Density => *surface_density_kg_m3 = value,
+                        Access::Pressure => *surface_pressure_pa = value,
+                        Access::ScaleHeight => *scale_height_m = value,
+                        _ => *top_altitude_m = value,
+                    }
+                }
+            }
+        }
+    }
+}
