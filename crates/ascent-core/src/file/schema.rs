@@ -355,3 +355,6 @@ pub fn exponential_numbers(a: &Atmosphere) -> Option<(f64, f64, f64, f64)> {
 
 mod access;
 pub use access::Slot;
+
+#[cfg(test)]
+mod tests;

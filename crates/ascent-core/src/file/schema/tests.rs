@@ -1,0 +1,232 @@
+//! The schema against the parser: the keys the raw types accept are the
+//! declared keys, and every declared number round-trips parse → write →
+//! parse.
+
+use super::*;
+use crate::file::{load_str, VehicleFile, ZMAP_TOML};
+use std::collections::BTreeSet;
+use toml::{Table, Value};
+
+/// The leaf keys of raw.rs's serde types, as paths from `RawFile`: a field
+/// whose type names another `Raw…` struct is a table (`[]` when a list of
+/// them), every other field a key.
+fn raw_keys() -> BTreeSet<String> {
+    let text = include_str!("../raw.rs");
+    let mut structs: Vec<(String, Vec<(String, String)>)> = Vec::new();
+    for line in text.lines().map(str::trim) {
+        if let Some(rest) = line.strip_prefix("pub(super) struct ") {
+            structs.push((rest.trim_end_matches(" {").to_string(), Vec::new()));
+        } else if let Some(rest) = line.strip_prefix("pub(super) ") {
+            let (name, ty) = rest.split_once(": ").expect("a field `name: Type,`");
+            structs.last_mut().expect("a field inside a struct").1.push((name.into(), ty.into()));
+        }
+    }
+    assert!(structs.len() > 10, "raw.rs's structs were not read");
+    let mut out = BTreeSet::new();
+    walk(&structs, "RawFile", "", &mut out);
+    out
+}
+
+fn walk(structs: &[(String, Vec<(String, String)>)], name: &str, prefix: &str, out: &mut BTreeSet<String>) {
+    let (_, fields) = structs.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("no struct {name}"));
+    for (field, ty) in fields {
+        let child = structs.iter().map(|(n, _)| n).find(|n| {
+            ty.split(|c: char| !c.is_alphanumeric() && c != '_').any(|w| w == n.as_str())
+        });
+        match child {
+            Some(c) => {
+                let list = if ty.contains("Vec<") { "[]" } else { "" };
+                walk(structs, c, &format!("{prefix}{field}{list}."), out);
+            }
+            None => {
+                out.insert(format!("{prefix}{field}"));
+            }
+        }
+    }
+}
+
+fn declared_file_keys() -> BTreeSet<String> {
+    let mut out: BTreeSet<String> = KEYS.iter().filter(|k| k.in_file).map(|k| k.path.to_string()).collect();
+    for l in law_keys() {
+        out.insert(format!("{GUIDANCE}{}", l.key));
+    }
+    out
+}
+
+#[test]
+fn the_keys_the_parser_accepts_are_the_declared_keys() {
+    let raw = raw_keys();
+    let declared = declared_file_keys();
+    let undeclared: Vec<_> = raw.difference(&declared).collect();
+    let unread: Vec<_> = declared.difference(&raw).collect();
+    assert!(undeclared.is_empty(), "keys of raw.rs without a declaration in file/schema.rs: {undeclared:?}");
+    assert!(unread.is_empty(), "declared keys raw.rs does not read: {unread:?}");
+}
+
+#[test]
+fn each_key_is_declared_once_and_its_numbers_have_units() {
+    let mut seen = BTreeSet::new();
+    for k in KEYS {
+        assert!(seen.insert(k.path), "{} declared twice", k.path);
+        assert!(!k.doc.is_empty(), "{} has no doc", k.path);
+        if let Kind::Number { unit, .. } = k.kind {
+            assert!(!unit.is_empty(), "{}", k.path);
+        } else {
+            assert_eq!(k.access, Access::None, "{}: only a number is a field path", k.path);
+        }
+        let parent = k.path.rsplit_once('.').map_or("", |(p, _)| p);
+        for x in k.excludes {
+            assert!(key(&format!("{parent}.{x}")).is_some(), "{} excludes an undeclared {x}", k.path);
+        }
+    }
+    for l in law_keys() {
+        assert!(key(&format!("{GUIDANCE}{}", l.key)).is_none(), "{} is the law's, not the schema's", l.key);
+    }
+}
+
+/// A key path with its `[]` at index `i` (stage and engine group).
+fn concrete(path: &str, i: usize) -> Vec<String> {
+    path.split('.').map(|s| s.replace("[]", &format!("[{i}]"))).collect()
+}
+
+/// The table that holds `path`'s last part, made on the way.
+fn parent<'a>(doc: &'a mut Table, parts: &[String]) -> &'a mut Table {
+    let mut t = doc;
+    for p in &parts[..parts.len() - 1] {
+        let (name, index) = match p.split_once('[') {
+            Some((n, i)) => (n, Some(i.trim_end_matches(']').parse::<usize>().unwrap())),
+            None => (p.as_str(), None),
+        };
+        let item = t.entry(name.to_string()).or_insert_with(|| Value::Table(Table::new()));
+        let item = match index {
+            Some(i) => &mut item.as_array_mut().unwrap()[i],
+            None => item,
+        };
+        t = item.as_table_mut().unwrap();
+    }
+    t
+}
+
+fn put(doc: &mut Table, path: &str, excludes: &[&str], value: f64) {
+    let parts = concrete(path, stage_index(path));
+    let t = parent(doc, &parts);
+    for x in excludes {
+        t.remove(*x);
+    }
+    t.insert(parts.last().unwrap().clone(), Value::Float(value));
+}
+
+/// Stage keys are written to stage[1], engine keys to stage[0]'s group 0.
+fn stage_index(path: &str) -> usize {
+    usize::from(!path.contains("engines"))
+}
+
+fn slot(path: &str) -> Slot {
+    Slot { stage: if path.starts_with("stage[") { stage_index(path) } else { 0 }, engine: 0 }
+}
+
+/// The Z-MAP with a body of its own (exponential atmosphere), throttle
+/// limits and the guidance law that has `law_key`.
+fn base(law_key: Option<&str>) -> Table {
+    let mut doc: Table = toml::from_str(ZMAP_TOML).unwrap();
+    let body: Table = toml::from_str(
+        "name = \"duna-like\"\ngm_m3_s2 = 3.0136e11\nradius_m = 320000.0\nrotation_period_s = 65517.859\n\
+         atmosphere = { density_kg_m3 = 0.15, pressure_pa = 6755.0, scale_height_m = 5700.0, top_m = 50000.0 }",
+    )
+    .unwrap();
+    doc.insert("body".into(), Value::Table(body));
+    let m = doc["mission"].as_table_mut().unwrap();
+    m.insert("body".into(), "duna-like".into());
+    m.insert("throttle".into(), toml::from_str::<Table>("max_acceleration_g = 4.0\nmax_dynamic_pressure_pa = 20000.0").unwrap().into());
+    let guidance = match law_key {
+        Some("kick_altitude_m") => "program = \"gravity-turn\"\nkick_altitude_m = 1000.0\nkick_angle_deg = 5.0",
+        Some(k) if k.starts_with("kick_") => "program = \"gravity-turn\"\nkick_speed_m_s = 50.0\nkick_angle_deg = 5.0",
+        _ => "program = \"exponential\"\ntau_s = 170.0",
+    };
+    m.insert("guidance".into(), toml::from_str::<Table>(guidance).unwrap().into());
+    doc
+}
+
+fn load(doc: &Table) -> VehicleFile {
+    let text = toml::to_string(doc).unwrap();
+    load_str(&text).unwrap_or_else(|e| panic!("{e}\n{text}"))
+}
+
+/// Every declared number of the file with its access and what it excludes.
+fn numbers() -> Vec<(String, Access, &'static [&'static str])> {
+    let mut out: Vec<_> = KEYS
+        .iter()
+        .filter(|k| k.in_file && k.access != Access::None)
+        .map(|k| (k.path.to_string(), k.access, k.excludes))
+        .collect();
+    for l in law_keys().into_iter().filter(|l| l.numeric) {
+        out.push((format!("{GUIDANCE}{}", l.key), Access::Law(l.key), &[][..]));
+    }
+    out
+}
+
+/// For an Isp key: the engine group given by its Isps (the file takes
+/// both Isps or both exhaust velocities).
+fn isp_form(mut doc: Table, path: &str, nominal: &VehicleFile) -> Table {
+    if path.contains("isp_") {
+        for (k, e, x) in [
+            ("isp_sl_s", "exhaust_velocity_sl_m_s", EngineKey::IspSl),
+            ("isp_vac_s", "exhaust_velocity_vac_m_s", EngineKey::IspVac),
+        ] {
+            let value = Access::Engine(x).get(slot(path), &nominal.vehicle, &nominal.mission);
+            put(&mut doc, &format!("{ENGINE}{k}"), &[e], value);
+        }
+    }
+    doc
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
+}
+
+#[test]
+fn every_declared_number_round_trips_parse_write_parse() {
+    let all = numbers();
+    assert!(all.len() > 25, "{} numbers", all.len());
+    for (path, access, excludes) in all {
+        let law_key = path.strip_prefix(GUIDANCE);
+        let nominal = load(&base(law_key));
+        let at = slot(&path);
+        let x = access.get(at, &nominal.vehicle, &nominal.mission);
+        assert!(x.is_finite(), "{path}: the base has no value");
+        // A valid value that is not the file's: 3 % more (less for the
+        // periapsis, which must stay under the apoapsis), or 1.5 for a zero.
+        let v = match access {
+            _ if x == 0.0 => 1.5,
+            Access::TargetPeriapsis => x * 0.97,
+            _ => x * 1.03,
+        };
+        let mut doc = isp_form(base(law_key), &path, &nominal);
+        put(&mut doc, &path, excludes, v);
+        let first = load(&doc);
+        let got = access.get(at, &first.vehicle, &first.mission);
+        assert!(close(got, v), "{path}: wrote {v}, read {got}");
+        assert_ne!(first, nominal, "{path}: the value changed nothing");
+        // Written back through the schema's getter onto the base, and read again.
+        let mut doc = isp_form(base(law_key), &path, &nominal);
+        put(&mut doc, &path, excludes, got);
+        let second = load(&doc);
+        let again = access.get(at, &second.vehicle, &second.mission);
+        assert!(close(again, got), "{path}: {got} came back as {again}");
+        assert!(close(access.get(at, &second.vehicle, &second.mission), v), "{path}");
+    }
+}
+
+#[test]
+fn every_field_path_has_a_value_on_a_vehicle_that_has_it() {
+    let z = load(&base(None));
+    for (path, access) in fixed_numbers() {
+        if matches!(access, Access::Law(k) if z.mission.guidance.law().get(k).is_none()) {
+            continue;
+        }
+        assert!(access.get(Slot::default(), &z.vehicle, &z.mission).is_finite(), "{path}");
+    }
+    for (k, a) in stage_numbers().chain(engine_numbers()) {
+        assert!(a.get(Slot { stage: 1, engine: 0 }, &z.vehicle, &z.mission).is_finite(), "{k}");
+    }
+}
