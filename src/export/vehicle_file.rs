@@ -8,6 +8,7 @@
 //! them. Numbers are written in Rust's shortest round-trip form, and angles
 //! as the degrees whose conversion gives back the very radians flown.
 
+use ascent_core::file::schema::{self, Kind};
 use ascent_core::guidance::law::FileValue;
 use ascent_core::mission::{Cutoff, LaunchDirection, Mission, Upper};
 use toml_edit::{value, Array, DocumentMut, InlineTable, Item, Table, Value};
@@ -32,6 +33,18 @@ pub fn degrees_for(rad: f64) -> f64 {
         }
     }
     d
+}
+
+/// The mission's number at the declared key `path`, in the key's unit (a
+/// `_deg` key as the degrees that give back the radians flown); NaN for a
+/// path the schema does not declare (a test writes every declared one).
+fn number(mission: &Mission, path: &str) -> Value {
+    let Some(key) = schema::key(path) else { return f64::NAN.into() };
+    let x = key.access.get_si_in(mission).unwrap_or(f64::NAN);
+    match key.kind {
+        Kind::Number { unit: "deg", .. } => degrees_for(x).into(),
+        _ => x.into(),
+    }
 }
 
 fn inline(pairs: &[(&str, Value)]) -> Item {
@@ -118,17 +131,17 @@ pub fn tuned(
     );
     let targeting = &mission.targeting;
     let mut target: Vec<(&str, Value)> = vec![
-        ("apoapsis_m", mission.target.apoapsis_altitude_m.into()),
-        ("periapsis_m", mission.target.periapsis_altitude_m.into()),
+        ("apoapsis_m", number(mission, "mission.target.apoapsis_m")),
+        ("periapsis_m", number(mission, "mission.target.periapsis_m")),
     ];
     if let Some(i) = targeting.inclination_rad {
         target.push(("inclination_deg", degrees_for(i).into()));
     }
     m.insert("target", inline(&target));
     let mut launch: Vec<(&str, Value)> = vec![
-        ("latitude_deg", degrees_for(mission.launch.latitude_rad).into()),
-        ("altitude_m", mission.launch.altitude_m.into()),
-        ("azimuth_deg", degrees_for(mission.launch.azimuth_rad).into()),
+        ("latitude_deg", number(mission, "mission.launch.latitude_deg")),
+        ("altitude_m", number(mission, "mission.launch.altitude_m")),
+        ("azimuth_deg", number(mission, "mission.launch.azimuth_deg")),
     ];
     if targeting.direction == LaunchDirection::Southerly {
         launch.push(("direction", "southerly".into()));
@@ -156,11 +169,13 @@ pub fn tuned(
         m.remove("throttle");
     } else {
         let mut pairs = Vec::new();
-        if let Some(a) = t.max_acceleration_g {
-            pairs.push(("max_acceleration_g", Value::from(a)));
-        }
-        if let Some(q) = t.max_dynamic_pressure_pa {
-            pairs.push(("max_dynamic_pressure_pa", Value::from(q)));
+        for (key, set) in [
+            ("max_acceleration_g", t.max_acceleration_g.is_some()),
+            ("max_dynamic_pressure_pa", t.max_dynamic_pressure_pa.is_some()),
+        ] {
+            if set {
+                pairs.push((key, number(mission, &format!("mission.throttle.{key}"))));
+            }
         }
         m.insert("throttle", inline(&pairs));
     }
@@ -234,6 +249,61 @@ mod tests {
             let back = ascent_core::file::load_str(&out).unwrap_or_else(|e| panic!("{e}\n{out}"));
             assert_eq!(back.mission, m, "{out}");
         }
+    }
+
+    /// Every declared number of `[mission]` (the laws' too): a file with it
+    /// set to a value that is not the Z-MAP's loads, the writer writes the
+    /// mission onto the plain Z-MAP, and the result loads as the same mission.
+    #[test]
+    fn every_mission_number_round_trips_through_the_writer() {
+        let mut written = 0;
+        for (path, access) in schema::fixed_numbers() {
+            let Some(rest) = path.strip_prefix("mission.") else { continue };
+            let guidance = match rest {
+                "guidance.kick_altitude_m" => {
+                    "{ program = \"gravity-turn\", kick_altitude_m = 900.0, kick_angle_deg = 4.0 }"
+                }
+                r if r.starts_with("guidance.kick_") => {
+                    "{ program = \"gravity-turn\", kick_speed_m_s = 40.0, kick_angle_deg = 4.0 }"
+                }
+                _ => "{ program = \"exponential\", tau_s = 170.0 }",
+            };
+            let base = ascent_core::file::ZMAP_TOML.replace(
+                "guidance = { program = \"exponential\", tau_s = 170.0 }",
+                &format!(
+                "guidance = {guidance}\nthrottle = {{ max_acceleration_g = 4.0, max_dynamic_pressure_pa = 20000.0 }}"
+            ),
+            );
+            let nominal = ascent_core::file::load_str(&base).unwrap();
+            let x = access.get_si_in(&nominal.mission).unwrap();
+            let x = if matches!(schema::key(&path).map(|k| k.kind), Some(Kind::Number { unit: "deg", .. })) {
+                x.to_degrees()
+            } else {
+                x
+            };
+            let v = if x == 0.0 {
+                1.5
+            } else if rest == "target.periapsis_m" {
+                x * 0.97
+            } else {
+                x * 1.03 + 0.1
+            };
+            let mut doc: DocumentMut = base.parse().unwrap();
+            let parts: Vec<&str> = rest.split('.').collect();
+            let table = doc["mission"][parts[0]].as_table_like_mut().unwrap();
+            if parts[1] == "altitude_m" && parts[0] == "target" {
+                table.remove("apoapsis_m");
+                table.remove("periapsis_m");
+            }
+            table.insert(parts[1], value(v));
+            let first = ascent_core::file::load_str(&doc.to_string()).unwrap_or_else(|e| panic!("{path}: {e}"));
+            assert_ne!(first.mission, nominal.mission, "{path}");
+            let out = tuned(ascent_core::file::ZMAP_TOML, &first.mission, "kerbin-seed", None, "t").unwrap();
+            let second = ascent_core::file::load_str(&out).unwrap_or_else(|e| panic!("{path}: {e}\n{out}"));
+            assert_eq!(second.mission, first.mission, "{path}");
+            written += 1;
+        }
+        assert!(written >= 12, "{written}");
     }
 
     #[test]

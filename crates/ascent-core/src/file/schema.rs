@@ -158,10 +158,7 @@ pub const KEYS: &[Key] = &[
     num("payload.mass_kg", "kg", NonNegative, A::Payload, "Payload above the last stage."),
     num("aero.drag_coefficient", "1", NonNegative, A::DragCoefficient, "Constant drag coefficient."),
     other("aero.drag_coefficient_table", Kind::Table, "Points [mach, drag_coefficient], Mach increasing."),
-    excl(
-        num("aero.reference_area_m2", "m2", Positive, A::ReferenceArea, "Drag reference area."),
-        &["diameter_m"],
-    ),
+    excl(num("aero.reference_area_m2", "m2", Positive, A::ReferenceArea, "Drag reference area."), &["diameter_m"]),
     excl(
         num("aero.diameter_m", "m", Positive, A::Diameter, "Diameter; the reference area is pi d^2 / 4."),
         &["reference_area_m2"],
@@ -216,13 +213,7 @@ pub const KEYS: &[Key] = &[
     num("stage[].throttle_bucket.to_s", "s", NonNegative, A::None, "Bucket ends at this time."),
     other("stage[].engines[].count", Kind::Whole { min: 1, max: i64::MAX }, "Engines in the group."),
     excl(
-        num(
-            "stage[].engines[].mass_flow_kg_s",
-            "kg/s",
-            Positive,
-            A::Engine(E::MassFlow),
-            "Mass flow of one engine.",
-        ),
+        num("stage[].engines[].mass_flow_kg_s", "kg/s", Positive, A::Engine(E::MassFlow), "Mass flow of one engine."),
         &["thrust_vac_n"],
     ),
     excl(

@@ -25,9 +25,7 @@ impl Access {
     /// (`body.atmosphere.density_factor` is 1 on the base); NaN when the
     /// slot or the variant has none.
     pub fn get(self, at: Slot, vehicle: &Vehicle, mission: &Mission) -> f64 {
-        let atm = exponential_numbers(&mission.body.atmosphere);
         match self {
-            Access::None => f64::NAN,
             Access::Payload => vehicle.payload_kg,
             Access::DragCoefficient => vehicle.aero.drag_coefficient,
             Access::ReferenceArea => vehicle.aero.reference_area_m2,
@@ -47,6 +45,37 @@ impl Access {
                     EngineKey::ThrustVac => e.mass_flow_kg_s * e.exhaust_velocity_vac_m_s,
                 }
             }
+            _ => self.mission_number(mission),
+        }
+    }
+
+    /// The number as the model holds it: radians for a `_deg` key (a
+    /// writer writes the degrees that convert back to these very radians),
+    /// else [`Access::get`].
+    pub fn get_si(self, at: Slot, vehicle: &Vehicle, mission: &Mission) -> f64 {
+        match self {
+            Access::Latitude => mission.launch.latitude_rad,
+            Access::Azimuth => mission.launch.azimuth_rad,
+            _ => self.get(at, vehicle, mission),
+        }
+    }
+
+    /// A number of the mission (`mission.*` and `body.*` keys) as
+    /// [`Access::get_si`] gives it, without a vehicle; `None` for a key of
+    /// the vehicle or one the mission does not have.
+    pub fn get_si_in(self, mission: &Mission) -> Option<f64> {
+        let x = match self {
+            Access::Latitude => mission.launch.latitude_rad,
+            Access::Azimuth => mission.launch.azimuth_rad,
+            _ => self.mission_number(mission),
+        };
+        (!x.is_nan()).then_some(x)
+    }
+
+    /// A number of the mission, in the key's unit; NaN for the vehicle's.
+    fn mission_number(self, mission: &Mission) -> f64 {
+        let atm = exponential_numbers(&mission.body.atmosphere);
+        match self {
             Access::TargetApoapsis | Access::TargetAltitude => mission.target.apoapsis_altitude_m,
             Access::TargetPeriapsis => mission.target.periapsis_altitude_m,
             Access::Latitude => mission.launch.latitude_rad.to_degrees(),
@@ -63,17 +92,14 @@ impl Access {
             Access::Pressure => atm.map_or(f64::NAN, |a| a.1),
             Access::ScaleHeight => atm.map_or(f64::NAN, |a| a.2),
             Access::AtmosphereTop => atm.map_or(f64::NAN, |a| a.3),
-        }
-    }
-
-    /// The number as the model holds it: radians for a `_deg` key (a
-    /// writer writes the degrees that convert back to these very radians),
-    /// else [`Access::get`].
-    pub fn get_si(self, at: Slot, vehicle: &Vehicle, mission: &Mission) -> f64 {
-        match self {
-            Access::Latitude => mission.launch.latitude_rad,
-            Access::Azimuth => mission.launch.azimuth_rad,
-            _ => self.get(at, vehicle, mission),
+            Access::None
+            | Access::Payload
+            | Access::DragCoefficient
+            | Access::ReferenceArea
+            | Access::Diameter
+            | Access::DryMass
+            | Access::Propellant
+            | Access::Engine(_) => f64::NAN,
         }
     }
 

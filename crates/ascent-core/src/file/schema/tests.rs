@@ -30,9 +30,10 @@ fn raw_keys() -> BTreeSet<String> {
 fn walk(structs: &[(String, Vec<(String, String)>)], name: &str, prefix: &str, out: &mut BTreeSet<String>) {
     let (_, fields) = structs.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("no struct {name}"));
     for (field, ty) in fields {
-        let child = structs.iter().map(|(n, _)| n).find(|n| {
-            ty.split(|c: char| !c.is_alphanumeric() && c != '_').any(|w| w == n.as_str())
-        });
+        let child = structs
+            .iter()
+            .map(|(n, _)| n)
+            .find(|n| ty.split(|c: char| !c.is_alphanumeric() && c != '_').any(|w| w == n.as_str()));
         match child {
             Some(c) => {
                 let list = if ty.contains("Vec<") { "[]" } else { "" };
@@ -137,7 +138,10 @@ fn base(law_key: Option<&str>) -> Table {
     doc.insert("body".into(), Value::Table(body));
     let m = doc["mission"].as_table_mut().unwrap();
     m.insert("body".into(), "duna-like".into());
-    m.insert("throttle".into(), toml::from_str::<Table>("max_acceleration_g = 4.0\nmax_dynamic_pressure_pa = 20000.0").unwrap().into());
+    m.insert(
+        "throttle".into(),
+        toml::from_str::<Table>("max_acceleration_g = 4.0\nmax_dynamic_pressure_pa = 20000.0").unwrap().into(),
+    );
     let guidance = match law_key {
         Some("kick_altitude_m") => "program = \"gravity-turn\"\nkick_altitude_m = 1000.0\nkick_angle_deg = 5.0",
         Some(k) if k.starts_with("kick_") => "program = \"gravity-turn\"\nkick_speed_m_s = 50.0\nkick_angle_deg = 5.0",

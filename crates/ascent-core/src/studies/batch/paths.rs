@@ -185,11 +185,7 @@ fn known(v: &Vehicle) -> String {
         None => "no stage fields (the vehicle has no stages)".to_string(),
         Some(last) => {
             let keys: Vec<String> = schema::stage_numbers().map(|(k, _)| format!("stage[I].{k}")).collect();
-            format!(
-                "{} (I = 0 to {last}, or stage.NAME with NAME one of {})",
-                keys.join(", "),
-                names.join(", ")
-            )
+            format!("{} (I = 0 to {last}, or stage.NAME with NAME one of {})", keys.join(", "), names.join(", "))
         }
     });
     let keys: Vec<&str> = schema::engine_numbers().map(|(k, _)| k).collect();
@@ -204,6 +200,51 @@ mod tests {
 
     fn zmap() -> file::VehicleFile {
         file::load_str(file::ZMAP_TOML).unwrap()
+    }
+
+    /// Every number the schema declares as a field path resolves, by index
+    /// and by stage name, on a mission that has it, and reads back a set value.
+    #[test]
+    fn every_declared_number_is_a_field_path() {
+        let text = format!(
+            "{}\n[body]\nname = \"duna-like\"\ngm_m3_s2 = 3.0136e11\nradius_m = 320000.0\nrotation_period_s = 2e6\n\
+             atmosphere = {{ density_kg_m3 = 0.15, pressure_pa = 6755.0, scale_height_m = 5700.0, top_m = 50000.0 }}\n",
+            file::ZMAP_TOML.replace(
+                "body = \"kerbin-seed\"",
+                "body = \"duna-like\"\nthrottle = { max_acceleration_g = 4.0, max_dynamic_pressure_pa = 2e4 }"
+            )
+        );
+        let z = file::load_str(&text).unwrap();
+        let mut paths: Vec<String> = schema::fixed_numbers().into_iter().map(|(p, _)| p).collect();
+        for (k, _) in schema::stage_numbers() {
+            paths.push(format!("stage[1].{k}"));
+            paths.push(format!("stage.core.{k}"));
+        }
+        for (k, _) in schema::engine_numbers() {
+            paths.push(format!("stage[2].engines[0].{k}"));
+            paths.push(format!("stage.upper.engines[0].{k}"));
+        }
+        let mut resolved = 0;
+        for g in crate::mission::Guidance::registered() {
+            let mission = Mission { guidance: g, ..z.mission.clone() };
+            for p in &paths {
+                let law_key = p.strip_prefix(schema::GUIDANCE);
+                if law_key.is_some_and(|k| mission.guidance.law().get(k).is_none()) {
+                    assert!(FieldPath::resolve(p, &z.vehicle, &mission).is_err(), "{p}");
+                    continue;
+                }
+                let f = FieldPath::resolve(p, &z.vehicle, &mission).unwrap_or_else(|e| panic!("{e}"));
+                let (mut v, mut m) = (z.vehicle.clone(), mission.clone());
+                let x = f.get(&v, &m);
+                assert!(x.is_finite(), "{p}");
+                f.set(&mut v, &mut m, &mission, x * 1.25 + 1.0);
+                let back = f.get(&v, &m);
+                let want = if p.ends_with("density_factor") { 1.0 } else { x * 1.25 + 1.0 };
+                assert!((back - want).abs() <= 1e-9 * want.abs(), "{p}: {back} != {want}");
+                resolved += 1;
+            }
+        }
+        assert!(resolved > 60, "{resolved}");
     }
 
     #[test]
