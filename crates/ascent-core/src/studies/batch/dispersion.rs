@@ -21,6 +21,10 @@
 //! vehicle file's, with the command's flags): the flight flies x₀·(1 + d)
 //! with `relative = true`, x₀ + d otherwise (in the key's unit). `mean`
 //! (default 0) shifts a normal or truncated normal.
+//!
+//! Which fields may be dispersed, and how a value is set, is the
+//! vehicle-file schema's (`file::schema`), through [`FieldPath`]: every
+//! numeric key it declares as a field path.
 
 use super::paths::FieldPath;
 use crate::check::fmt_num;
