@@ -177,12 +177,12 @@ pub const KEYS: &[Key] = &[
     num("body.gm_m3_s2", "m3/s2", Positive, A::Gm, "Gravitational parameter of the body."),
     num("body.radius_m", "m", Positive, A::Radius, "Radius of the body's sphere."),
     num("body.rotation_period_s", "s", NonZero, A::RotationPeriod, "Sidereal rotation period (negative: retrograde)."),
-    num("body.atmosphere.density_kg_m3", "kg/m3", Positive, A::Density, "Surface density (exponential)."),
+    num("body.atmosphere.density_kg_m3", "kg/m3", NonNegative, A::Density, "Surface density (exponential)."),
     Key {
         in_file: false,
         ..num("body.atmosphere.density_factor", "1", Positive, A::DensityFactor, "Factor on the base's density.")
     },
-    num("body.atmosphere.pressure_pa", "Pa", Positive, A::Pressure, "Surface pressure (exponential)."),
+    num("body.atmosphere.pressure_pa", "Pa", NonNegative, A::Pressure, "Surface pressure (exponential)."),
     num("body.atmosphere.scale_height_m", "m", Positive, A::ScaleHeight, "Scale height (exponential)."),
     num("body.atmosphere.top_m", "m", Positive, A::AtmosphereTop, "Altitude of the atmosphere's top."),
     other("body.name", Kind::Text, "The body's name."),
@@ -211,7 +211,7 @@ pub const KEYS: &[Key] = &[
     num("stage[].throttle_bucket.to_q_pa", "Pa", Positive, A::None, "Bucket ends at this q."),
     num("stage[].throttle_bucket.from_s", "s", NonNegative, A::None, "Bucket starts at this time."),
     num("stage[].throttle_bucket.to_s", "s", NonNegative, A::None, "Bucket ends at this time."),
-    other("stage[].engines[].count", Kind::Whole { min: 1, max: i64::MAX }, "Engines in the group."),
+    other("stage[].engines[].count", Kind::Whole { min: 1, max: u32::MAX as i64 }, "Engines in the group."),
     excl(
         num("stage[].engines[].mass_flow_kg_s", "kg/s", Positive, A::Engine(E::MassFlow), "Mass flow of one engine."),
         &["thrust_vac_n"],

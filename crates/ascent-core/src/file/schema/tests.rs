@@ -234,3 +234,33 @@ fn every_field_path_has_a_value_on_a_vehicle_that_has_it() {
         assert!(a.get(Slot { stage: 1, engine: 0 }, &z.vehicle, &z.mission).is_finite(), "{k}");
     }
 }
+
+/// Values that break a bound (none for a bound every finite number meets).
+fn breaking(bound: Bound) -> Vec<f64> {
+    match bound {
+        Bound::Positive => vec![0.0, -1.0, f64::INFINITY],
+        Bound::NonNegative => vec![-1.0, f64::INFINITY],
+        Bound::Finite => vec![f64::INFINITY, f64::NAN],
+        Bound::Range(lo, hi) => vec![lo - 1.0, hi + 1.0],
+        Bound::NonZero => vec![0.0],
+    }
+}
+
+#[test]
+fn every_declared_bound_is_a_rule_of_the_parser() {
+    let (mut checked, mut wrong) = (0, Vec::new());
+    for k in KEYS.iter().filter(|k| k.in_file && k.access != Access::None) {
+        let Kind::Number { bound, .. } = k.kind else { continue };
+        for bad in breaking(bound) {
+            let mut doc = isp_form(base(None), k.path, &load(&base(None)));
+            put(&mut doc, k.path, k.excludes, bad);
+            let text = toml::to_string(&doc).unwrap();
+            if load_str(&text).is_ok() {
+                wrong.push(format!("{} = {bad} breaks {bound:?} but loads", k.path));
+            }
+            checked += 1;
+        }
+    }
+    assert!(wrong.is_empty(), "{wrong:#?}");
+    assert!(checked > 30, "{checked}");
+}
