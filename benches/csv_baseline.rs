@@ -4,7 +4,7 @@
 
 #![allow(dead_code)]
 
-use ascent_core::flight::{self, Field, Sample};
+use ascent_core::flight::{self, Cell, Sample};
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
@@ -36,17 +36,17 @@ impl<W: Write> TelemetryWriter<W> {
 
     /// One sample's row, its cells in the order of the core's schema.
     pub fn write_row(&mut self, s: &Sample) -> io::Result<()> {
-        for f in s.fields() {
+        for f in s.cells() {
             match f {
-                Field::Number(x) => self.num(x)?,
-                Field::Phase(p) => self.out.write_field(p.name())?,
-                Field::Stages(set) => {
+                Cell::Number(x) => self.num(x)?,
+                Cell::Phase(p) => self.out.write_field(p.name())?,
+                Cell::Stages(set) => {
                     self.buf.clear();
                     let _ = write!(self.buf, "{set}");
                     self.out.write_field(self.buf.as_bytes())?;
                 }
-                Field::Event(None) => self.out.write_field("")?,
-                Field::Event(Some(e)) => {
+                Cell::Event(None) => self.out.write_field("")?,
+                Cell::Event(Some(e)) => {
                     self.buf.clear();
                     let _ = write!(self.buf, "{}", e.name);
                     if let Some(name) = e.stage.and_then(|i| self.stage_names.get(i)) {

@@ -9,7 +9,7 @@
 //! shortest form that reads back to the same f64; a missing one (no final
 //! orbit, an invalid variant) is an empty cell.
 
-use ascent_core::studies::batch::{CampaignRow, Summary, OUTCOME_NAMES};
+use ascent_core::studies::batch::{CampaignRow, Statistics, OUTCOME_NAMES};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::io::{self, IsTerminal, Write};
@@ -122,7 +122,7 @@ pub const PERCENTILES: [f64; 5] = [1.0, 5.0, 50.0, 95.0, 99.0];
 pub struct CampaignSummary {
     flights: u64,
     counts: [u64; OUTCOME_NAMES.len()],
-    stats: [Summary; 4],
+    stats: [Statistics; 4],
 }
 
 #[derive(Serialize)]
@@ -176,7 +176,7 @@ impl CampaignSummary {
 
     /// The coarsest relative accuracy of the percentiles.
     fn accuracy(&self) -> f64 {
-        self.stats.iter().map(Summary::relative_accuracy).fold(0.0, f64::max)
+        self.stats.iter().map(Statistics::relative_accuracy).fold(0.0, f64::max)
     }
 
     fn orbits(&self) -> u64 {

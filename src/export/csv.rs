@@ -62,7 +62,7 @@ impl<W: Write> TelemetryWriter<W> {
 
     /// One sample's row, its cells in the order of the core's schema: the
     /// leading cells (time, phase, stages, event) by kind, then the numbers
-    /// straight from [`Sample::numbers`] (no [`Field`](ascent_core::flight::Field) array per row).
+    /// straight from [`Sample::numbers`] (no [`Cell`](ascent_core::flight::Cell) array per row).
     pub fn write_row(&mut self, s: &Sample) -> io::Result<()> {
         self.row.clear();
         push_number(&mut self.row, &mut self.digits, s.t_s);

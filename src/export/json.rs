@@ -2,8 +2,8 @@
 //! Field names carry their units and are a contract: add, never rename.
 
 use ascent_core::estimate::budget::{
-    Available, Budget, DragEstimate, DvSplit, FiniteThrustBurn, LiftOff, MaxPayload, Phase, Required, RotationEstimate,
-    Staging, Transfer,
+    Available, Budget, BurnPhase, DragEstimate, DvSplit, FiniteThrustBurn, LiftOff, MaxPayload, Required,
+    RotationEstimate, Staging, Transfer,
 };
 use ascent_core::flight::{Flight, Summary};
 use ascent_core::mission::Mission;
@@ -55,7 +55,7 @@ struct BudgetWords<'a> {
     lift_off_mass_kg: f64,
     target_periapsis_altitude_m: f64,
     target_apoapsis_altitude_m: f64,
-    phases: &'a [Phase],
+    phases: &'a [BurnPhase],
     available: &'a Available,
     lift_off: &'a LiftOff,
     required: Option<RequiredWords<'a>>,

@@ -15,7 +15,7 @@ use ascent_core::dynamics::{Propulsion, Segment, State};
 use ascent_core::file;
 use ascent_core::flight::{simulate, simulate_with, Discard, EventName};
 use ascent_core::guidance::Steer;
-use ascent_core::integrate::{Method, Problem};
+use ascent_core::integrate::{Method, System};
 use ascent_core::mission::Options;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;

@@ -33,7 +33,7 @@
 use crate::environment::{CoRotating, Environment};
 use crate::gravity::{Gravity, InverseSquare};
 use crate::guidance::{self, Context, Steer, MIN_SPEED_M_S};
-use crate::integrate::{Direction, Problem};
+use crate::integrate::{Direction, System};
 use crate::vehicle::DragTable;
 use crate::Vec3;
 
@@ -588,7 +588,7 @@ pub fn flat_field_apoapsis(mu: f64, radius_m: f64, y: &State) -> f64 {
     rn - radius_m + vr.max(0.0) * vr.max(0.0) / (2.0 * g)
 }
 
-impl<E: Environment, G: Gravity> Problem<STATE_LEN> for Segment<'_, E, G> {
+impl<E: Environment, G: Gravity> System<STATE_LEN> for Segment<'_, E, G> {
     #[inline]
     fn rhs(&self, t: f64, y: &State, dy: &mut State) {
         let d = self.derive(t, y);
@@ -643,7 +643,7 @@ impl<E: Environment, G: Gravity> Problem<STATE_LEN> for Segment<'_, E, G> {
     /// The rate-of-change events (the eccentricity's minimum, max-Q) take
     /// the acceleration from `dy` (the right-hand side writes the derived
     /// acceleration there), so the step ends need no second derivation;
-    /// the values are those of [`Problem::event`] to the bit.
+    /// the values are those of [`System::event`] to the bit.
     fn event_with_derivative(&self, index: usize, t: f64, y: &State, dy: &State) -> f64 {
         match self.events.get(index) {
             Some(EventKind::EccentricityMinimum) => {
@@ -668,7 +668,7 @@ impl<E: Environment, G: Gravity> Problem<STATE_LEN> for Segment<'_, E, G> {
 
     /// The events one pass over the state: position, velocity and |r| once
     /// for every altitude and apoapsis event (the others as
-    /// [`Problem::event_with_derivative`] gives them); the same values.
+    /// [`System::event_with_derivative`] gives them); the same values.
     fn events_at(&self, t: f64, y: &State, dy: &State, g: &mut [f64], slopes: &mut [f64]) {
         let (r, v) = (position(y), velocity(y));
         let rn = r.norm();

@@ -2,7 +2,7 @@
 //! that may fail), over one [`Bracket`] type and one set of errors:
 //!
 //! - [`illinois`]: Illinois regula falsi with a bisection safeguard, used by
-//!   the table 4.1 shooting in [`crate::studies`]. [`Settings`] carries that
+//!   the table 4.1 shooting in [`crate::studies`]. [`IllinoisSettings`] carries that
 //!   caller's rules (when a secant step is trusted, when an end value is
 //!   halved, when to stop) so that its iteration sequence stays exactly as it was.
 //! - [`anderson_bjorck`]: the integrator's event location (on the dense output
@@ -27,7 +27,7 @@ use thiserror::Error;
 /// The tolerances and rules of [`illinois`]: when a step may take the
 /// regula falsi (secant) point, when the Illinois halving applies, when to stop.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Settings {
+pub struct IllinoisSettings {
     /// Stop once the bracket is at most this wide, in units of x.
     pub x_tolerance: f64,
     /// Or once it is narrower than this fraction of max(|a|, 1) (0 for no
@@ -50,12 +50,12 @@ pub struct Settings {
     pub halve_after_bisection: bool,
 }
 
-impl Default for Settings {
+impl Default for IllinoisSettings {
     /// The integrator's event-location rules (bisection until a step has
     /// halved the bracket, Illinois only after secant steps, at most 200
     /// evaluations, no residual test) with an absolute tolerance of 1e-12.
     fn default() -> Self {
-        Settings {
+        IllinoisSettings {
             x_tolerance: 1e-12,
             x_relative_tolerance: 0.0,
             f_tolerance: 0.0,
@@ -143,7 +143,7 @@ pub enum RootError<E> {
 /// the side of `bracket.a`; `f(a)` must be near and `f(b)` not.
 ///
 /// Each step: stop if the bracket is within tolerance; take the secant point
-/// b − f(b)·(b − a)/(f(b) − f(a)) if [`Settings`] allows it and it lies
+/// b − f(b)·(b − a)/(f(b) − f(a)) if [`IllinoisSettings`] allows it and it lies
 /// strictly inside, else the midpoint; evaluate; move the end on that side;
 /// when the same end moves twice running, halve the other end's value
 /// (Illinois), so that the secant cannot stall on one side.
@@ -154,7 +154,7 @@ pub fn illinois<E>(
     mut f: impl FnMut(f64) -> Result<f64, E>,
     near: impl Fn(f64) -> bool,
     bracket: Bracket,
-    settings: &Settings,
+    settings: &IllinoisSettings,
 ) -> Result<Root, RootError<E>> {
     let Bracket { mut a, mut fa, mut b, mut fb } = bracket;
     if !(a.is_finite() && b.is_finite() && a < b) {
@@ -325,14 +325,14 @@ mod tests {
         g <= 0.0
     }
 
-    fn solve(f: impl Fn(f64) -> f64, a: f64, b: f64, s: &Settings) -> Result<Root, RootError<Infallible>> {
+    fn solve(f: impl Fn(f64) -> f64, a: f64, b: f64, s: &IllinoisSettings) -> Result<Root, RootError<Infallible>> {
         let bracket = Bracket { a, fa: f(a), b, fb: f(b) };
         illinois(|x| Ok(f(x)), rising, bracket, s)
     }
 
     #[test]
     fn linear() {
-        let s = Settings { x_tolerance: 1e-13, ..Settings::default() };
+        let s = IllinoisSettings { x_tolerance: 1e-13, ..IllinoisSettings::default() };
         let r = solve(|x| 3.0 * x - 1.0, 0.0, 2.0, &s).unwrap();
         assert_eq!(r.termination, Termination::Width);
         let Bracket { a, b, fa, fb } = r.bracket;
@@ -347,18 +347,18 @@ mod tests {
     fn cubic() {
         // x³ − 2x − 5 = 0 at x = 2.0945514815423265 (Wallis' equation).
         let root = 2.094_551_481_542_326_5;
-        let s = Settings { x_tolerance: 1e-13, ..Settings::default() };
+        let s = IllinoisSettings { x_tolerance: 1e-13, ..IllinoisSettings::default() };
         let r = solve(|x| x * x * x - 2.0 * x - 5.0, 1.0, 3.0, &s).unwrap();
         assert!(r.bracket.a <= root + 1e-15 && root <= r.bracket.b + 1e-15, "{r:?}");
         assert!((r.bracket.b - root).abs() < 1e-13, "{r:?}");
         assert!(r.evaluations <= 60, "{r:?}");
         // The shooting's rules reach it too.
-        let s = Settings {
+        let s = IllinoisSettings {
             x_tolerance: 0.0,
             x_relative_tolerance: 1e-15,
             secant_after_halving: false,
             halve_after_bisection: true,
-            ..Settings::default()
+            ..IllinoisSettings::default()
         };
         let r = solve(|x| x * x * x - 2.0 * x - 5.0, 1.0, 3.0, &s).unwrap();
         assert!((r.bracket.b - root).abs() < 1e-13, "{r:?}");
@@ -368,54 +368,65 @@ mod tests {
     fn root_at_an_end() {
         // f(a) = 0 exactly is on the near side of a rising crossing: the
         // bracket closes onto a, and b stays strictly on the far side.
-        let r = solve(|x| x, 0.0, 1.0, &Settings::default()).unwrap();
+        let r = solve(|x| x, 0.0, 1.0, &IllinoisSettings::default()).unwrap();
         assert!(r.bracket.b > 0.0 && r.bracket.b <= 1e-12, "{r:?}");
         assert_eq!(r.bracket.a, 0.0);
         // A root at the far end cannot be bracketed (f(b) = 0 is near).
-        assert!(matches!(solve(|x| x - 1.0, 0.0, 1.0, &Settings::default()), Err(RootError::NotBracketed { .. })));
+        assert!(matches!(
+            solve(|x| x - 1.0, 0.0, 1.0, &IllinoisSettings::default()),
+            Err(RootError::NotBracketed { .. })
+        ));
     }
 
     #[test]
     fn flat_functions() {
         // No sign change at all.
-        assert!(matches!(solve(|_| 1.0, 0.0, 1.0, &Settings::default()), Err(RootError::NotBracketed { .. })));
+        assert!(matches!(solve(|_| 1.0, 0.0, 1.0, &IllinoisSettings::default()), Err(RootError::NotBracketed { .. })));
         // Almost flat over most of the bracket: the secant stalls, the
         // bisection safeguard and the Illinois rule still converge.
         let f = |x: f64| (x - 0.7).powi(9) + 1e-30 * (x - 0.7);
-        let r = solve(f, 0.0, 1.0, &Settings::default()).unwrap();
+        let r = solve(f, 0.0, 1.0, &IllinoisSettings::default()).unwrap();
         assert_eq!(r.termination, Termination::Width);
         assert!((r.bracket.b - 0.7).abs() < 1e-12, "{r:?}");
         assert!(r.evaluations < 100, "{r:?}");
         // A step: only bisection can find it.
-        let r = solve(|x| if x < 0.3 { -1.0 } else { 1.0 }, 0.0, 1.0, &Settings::default()).unwrap();
+        let r = solve(|x| if x < 0.3 { -1.0 } else { 1.0 }, 0.0, 1.0, &IllinoisSettings::default()).unwrap();
         assert!((r.bracket.b - 0.3).abs() < 1e-12, "{r:?}");
     }
 
     #[test]
     fn nan_is_an_error_not_a_panic() {
         let f = |x: f64| if x > 0.25 && x < 0.75 { f64::NAN } else { x - 0.5 };
-        let r = solve(f, 0.0, 1.0, &Settings::default());
+        let r = solve(f, 0.0, 1.0, &IllinoisSettings::default());
         assert!(matches!(r, Err(RootError::NotFinite { x, .. }) if x == 0.5), "{r:?}");
-        assert!(matches!(solve(|_| f64::NAN, 0.0, 1.0, &Settings::default()), Err(RootError::NotBracketed { .. })));
+        assert!(matches!(
+            solve(|_| f64::NAN, 0.0, 1.0, &IllinoisSettings::default()),
+            Err(RootError::NotBracketed { .. })
+        ));
         for (a, b) in [(1.0, 0.0), (0.0, f64::NAN), (f64::NEG_INFINITY, 0.0), (0.5, 0.5)] {
-            assert!(matches!(solve(|x| x, a, b, &Settings::default()), Err(RootError::BadInterval { .. })));
+            assert!(matches!(solve(|x| x, a, b, &IllinoisSettings::default()), Err(RootError::BadInterval { .. })));
         }
     }
 
     #[test]
     fn errors_of_the_function_pass_through() {
         let bracket = Bracket { a: 0.0, fa: -1.0, b: 1.0, fb: 1.0 };
-        let r = illinois(|x| if x > 0.4 { Err("boom") } else { Ok(x - 0.5) }, rising, bracket, &Settings::default());
+        let r = illinois(
+            |x| if x > 0.4 { Err("boom") } else { Ok(x - 0.5) },
+            rising,
+            bracket,
+            &IllinoisSettings::default(),
+        );
         assert_eq!(r, Err(RootError::Function("boom")));
     }
 
     #[test]
     fn residual_and_iteration_limits() {
-        let s = Settings { f_tolerance: 1e-3, ..Settings::default() };
+        let s = IllinoisSettings { f_tolerance: 1e-3, ..IllinoisSettings::default() };
         let r = solve(|x| x - 0.5, 0.0, 1.0, &s).unwrap();
         // The first step bisects onto the root itself.
         assert_eq!((r.termination, r.evaluations), (Termination::Residual, 1));
-        let s = Settings { max_iterations: 3, x_tolerance: 0.0, ..Settings::default() };
+        let s = IllinoisSettings { max_iterations: 3, x_tolerance: 0.0, ..IllinoisSettings::default() };
         let r = solve(|x| x - 0.123, 0.0, 1.0, &s).unwrap();
         assert_eq!((r.termination, r.evaluations), (Termination::IterationLimit, 3));
         assert!(r.bracket.a <= 0.123 && 0.123 < r.bracket.b);
@@ -426,7 +437,7 @@ mod tests {
         // A falling crossing: near is g ≥ 0.
         let f = |x: f64| 0.25 - x;
         let bracket = Bracket { a: 0.0, fa: f(0.0), b: 1.0, fb: f(1.0) };
-        let r = illinois(|x| Ok::<_, Infallible>(f(x)), |g| g >= 0.0, bracket, &Settings::default()).unwrap();
+        let r = illinois(|x| Ok::<_, Infallible>(f(x)), |g| g >= 0.0, bracket, &IllinoisSettings::default()).unwrap();
         assert!(r.bracket.b > 0.25 && r.bracket.b - 0.25 <= 1e-12, "{r:?}");
     }
 
@@ -456,7 +467,7 @@ mod tests {
         let r = ab(|x| x * x * x - 2.0 * x - 5.0, 1.0, 3.0, 1e-13).unwrap();
         assert!(r.bracket.a <= root + 1e-15 && root <= r.bracket.b + 1e-15, "{r:?}");
         assert!(r.evaluations <= 10, "{r:?}");
-        let s = Settings { x_tolerance: 1e-13, ..Settings::default() };
+        let s = IllinoisSettings { x_tolerance: 1e-13, ..IllinoisSettings::default() };
         let old = solve(|x| x * x * x - 2.0 * x - 5.0, 1.0, 3.0, &s).unwrap();
         assert!(old.evaluations >= 2 * r.evaluations, "{old:?} vs {r:?}");
         // Strongly curved: exp and a quarter-period of a sine.
@@ -465,7 +476,7 @@ mod tests {
         let r = ab(|x: f64| -(x.cos()), 0.0, 3.0, 1e-12).unwrap();
         assert!((r.bracket.b - std::f64::consts::FRAC_PI_2).abs() < 1e-12 && r.evaluations <= 12, "{r:?}");
         // Illinois with the event rules needs several times as many.
-        let s = Settings { x_tolerance: 1e-12, ..Settings::default() };
+        let s = IllinoisSettings { x_tolerance: 1e-12, ..IllinoisSettings::default() };
         let old = solve(|x: f64| x.exp() - 10.0, 0.0, 5.0, &s).unwrap();
         assert!(old.evaluations > r.evaluations, "{old:?} vs {r:?}");
     }

@@ -8,7 +8,7 @@ use ascent_core::dynamics::{Propulsion, Segment, State, STATE_LEN};
 use ascent_core::environment::{CoRotating, Environment};
 use ascent_core::gravity::{Gravity, InverseSquare};
 use ascent_core::guidance::Steer;
-use ascent_core::integrate::Problem;
+use ascent_core::integrate::System;
 use ascent_core::Vec3;
 
 /// A test wind: the co-rotating air plus a uniform velocity.
@@ -73,7 +73,7 @@ fn new_environment_and_gravity_models_need_no_change_to_the_rhs() {
     let heavy = seg.clone().with_models(seg.environment, Doubled(gravity)).derive(10.0, &y);
     assert_eq!(heavy.gravity, still.gravity * 2.0);
     assert_eq!(heavy.q, still.q);
-    // And the integrator's Problem takes them as they are.
+    // And the integrator's System takes them as they are.
     let mut dy = [0.0; STATE_LEN];
     seg.with_models(Wind(CoRotating::of(&body), Vec3::zeros()), gravity).rhs(10.0, &y, &mut dy);
     assert_eq!(dy[3], still.accel.x);

@@ -25,7 +25,7 @@
 //! every input is converted at the boundary with [`KM`].
 
 use ascent_core::estimate::impulsive::hohmann;
-use ascent_core::estimate::multistage::{optimal_split, Stage};
+use ascent_core::estimate::multistage::{optimal_split, StageDesign};
 use ascent_core::orbit::{
     eccentric_anomaly, eccentric_to_true_anomaly, hyperbolic_anomaly, hyperbolic_to_true_anomaly,
     mean_anomaly_elliptic, mean_anomaly_hyperbolic, Conic, ConicKind, Elements,
@@ -323,9 +323,12 @@ fn val_vallado_ex6_1_hohmann() {
 #[test]
 fn val_curtis_ex11_optimal_staging_lagrange() {
     let g0 = 9.81;
-    let stages: Vec<Stage> = [(400.0, 0.10), (350.0, 0.15), (300.0, 0.20)]
+    let stages: Vec<StageDesign> = [(400.0, 0.10), (350.0, 0.15), (300.0, 0.20)]
         .iter()
-        .map(|&(isp_s, eps): &(f64, f64)| Stage { specific_impulse_m_s: isp_s * g0, structural_parameter: 1.0 / eps })
+        .map(|&(isp_s, eps): &(f64, f64)| StageDesign {
+            specific_impulse_m_s: isp_s * g0,
+            structural_parameter: 1.0 / eps,
+        })
         .collect();
     let payload = 5000.0;
     let opt = optimal_split(&stages, 10.0 * KM, payload).unwrap();

@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 
 /// A budget phase as printed: its stages' names, each cut by [`user_name`],
 /// joined by " + " (the core's `name`, whole, when it lists no stages).
-fn phase_name(p: &ascent_core::estimate::budget::Phase) -> Cow<'_, str> {
+fn phase_name(p: &ascent_core::estimate::budget::BurnPhase) -> Cow<'_, str> {
     if p.stages.is_empty() {
         return esc(&p.name);
     }

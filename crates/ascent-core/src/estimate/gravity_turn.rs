@@ -110,7 +110,7 @@ pub fn characteristic_velocity_circular(mu: f64, r0_m: f64, r_m: f64, eta_b: f64
 
 /// Estimate of a constant-overload gravity turn to circular speed.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct GravityTurn {
+pub struct GravityTurnEstimate {
     /// Start overload W_s (S2-4.11).
     pub w_s: f64,
     /// Ballistic efficiency η_b (S2-4.15).
@@ -135,14 +135,14 @@ pub struct GravityTurn {
 ///
 /// Errors: `CannotLiftOff` for W_s ≤ 1; non-positive or non-finite inputs;
 /// negative Q_a.
-pub fn gravity_turn_circular(mu: f64, r0_m: f64, w_s: f64, drag_loss_m2_s2: f64) -> Result<GravityTurn> {
+pub fn gravity_turn_circular(mu: f64, r0_m: f64, w_s: f64, drag_loss_m2_s2: f64) -> Result<GravityTurnEstimate> {
     positive("gravitational parameter", mu)?;
     positive("body radius", r0_m)?;
     let eta_b = ballistic_efficiency(w_s)?;
     let radius_ratio = turn_radius_ratio(w_s)?;
     let radius_m = finite("turn radius", radius_ratio * r0_m)?;
     let v_ch_m_s = characteristic_velocity_circular(mu, r0_m, radius_m, eta_b, drag_loss_m2_s2)?;
-    Ok(GravityTurn {
+    Ok(GravityTurnEstimate {
         w_s,
         eta_b,
         radius_ratio,
@@ -157,7 +157,7 @@ pub fn gravity_turn_circular(mu: f64, r0_m: f64, w_s: f64, drag_loss_m2_s2: f64)
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EllipticLaunch {
     /// The underlying gravity turn to circular speed at radius R.
-    pub turn: GravityTurn,
+    pub turn: GravityTurnEstimate,
     /// Pericentre of the target orbit, m.
     pub pericentre_m: f64,
     /// Apocentre of the target orbit, m.

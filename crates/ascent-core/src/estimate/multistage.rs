@@ -105,7 +105,7 @@ pub fn single_stage_ratios(z: f64, s: f64) -> Result<SingleStageRatios> {
 
 /// Design parameters of one stage.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Stage {
+pub struct StageDesign {
     /// Specific impulse (effective exhaust velocity), m/s.
     pub specific_impulse_m_s: f64,
     /// Structural parameter s = (m_t + m_p)/m_t (S2-5.5), > 1.
@@ -155,7 +155,7 @@ pub struct OptimalSplit {
     pub vehicle: StagedVehicle,
 }
 
-fn check_stages(stages: &[Stage]) -> Result<()> {
+fn check_stages(stages: &[StageDesign]) -> Result<()> {
     if stages.is_empty() {
         return Err(EstimateError::Empty { what: "stages" });
     }
@@ -172,14 +172,14 @@ fn check_stages(stages: &[Stage]) -> Result<()> {
 /// Units: m/s.
 ///
 /// Errors: empty list, non-positive I_s, s ≤ 1, non-finite values.
-pub fn vehicle_limit(stages: &[Stage]) -> Result<f64> {
+pub fn vehicle_limit(stages: &[StageDesign]) -> Result<f64> {
     check_stages(stages)?;
     finite("vehicle limit", stages.iter().map(|st| st.specific_impulse_m_s * st.structural_parameter.ln()).sum())
 }
 
 /// Builds the vehicle from the top down, given Z_n and s_n − Z_n (passed
 /// separately to keep precision near Z → s).
-fn build_vehicle(stages: &[Stage], z: &[f64], s_minus_z: &[f64], payload_kg: f64) -> Result<StagedVehicle> {
+fn build_vehicle(stages: &[StageDesign], z: &[f64], s_minus_z: &[f64], payload_kg: f64) -> Result<StagedVehicle> {
     let mut out = vec![
         StageMasses {
             z: 1.0,
@@ -231,7 +231,7 @@ fn build_vehicle(stages: &[Stage], z: &[f64], s_minus_z: &[f64], payload_kg: f64
 /// Errors: empty or mismatched lists, bad stage parameters, negative or
 /// non-finite ΔV_n, non-positive payload, and `BeyondLimit` when a stage's
 /// ΔV_n ≥ I_n·ln s_n (its payload ratio would be ≤ 0).
-pub fn masses_for_split(stages: &[Stage], dv_split_m_s: &[f64], payload_mass_kg: f64) -> Result<StagedVehicle> {
+pub fn masses_for_split(stages: &[StageDesign], dv_split_m_s: &[f64], payload_mass_kg: f64) -> Result<StagedVehicle> {
     check_stages(stages)?;
     if dv_split_m_s.len() != stages.len() {
         return Err(EstimateError::LengthMismatch {
@@ -276,7 +276,7 @@ pub fn masses_for_split(stages: &[Stage], dv_split_m_s: &[f64], payload_mass_kg:
 /// Errors: empty list, bad stage parameters, negative or non-finite ΔV,
 /// non-positive payload, `BeyondLimit` when ΔV ≥ Σ I_n·ln s_n, `NonFinite`
 /// if the masses overflow extremely close to the limit.
-pub fn optimal_split(stages: &[Stage], total_dv_m_s: f64, payload_mass_kg: f64) -> Result<OptimalSplit> {
+pub fn optimal_split(stages: &[StageDesign], total_dv_m_s: f64, payload_mass_kg: f64) -> Result<OptimalSplit> {
     let limit = vehicle_limit(stages)?;
     non_negative("total delta-v", total_dv_m_s)?;
     positive("payload mass", payload_mass_kg)?;
@@ -370,10 +370,10 @@ impl ActualPerformance {
     /// [`optimal_split`] at the same total ΔV and payload; s from (S2-5.5).
     ///
     /// Units: I_s in m/s, s dimensionless.
-    pub fn design(&self) -> Vec<Stage> {
+    pub fn design(&self) -> Vec<StageDesign> {
         self.stages
             .iter()
-            .map(|p| Stage {
+            .map(|p| StageDesign {
                 specific_impulse_m_s: p.specific_impulse_m_s,
                 structural_parameter: p.structural_parameter,
             })
@@ -425,8 +425,8 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
-    fn st(i: f64, s: f64) -> Stage {
-        Stage { specific_impulse_m_s: i, structural_parameter: s }
+    fn st(i: f64, s: f64) -> StageDesign {
+        StageDesign { specific_impulse_m_s: i, structural_parameter: s }
     }
 
     #[test]

@@ -10,7 +10,7 @@ use super::names::{EventName, Phase};
 use super::report::{CutoffReport, GuidanceEnd, GuidanceReport};
 use super::sequencer::Sequencer;
 use crate::dynamics::{flat_field_apoapsis, position, velocity};
-use crate::guidance::peg::{self, Insertion, Piece, Start, Timeline};
+use crate::guidance::peg::{self, Insertion, Start, Stretch, Timeline};
 use crate::mission::Upper;
 use crate::orbit::Elements;
 use crate::staging::burns;
@@ -94,9 +94,9 @@ impl Sequencer<'_> {
                 f.propellant_kg = 0.0;
             }
         }
-        let pieces: Vec<Piece> = burns(self.vehicle, &from)
+        let pieces: Vec<Stretch> = burns(self.vehicle, &from)
             .take(2 * self.vehicle.stages.len() + 2)
-            .map(|b| Piece {
+            .map(|b| Stretch {
                 thrust_n: b.thrust_vac_n,
                 mass_flow_kg_s: b.mass_flow_kg_s,
                 mass_start_kg: b.mass_start_kg,

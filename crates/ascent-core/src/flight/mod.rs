@@ -48,7 +48,7 @@ pub use report::{
 };
 pub use summary::{HighestPoint, Highlights, Reason, Summary, TargetMiss};
 pub use telemetry::{
-    Discard, Field, Sample, SampleEvent, StageSet, TelemetrySink, COLUMNS, COLUMN_COUNT, LEADING_COLUMNS,
+    Cell, Discard, Sample, SampleEvent, StageSet, TelemetrySink, COLUMNS, COLUMN_COUNT, LEADING_COLUMNS,
     STAGE_SET_CAPACITY,
 };
 

@@ -218,7 +218,7 @@ pub const COLUMNS: [&str; COLUMN_COUNT] = [
 
 /// One cell of a telemetry row.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Field {
+pub enum Cell {
     /// A number in SI units (NaN: not applicable).
     Number(f64),
     /// The flight phase.
@@ -231,20 +231,20 @@ pub enum Field {
 
 impl Sample {
     /// The row's cells, in the order of [`COLUMNS`].
-    pub fn fields(&self) -> [Field; COLUMN_COUNT] {
+    pub fn cells(&self) -> [Cell; COLUMN_COUNT] {
         let numbers = self.numbers();
         std::array::from_fn(|i| match i {
-            0 => Field::Number(self.t_s),
-            1 => Field::Phase(self.phase),
-            2 => Field::Stages(self.stages),
-            3 => Field::Event(self.event),
-            _ => Field::Number(numbers[i - LEADING_COLUMNS]),
+            0 => Cell::Number(self.t_s),
+            1 => Cell::Phase(self.phase),
+            2 => Cell::Stages(self.stages),
+            3 => Cell::Event(self.event),
+            _ => Cell::Number(numbers[i - LEADING_COLUMNS]),
         })
     }
 
     /// The numbers of the row after its first [`LEADING_COLUMNS`] cells (time,
     /// phase, stages, event), in the order of [`COLUMNS`]: what a writer
-    /// needs without building the [`Field`] array (about 1.3 KiB) per row.
+    /// needs without building the [`Cell`] array (about 1.3 KiB) per row.
     pub fn numbers(&self) -> [f64; COLUMN_COUNT - LEADING_COLUMNS] {
         [
             self.mass_kg,

@@ -35,7 +35,7 @@ const NODES: usize = 16;
 
 /// A stretch of burn at constant full-throttle thrust and mass flow.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Piece {
+pub struct Stretch {
     /// Vacuum thrust, N.
     pub thrust_n: f64,
     /// Mass flow at full throttle, kg/s.
@@ -83,7 +83,7 @@ pub struct Timeline {
 impl Timeline {
     /// The history of `pieces` burnt one after another at full throttle,
     /// held at `max_accel_m_s2` (infinite for no limit).
-    pub fn new(pieces: &[Piece], max_accel_m_s2: f64) -> Timeline {
+    pub fn new(pieces: &[Stretch], max_accel_m_s2: f64) -> Timeline {
         let mut spans = Vec::new();
         for p in pieces {
             if !(p.thrust_n > 0.0
@@ -475,7 +475,7 @@ mod tests {
 
     #[test]
     fn timeline_matches_tsiolkovsky_and_the_limit() {
-        let p = Piece { thrust_n: 3000.0, mass_flow_kg_s: 1.0, mass_start_kg: 1000.0, propellant_kg: 500.0 };
+        let p = Stretch { thrust_n: 3000.0, mass_flow_kg_s: 1.0, mass_start_kg: 1000.0, propellant_kg: 500.0 };
         let tl = Timeline::new(&[p], f64::INFINITY);
         assert_relative_eq!(tl.total_s, 500.0);
         assert_relative_eq!(tl.delta_v(), 3000.0 * 2f64.ln(), max_relative = 1e-6);
@@ -508,7 +508,7 @@ mod tests {
         let v_c = (mu / r0).sqrt();
         let start =
             Start { t_s: 0.0, r: Vec3::new(r0, 0.0, 0.0), v: Vec3::new(0.0, v_c - 500.0, 0.0), mu, normal: Vec3::z() };
-        let piece = Piece { thrust_n: 20_000.0, mass_flow_kg_s: 6.0, mass_start_kg: 2000.0, propellant_kg: 1000.0 };
+        let piece = Stretch { thrust_n: 20_000.0, mass_flow_kg_s: 6.0, mass_start_kg: 2000.0, propellant_kg: 1000.0 };
         let tl = Timeline::new(&[piece], f64::INFINITY);
         let ins = Insertion::at_periapsis(mu, r0, r0);
         let sol = solve(&start, &ins, &tl, 0.0).expect("a solution");
@@ -519,7 +519,7 @@ mod tests {
         // In plane: no yaw.
         assert!(sol.command.e.abs() < 1e-12 && sol.command.f.abs() < 1e-12);
         // With 50 kg of propellant (~80 m/s) it is out of reach: all the burn, and the rest reported.
-        let short = Timeline::new(&[Piece { propellant_kg: 50.0, ..piece }], f64::INFINITY);
+        let short = Timeline::new(&[Stretch { propellant_kg: 50.0, ..piece }], f64::INFINITY);
         let sol = solve(&start, &ins, &short, 0.0).expect("a solution");
         assert!(!sol.reachable);
         assert_relative_eq!(sol.t_go_s, short.total_s);
@@ -529,7 +529,7 @@ mod tests {
         // A burn shorter than the guess's 1 ms floor (a stage engaged with
         // 2 g of propellant left; found by flying random vehicles, where the
         // floor above the end panicked): all of it, and the rest reported.
-        let crumb = Timeline::new(&[Piece { propellant_kg: 0.002, ..piece }], f64::INFINITY);
+        let crumb = Timeline::new(&[Stretch { propellant_kg: 0.002, ..piece }], f64::INFINITY);
         assert!(crumb.total_s > 0.0 && crumb.total_s < 1e-3);
         let sol = solve(&start, &ins, &crumb, 0.0).expect("a solution");
         assert!(!sol.reachable);

@@ -17,7 +17,7 @@
 use super::dense::Interpolant;
 use super::dop853_coefficients::{A, C, D, E3, E5, STAGES, STAGES_DENSE};
 use super::embedded::Tableau;
-use super::{Dense, Problem, Settings, Stats};
+use super::{Dense, Settings, Stats, System};
 
 /// y + h·Σ_{j<s} a_sj·k_j into `out` (the stage's argument).
 #[inline]
@@ -92,7 +92,7 @@ impl<const N: usize> Tableau<N> for Dop853 {
     }
 
     #[inline(always)]
-    fn trial<P: Problem<N>>(
+    fn trial<P: System<N>>(
         p: &P,
         (t, h, t_new): (f64, f64, f64),
         y: &[f64; N],
@@ -115,7 +115,7 @@ impl<const N: usize> Tableau<N> for Dop853 {
     }
 
     #[inline(always)]
-    fn fsal<P: Problem<N>>(p: &P, t_new: f64, y1: &[f64; N], k: &mut Stages<N>, f1: &mut [f64; N], stats: &mut Stats) {
+    fn fsal<P: System<N>>(p: &P, t_new: f64, y1: &[f64; N], k: &mut Stages<N>, f1: &mut [f64; N], stats: &mut Stats) {
         p.rhs(t_new, y1, f1);
         k.k[STAGES] = *f1;
         stats.rhs_evaluations += 1;
@@ -123,7 +123,7 @@ impl<const N: usize> Tableau<N> for Dop853 {
 
     /// The three extra stages of the order-7 interpolant, then its rows.
     #[inline(always)]
-    fn complete<P: Problem<N>>(
+    fn complete<P: System<N>>(
         p: &P,
         (t, h): (f64, f64),
         ya: &[f64; N],

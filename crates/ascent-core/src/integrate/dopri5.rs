@@ -6,7 +6,7 @@
 
 use super::dense::Interpolant;
 use super::embedded::Tableau;
-use super::{lin, Dense, Problem, Settings, Stats};
+use super::{lin, Dense, Settings, Stats, System};
 
 // Dormand–Prince 5(4) coefficients.
 const C2: f64 = 1.0 / 5.0;
@@ -95,7 +95,7 @@ impl<const N: usize> Tableau<N> for Dopri5 {
     }
 
     #[inline(always)]
-    fn trial<P: Problem<N>>(
+    fn trial<P: System<N>>(
         p: &P,
         (t, h, t_new): (f64, f64, f64),
         y: &[f64; N],
@@ -127,12 +127,12 @@ impl<const N: usize> Tableau<N> for Dopri5 {
     }
 
     #[inline(always)]
-    fn fsal<P: Problem<N>>(_: &P, _: f64, _: &[f64; N], _: &mut Stages<N>, _: &mut [f64; N], _: &mut Stats) {
+    fn fsal<P: System<N>>(_: &P, _: f64, _: &[f64; N], _: &mut Stages<N>, _: &mut [f64; N], _: &mut Stats) {
         // k7 = f(t_new, y1) is already in the error estimate.
     }
 
     #[inline(always)]
-    fn complete<P: Problem<N>>(
+    fn complete<P: System<N>>(
         _: &P,
         (_, h): (f64, f64),
         ya: &[f64; N],

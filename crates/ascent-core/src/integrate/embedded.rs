@@ -16,7 +16,7 @@
 use super::control::Controller;
 use super::dense::{Interpolant, ROWS};
 use super::events::{finish_step, EventState, LazyDense, Next};
-use super::{all_finite, Dense, IntegrateError, Observer, Problem, Settings, Stats, Stop};
+use super::{all_finite, Dense, IntegrateError, Observer, Settings, Stats, Stop, System};
 
 /// An embedded explicit Runge–Kutta pair with FSAL and a dense output: what
 /// the [`solve_embedded`] driver asks of a method.
@@ -44,7 +44,7 @@ pub(super) trait Tableau<const N: usize> {
     /// needs it, f(t_new, y1) into `f1`. Counts its evaluations; returns the
     /// scaled error norm (accepted when ≤ 1).
     #[allow(clippy::too_many_arguments)]
-    fn trial<P: Problem<N>>(
+    fn trial<P: System<N>>(
         p: &P,
         step: (f64, f64, f64),
         y: &[f64; N],
@@ -56,18 +56,11 @@ pub(super) trait Tableau<const N: usize> {
     ) -> f64;
     /// After the trial is accepted: make `f1` = f(t_new, y1), the next
     /// step's first stage, if [`Tableau::trial`] did not.
-    fn fsal<P: Problem<N>>(
-        p: &P,
-        t_new: f64,
-        y1: &[f64; N],
-        k: &mut Self::Stages,
-        f1: &mut [f64; N],
-        stats: &mut Stats,
-    );
+    fn fsal<P: System<N>>(p: &P, t_new: f64, y1: &[f64; N], k: &mut Self::Stages, f1: &mut [f64; N], stats: &mut Stats);
     /// The coefficients of the interpolant of the accepted `step` = (t, h) (and the
     /// evaluations they need beyond the step's own, counted).
     #[allow(clippy::too_many_arguments)]
-    fn complete<P: Problem<N>>(
+    fn complete<P: System<N>>(
         p: &P,
         step: (f64, f64),
         y: &[f64; N],
@@ -98,7 +91,7 @@ pub(super) fn validate<const N: usize>(s: &Settings<N>) -> Result<(), IntegrateE
 /// The first step of an adaptive method of order `order` (one extra
 /// right-hand-side evaluation).
 #[allow(clippy::too_many_arguments)]
-pub(super) fn initial_step<const N: usize, P: Problem<N>>(
+pub(super) fn initial_step<const N: usize, P: System<N>>(
     p: &P,
     t0: f64,
     span: f64,
@@ -147,7 +140,7 @@ pub(super) fn initial_step<const N: usize, P: Problem<N>>(
 
 /// Integrate with the adaptive method of tableau `T` from (t0, y0) toward
 /// `t_end`, stopping at the first event (see [`super::solve`]).
-pub(super) fn solve_embedded<T: Tableau<N>, const N: usize, P: Problem<N>>(
+pub(super) fn solve_embedded<T: Tableau<N>, const N: usize, P: System<N>>(
     p: &P,
     t0: f64,
     y0: &[f64; N],

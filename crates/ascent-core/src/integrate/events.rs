@@ -4,7 +4,7 @@
 //! by [`crate::roots::anderson_bjorck`].
 
 use super::control::Controller;
-use super::{Dense, Direction, IntegrateError, Observer, Problem, Stats, Stop};
+use super::{Dense, Direction, IntegrateError, Observer, Stats, Stop, System};
 use crate::roots::{self, Bracket, RootError};
 
 /// The event values g_i at the last accepted point, with scratch space for
@@ -14,7 +14,7 @@ pub(super) struct EventState {
     pub(super) g: Vec<f64>,
     /// g_i at the end of the step being checked.
     pub(super) g_new: Vec<f64>,
-    /// The slopes of g_i ([`Problem::event_slope`]) at the last accepted
+    /// The slopes of g_i ([`System::event_slope`]) at the last accepted
     /// point and at the end of the step (NaN where the problem does not
     /// know them).
     pub(super) slope: Vec<f64>,
@@ -24,7 +24,7 @@ pub(super) struct EventState {
 }
 
 impl EventState {
-    pub(super) fn new<const N: usize, P: Problem<N>>(
+    pub(super) fn new<const N: usize, P: System<N>>(
         p: &P,
         t: f64,
         y: &[f64; N],
@@ -45,7 +45,7 @@ impl EventState {
     }
 
     /// Evaluate every event function at (t, y), where f(t, y) = `dy`, into `g_new`.
-    pub(super) fn evaluate_new<const N: usize, P: Problem<N>>(
+    pub(super) fn evaluate_new<const N: usize, P: System<N>>(
         &mut self,
         p: &P,
         t: f64,
@@ -121,7 +121,7 @@ pub(super) fn far_end<E>(
 /// (`rising`: near is g ≤ 0, far g > 0). Returns a time on the far side within
 /// `time_tolerance_s` of the crossing.
 #[allow(clippy::too_many_arguments)]
-fn locate<const N: usize, P: Problem<N>>(
+fn locate<const N: usize, P: System<N>>(
     p: &P,
     index: usize,
     dense: &Dense<N>,
@@ -189,7 +189,7 @@ impl<'a, 'd, const N: usize> LazyDense<'a, 'd, N> {
 /// makes them the accepted ones once the step is taken (so each step
 /// evaluates every event function once, and its end values start the next).
 /// The interpolant is completed only when a crossing is to be located.
-pub(super) fn check_events<const N: usize, P: Problem<N>>(
+pub(super) fn check_events<const N: usize, P: System<N>>(
     p: &P,
     ev: &mut EventState,
     dense: &mut LazyDense<N>,
@@ -297,7 +297,7 @@ const HIDDEN_MAX_ITERATIONS: u32 = 24;
 /// bracket's far end for [`locate`] from the step's start. Found by random
 /// vehicles: a heavy, pitched stage sinking 54 m below the ground and
 /// climbing back within one step at rtol 1e-4, the impact never seen.
-fn hidden_crossing<const N: usize, P: Problem<N>>(
+fn hidden_crossing<const N: usize, P: System<N>>(
     p: &P,
     index: usize,
     direction: Direction,
@@ -442,7 +442,7 @@ const MAX_KINK_REDOS: u32 = 6;
 /// [`MAX_KINK_REDOS`] times in a row), so the interpolant it is located on
 /// does not straddle it; otherwise [`accept`] the step.
 #[allow(clippy::too_many_arguments)]
-pub(super) fn finish_step<const N: usize, P: Problem<N>>(
+pub(super) fn finish_step<const N: usize, P: System<N>>(
     p: &P,
     ev: &mut EventState,
     dense: &mut LazyDense<N>,

@@ -20,13 +20,13 @@
 //! of event functions.
 //!
 //! This file holds [`solve`] and the event-time tolerance; the interface a
-//! caller implements ([`Problem`], [`Observer`]) is in `problem.rs`, what
+//! caller implements ([`System`], [`Observer`]) is in `problem.rs`, what
 //! goes in and comes out ([`Method`], [`Settings`], [`Stats`], [`Stop`],
 //! [`IntegrateError`]) in `settings.rs`, the interpolant [`Dense`] in
 //! `dense.rs`, the one adaptive driver in `embedded.rs`.
 //!
 //! States are fixed-size arrays `[f64; N]`; the only allocation is the event
-//! bookkeeping, sized once per [`solve`] call from [`Problem::event_count`].
+//! bookkeeping, sized once per [`solve`] call from [`System::event_count`].
 
 mod control;
 mod dense;
@@ -40,7 +40,7 @@ mod rk4;
 mod settings;
 
 pub use dense::Dense;
-pub use problem::{Direction, Observer, Problem, Unobserved};
+pub use problem::{Direction, Observer, System, Unobserved};
 pub use rk4::RK4_STABILITY_LIMIT;
 pub use settings::{IntegrateError, Method, Settings, Stats, Stop};
 
@@ -82,7 +82,7 @@ fn all_finite<const N: usize>(y: &[f64; N]) -> bool {
 /// first event or at `t_end`. `observer` sees every accepted step's
 /// interpolant (up to the stop), e.g. to record samples; see
 /// [`solve_observed`] for an observer that needs only some steps.
-pub fn solve<const N: usize, P: Problem<N>>(
+pub fn solve<const N: usize, P: System<N>>(
     problem: &P,
     t0: f64,
     y0: &[f64; N],
@@ -97,7 +97,7 @@ pub fn solve<const N: usize, P: Problem<N>>(
 
 /// [`solve`] with an [`Observer`], which may decline steps it does not need
 /// ([`Unobserved`] declines all).
-pub fn solve_observed<const N: usize, P: Problem<N>>(
+pub fn solve_observed<const N: usize, P: System<N>>(
     problem: &P,
     t0: f64,
     y0: &[f64; N],
@@ -144,7 +144,7 @@ mod tests {
         events: Vec<TestEvent>,
     }
 
-    impl Problem<4> for Kepler {
+    impl System<4> for Kepler {
         fn rhs(&self, _t: f64, y: &[f64; 4], dy: &mut [f64; 4]) {
             let r3 = (y[0] * y[0] + y[1] * y[1]).powf(1.5);
             dy[0] = y[2];
@@ -211,7 +211,7 @@ mod tests {
         slope: bool,
     }
 
-    impl Problem<2> for Dip {
+    impl System<2> for Dip {
         fn rhs(&self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
             dy[0] = y[1];
             dy[1] = 1.6;
@@ -389,7 +389,7 @@ mod tests {
     /// from step to step.
     struct ShrinkingTimeToGo;
 
-    impl Problem<2> for ShrinkingTimeToGo {
+    impl System<2> for ShrinkingTimeToGo {
         fn rhs(&self, t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
             let tau = ((130.0 - t).powi(2) + 25.0).sqrt();
             dy[0] = y[1];
@@ -513,7 +513,7 @@ mod tests {
         }
     }
 
-    impl Problem<1> for ManyEvents {
+    impl System<1> for ManyEvents {
         fn rhs(&self, _t: f64, _y: &[f64; 1], dy: &mut [f64; 1]) {
             dy[0] = 1.0;
         }
@@ -557,7 +557,7 @@ mod tests {
     /// only inside the step, so its step-end values bracket nothing.
     struct PastAtTheStop;
 
-    impl Problem<1> for PastAtTheStop {
+    impl System<1> for PastAtTheStop {
         fn rhs(&self, _t: f64, _y: &[f64; 1], dy: &mut [f64; 1]) {
             dy[0] = 1.0;
         }
@@ -596,7 +596,7 @@ mod tests {
     /// An event function that is NaN inside a step (but finite at its ends).
     struct NanEvent;
 
-    impl Problem<1> for NanEvent {
+    impl System<1> for NanEvent {
         fn rhs(&self, _t: f64, _y: &[f64; 1], dy: &mut [f64; 1]) {
             dy[0] = 1.0;
         }

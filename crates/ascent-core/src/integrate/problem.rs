@@ -1,5 +1,5 @@
 //! What a caller of [`super::solve`] implements: the system of ODEs with its
-//! event functions ([`Problem`], [`Direction`]) and what looks at the
+//! event functions ([`System`], [`Direction`]) and what looks at the
 //! accepted steps ([`Observer`], [`Unobserved`]).
 
 use super::Dense;
@@ -16,7 +16,7 @@ pub enum Direction {
 }
 
 /// A system of ODEs y' = f(t, y) with event functions.
-pub trait Problem<const N: usize> {
+pub trait System<const N: usize> {
     /// The derivative f(t, y), written into `dy`.
     fn rhs(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
     /// Number of event functions (any number; asked once per [`super::solve`] call).
@@ -30,7 +30,7 @@ pub trait Problem<const N: usize> {
     /// Event function `index` at (t, y) where the derivative f(t, y) = `dy`
     /// is already known: the start and the end of every step (the first
     /// stage, and the last with FSAL), where each event is checked. It must
-    /// return what [`Problem::event`] returns there; a problem whose event
+    /// return what [`System::event`] returns there; a problem whose event
     /// is a rate of change (an extremum) can read it from `dy` instead of
     /// working out the derivative again. The default ignores `dy`.
     fn event_with_derivative(&self, index: usize, t: f64, y: &[f64; N], _dy: &[f64; N]) -> f64 {
@@ -49,7 +49,7 @@ pub trait Problem<const N: usize> {
     }
     /// Every event function and its slope at (t, y) where f(t, y) = `dy`,
     /// into `g` and `slopes` (NaN where unknown), as
-    /// [`Problem::event_with_derivative`] and [`Problem::event_slope`] give
+    /// [`System::event_with_derivative`] and [`System::event_slope`] give
     /// them one by one (the default). A problem may work out what its events
     /// share (the position's norm, say) once instead of once per event; the
     /// values must be the same.

@@ -3,14 +3,14 @@
 
 use super::dense::{Interpolant, ROWS};
 use super::events::{crossing, earliest_consistent, far_end, far_side_of_turn, find, turn_toward_far_side, EventState};
-use super::{all_finite, lin, Dense, IntegrateError, Observer, Problem, Settings, Stats, Stop, EVENT_TIME_TOLERANCE_S};
+use super::{all_finite, lin, Dense, IntegrateError, Observer, Settings, Stats, Stop, System, EVENT_TIME_TOLERANCE_S};
 use crate::roots::Bracket;
 
 /// One classical RK4 step of length `h` from (t, y) with f(t, y) = `k1`;
 /// returns the new state and its stage estimate of the Lipschitz constant
 /// along the step, ‖k3 − k2‖ / ‖(h/2)(k2 − k1)‖ in the error-weighted norm
 /// (Hairer, Nørsett & Wanner, ODE I, §IV.2: stiffness detection), 1/s.
-fn rk4_step<const N: usize, P: Problem<N>>(
+fn rk4_step<const N: usize, P: System<N>>(
     p: &P,
     t: f64,
     y: &[f64; N],
@@ -42,7 +42,7 @@ fn rk4_step<const N: usize, P: Problem<N>>(
 pub const RK4_STABILITY_LIMIT: f64 = 2.5;
 
 #[allow(clippy::too_many_arguments)]
-pub(super) fn rk4<const N: usize, P: Problem<N>>(
+pub(super) fn rk4<const N: usize, P: System<N>>(
     p: &P,
     t0: f64,
     y0: &[f64; N],
@@ -136,7 +136,7 @@ struct StepStart<'a, const N: usize, P> {
     weights: &'a [f64; N],
 }
 
-impl<const N: usize, P: Problem<N>> StepStart<'_, N, P> {
+impl<const N: usize, P: System<N>> StepStart<'_, N, P> {
     /// The RK4 sub-step of length `tau` ([`rk4_step`]).
     #[inline]
     fn sub(&self, tau: f64, stats: &mut Stats) -> ([f64; N], f64) {
@@ -151,7 +151,7 @@ impl<const N: usize, P: Problem<N>> StepStart<'_, N, P> {
 
 /// The earliest event crossed in the step of length `h` from `s`, as
 /// (index, τ), whose step-end values are in `ev.g_new`.
-fn first_event<const N: usize, P: Problem<N>>(
+fn first_event<const N: usize, P: System<N>>(
     s: &StepStart<'_, N, P>,
     ev: &EventState,
     h: f64,
@@ -188,7 +188,7 @@ fn first_event<const N: usize, P: Problem<N>>(
 
 /// Stop the solution at the event `hit` = (index, τ) found in the step of
 /// length `h` from `s` (`step`: the fixed step to continue with).
-fn stop_at_event<const N: usize, P: Problem<N>>(
+fn stop_at_event<const N: usize, P: System<N>>(
     s: &StepStart<'_, N, P>,
     ev: &EventState,
     (index, tau): (usize, f64),
@@ -248,7 +248,7 @@ fn stop_at_event<const N: usize, P: Problem<N>>(
 /// the crossing, within [`EVENT_TIME_TOLERANCE_S`]. The end values are
 /// evaluated afresh (g(0) uncounted, g(h) by a full re-step), as they always were.
 #[allow(clippy::too_many_arguments)]
-fn rk4_locate<const N: usize, P: Problem<N>>(
+fn rk4_locate<const N: usize, P: System<N>>(
     p: &P,
     index: usize,
     rising: bool,

@@ -22,7 +22,7 @@
 //! | `batch.rs` | [`run`], [`Variants`], [`Grid`], [`MonteCarlo`], [`CampaignRow`], [`shard`] |
 //! | `batch/paths.rs` | [`FieldPath`]: vehicle-file key paths → typed setters |
 //! | `batch/dispersion.rs` | the dispersions file, distributions, the counter-based stream |
-//! | `batch/stats.rs` | [`Summary`]: Welford mean/std, percentiles in flat memory |
+//! | `batch/stats.rs` | [`Statistics`]: Welford mean/std, percentiles in flat memory |
 //!
 //! **Units:** SI, except a field's value, which is in the unit its key names.
 
@@ -32,7 +32,7 @@ mod stats;
 
 pub use dispersion::{load_dispersions, uniform, Dispersion, Distribution, MAX_DISPERSIONS, MAX_TRUNCATED_TRIES};
 pub use paths::{FieldPath, PathError};
-pub use stats::{Summary, RELATIVE_ACCURACY, ZERO_BAND};
+pub use stats::{Statistics, RELATIVE_ACCURACY, ZERO_BAND};
 
 use crate::flight::{self, Discard, Flight, FlightError, Outcome};
 use crate::mission::{Guidance, Mission, MissionError, Options};

@@ -2,12 +2,12 @@
 //! acceleration, with the initial tilt found by the core's root finder so
 //! that the path turns horizontal exactly at local circular speed. The
 //! circular-speed stop is this study's own event, added by a wrapper
-//! [`Problem`] around the flight's [`Segment`].
+//! [`System`] around the flight's [`Segment`].
 
 use super::ExperimentError;
 use crate::dynamics::{position, velocity, EventKind, Propulsion, Segment, State, IDEAL, STATE_LEN};
 use crate::guidance::Steer;
-use crate::integrate::{self, Direction, Method, Problem, Settings, Stats};
+use crate::integrate::{self, Direction, Method, Settings, Stats, System};
 use crate::roots::{self, Bracket, RootError};
 use crate::Vec3;
 use serde::Serialize;
@@ -58,7 +58,7 @@ struct StopAtCircularSpeed<'s, 'a> {
     segment: &'s Segment<'a>,
 }
 
-impl Problem<STATE_LEN> for StopAtCircularSpeed<'_, '_> {
+impl System<STATE_LEN> for StopAtCircularSpeed<'_, '_> {
     #[inline]
     fn rhs(&self, t: f64, y: &State, dy: &mut State) {
         self.segment.rhs(t, y, dy);
@@ -130,7 +130,7 @@ pub fn gravity_turn(mu: f64, r0: f64, w_s: f64, rtol: f64) -> Result<GravityTurn
         }
         Ok(value(&shot))
     };
-    let rules = roots::Settings {
+    let rules = roots::IllinoisSettings {
         x_tolerance: 0.0,
         x_relative_tolerance: 1e-15,
         f_tolerance: 1e-13,

@@ -11,7 +11,7 @@ use crate::vehicle::{Stage, Vehicle};
 /// One burn phase: a time interval at full throttle with a fixed set of
 /// burning stages, ended by the first burnout among them.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Phase {
+pub struct BurnPhase {
     /// Readable name: the burning stages joined by " + " ("boosters + core").
     pub name: String,
     /// Names of the stages burning in this phase.
@@ -69,7 +69,7 @@ pub struct Available {
 
 impl Available {
     /// The sums over `phases`.
-    pub(super) fn of(phases: &[Phase]) -> Available {
+    pub(super) fn of(phases: &[BurnPhase]) -> Available {
         Available {
             dv_vacuum_m_s: phases.iter().map(|p| p.dv_vacuum_m_s).sum(),
             dv_sea_level_m_s: phases.iter().map(|p| p.dv_sea_level_m_s).sum(),
@@ -94,7 +94,7 @@ pub(super) fn flows(stages: &[&Stage], p_pa: f64, p_sl_pa: f64) -> Vec<MassFlow>
 /// The burn phases at full throttle: the staging walk from the pad
 /// ([`staging::burns`]) with each phase's exhaust velocities, thrusts and Δv
 /// at vacuum and at the body's surface pressure `p_sl`.
-pub(super) fn burn_phases(vehicle: &Vehicle, surface_gravity: f64, p_sl: f64) -> Result<Vec<Phase>> {
+pub(super) fn burn_phases(vehicle: &Vehicle, surface_gravity: f64, p_sl: f64) -> Result<Vec<BurnPhase>> {
     let n = vehicle.stages.len();
     let mut phases = Vec::new();
     let mut walk = staging::burns(vehicle, &staging::pad_state(vehicle));
@@ -122,7 +122,7 @@ pub(super) fn burn_phases(vehicle: &Vehicle, surface_gravity: f64, p_sl: f64) ->
             dropped_mass += vehicle.stages[i].dry_mass_kg;
         }
         let weight = m0 * surface_gravity;
-        phases.push(Phase {
+        phases.push(BurnPhase {
             name: stages.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(" + "),
             stages: stages.iter().map(|s| s.name.clone()).collect(),
             start_time_s: burn.start_s,

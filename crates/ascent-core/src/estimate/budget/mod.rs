@@ -6,7 +6,7 @@
 //! [`budget`] answers four questions for one vehicle and one mission:
 //!
 //! 1. **What the vehicle has.** The staging sequence is walked at full
-//!    throttle in time order ([`Phase`], the walk of [`crate::staging`] from
+//!    throttle in time order ([`BurnPhase`], the walk of [`crate::staging`] from
 //!    the pad): a burn group (a run of
 //!    `burns_with_next` stages and the stage after them) burns until the
 //!    first of its stages is empty; that ends a phase; burnt-out stages are
@@ -101,7 +101,7 @@
 //!
 //! # Where each question lives
 //!
-//! `available.rs` what the vehicle has ([`Phase`], [`Available`]);
+//! `available.rs` what the vehicle has ([`BurnPhase`], [`Available`]);
 //! `required.rs` what the target needs ([`LiftOff`], [`Required`] and its
 //! parts); `payload.rs` the largest payload ([`MaxPayload`]); `split.rs` the
 //! S2-5.30 split ([`Staging`], [`split_for_dv`]). The inputs are checked by
@@ -127,7 +127,7 @@ mod split;
 #[cfg(test)]
 mod test_support;
 
-pub use available::{Available, Phase};
+pub use available::{Available, BurnPhase};
 pub use payload::MaxPayload;
 pub use required::{DragEstimate, FiniteThrustBurn, ImpulsiveBurn, LiftOff, Required, RotationEstimate, Transfer};
 pub use split::{split_for_dv, DvSplit, SplitRow, Staging, StagingRow};
@@ -195,7 +195,7 @@ pub struct Budget {
     /// Target apoapsis altitude, m.
     pub target_apoapsis_altitude_m: f64,
     /// The burn phases in time order.
-    pub phases: Vec<Phase>,
+    pub phases: Vec<BurnPhase>,
     /// Their sums.
     pub available: Available,
     /// The state on the pad, W_s.
@@ -272,7 +272,7 @@ pub fn budget(vehicle: &Vehicle, mission: &Mission, options: &BudgetOptions) -> 
 
 /// Both sides of one evaluation.
 pub(super) struct Core {
-    phases: Vec<Phase>,
+    phases: Vec<BurnPhase>,
     available: Available,
     lift_off: LiftOff,
     required: Option<Required>,

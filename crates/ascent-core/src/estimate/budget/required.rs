@@ -7,7 +7,7 @@ use serde::Serialize;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::super::{drag, finite, gravity_turn, impulsive, rotation, tsiolkovsky, Result};
-use super::available::{first_group, flows, Phase};
+use super::available::{first_group, flows, BurnPhase};
 use super::BudgetOptions;
 use crate::mission::Mission;
 use crate::vehicle::Vehicle;
@@ -349,7 +349,7 @@ fn transfer(mission: &Mission, altitude_m: f64) -> Result<Transfer> {
 
 /// The phase flying the Δv at cumulative effective Δv `d`: its name, the
 /// mass there, the phase's vacuum thrust, and whether `d` lies beyond all.
-fn state_at(phases: &[Phase], d: f64) -> (String, f64, f64, bool) {
+fn state_at(phases: &[BurnPhase], d: f64) -> (String, f64, f64, bool) {
     let mut start = 0.0;
     for p in phases {
         let end = start + p.dv_effective_m_s;
@@ -372,7 +372,7 @@ pub(super) fn required(
     mission: &Mission,
     options: &BudgetOptions,
     lift_off: &LiftOff,
-    phases: &[Phase],
+    phases: &[BurnPhase],
 ) -> Result<Required> {
     let body = &mission.body;
     let mu = body.mu_m3_s2;

@@ -237,10 +237,10 @@ mod tests {
             let opt_dv: f64 = st.stages.iter().map(|r| r.optimal_dv_m_s).sum();
             assert_relative_eq!(opt_dv, st.serial_dv_m_s, max_relative = 1e-9);
             // The optimum with the larger payload has the actual lift-off mass.
-            let design: Vec<multistage::Stage> = st
+            let design: Vec<multistage::StageDesign> = st
                 .stages
                 .iter()
-                .map(|r| multistage::Stage {
+                .map(|r| multistage::StageDesign {
                     specific_impulse_m_s: r.specific_impulse_m_s,
                     structural_parameter: r.structural_parameter,
                 })

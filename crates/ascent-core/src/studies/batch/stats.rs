@@ -10,7 +10,7 @@
 //! by their count: 10⁶ flights need no more memory than 10³. Should a
 //! quantity spread so widely that more than [`MAX_BINS`] bins fill, adjacent
 //! bins are merged in pairs (γ → γ², bin k → ⌈k/2⌉, which nests exactly) and
-//! [`Summary::relative_accuracy`] reports the coarser accuracy.
+//! [`Statistics::relative_accuracy`] reports the coarser accuracy.
 
 use std::collections::BTreeMap;
 
@@ -19,17 +19,17 @@ use std::collections::BTreeMap;
 /// within [`ZERO_BAND`] of it near zero).
 pub const RELATIVE_ACCURACY: f64 = 1e-6;
 
-/// The most histogram bins a [`Summary`] keeps (about 3 MB) before merging them in pairs.
+/// The most histogram bins a [`Statistics`] keeps (about 3 MB) before merging them in pairs.
 pub const MAX_BINS: usize = 65_536;
 
 /// Magnitudes below this are counted as exactly zero by the histogram.
 pub const ZERO_BAND: f64 = 1e-9;
 
 /// Mean, standard deviation, extremes and percentiles of a stream of numbers.
-/// Non-finite values are counted apart ([`Summary::non_finite`]) and kept out
+/// Non-finite values are counted apart ([`Statistics::non_finite`]) and kept out
 /// of every statistic.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Summary {
+pub struct Statistics {
     /// ln γ of the bins now (doubles at each merge).
     ln_gamma: f64,
     n: u64,
@@ -43,9 +43,9 @@ pub struct Summary {
     negative: BTreeMap<i32, u64>,
 }
 
-impl Default for Summary {
-    fn default() -> Summary {
-        Summary {
+impl Default for Statistics {
+    fn default() -> Statistics {
+        Statistics {
             ln_gamma: 2.0 * RELATIVE_ACCURACY.atanh(),
             n: 0,
             mean: 0.0,
@@ -69,13 +69,13 @@ fn merge(bins: &BTreeMap<i32, u64>) -> BTreeMap<i32, u64> {
     out
 }
 
-impl Summary {
+impl Statistics {
     /// An empty summary.
-    pub fn new() -> Summary {
-        Summary::default()
+    pub fn new() -> Statistics {
+        Statistics::default()
     }
 
-    /// The relative accuracy of [`Summary::percentile`] now:
+    /// The relative accuracy of [`Statistics::percentile`] now:
     /// [`RELATIVE_ACCURACY`] unless bins were merged.
     pub fn relative_accuracy(&self) -> f64 {
         (self.ln_gamma / 2.0).tanh()
@@ -207,7 +207,7 @@ mod tests {
     #[test]
     fn welford_matches_two_pass() {
         let xs: Vec<f64> = (0..1000).map(|i| 80e3 + ((i * 7919) % 1000) as f64 * 0.37).collect();
-        let mut s = Summary::new();
+        let mut s = Statistics::new();
         xs.iter().for_each(|&x| s.push(x));
         let mean = xs.iter().sum::<f64>() / xs.len() as f64;
         let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (xs.len() - 1) as f64;
@@ -219,7 +219,7 @@ mod tests {
     fn percentiles_are_within_the_stated_accuracy() {
         let mut xs: Vec<f64> = (0..5000).map(|i| ((i * 104_729) % 5000) as f64 - 1234.5).collect();
         xs.push(0.0);
-        let mut s = Summary::new();
+        let mut s = Statistics::new();
         xs.iter().for_each(|&x| s.push(x));
         xs.sort_by(f64::total_cmp);
         for p in [1.0, 5.0, 50.0, 95.0, 99.0, 100.0] {
@@ -237,7 +237,7 @@ mod tests {
     #[test]
     fn a_wide_spread_merges_bins_and_reports_the_coarser_accuracy() {
         let mut xs: Vec<f64> = (0..200_000).map(|i| 1.0001f64.powi(i) * if i % 3 == 0 { -1.0 } else { 1.0 }).collect();
-        let mut s = Summary::new();
+        let mut s = Statistics::new();
         xs.iter().for_each(|&x| s.push(x));
         assert!(s.bins() <= MAX_BINS);
         let a = s.relative_accuracy();

@@ -111,7 +111,7 @@ pub fn payload_for_dv(v: &Vehicle, dv_m_s: f64) -> Option<f64> {
     if fb < 0.0 || p <= 0.0 {
         return None;
     }
-    let settings = roots::Settings { x_tolerance: 1e-6 * p.max(1.0), ..roots::Settings::default() };
+    let settings = roots::IllinoisSettings { x_tolerance: 1e-6 * p.max(1.0), ..roots::IllinoisSettings::default() };
     let root = roots::illinois(f, |y| y < 0.0, Bracket { a: 0.0, fa: -dv_m_s, b: p, fb }, &settings).ok()?;
     // The root lies in the final bracket; its upper end buys at least dv.
     Some(root.bracket.b)

@@ -169,11 +169,11 @@ impl Space {
     }
 
     /// The parameters reported for values `x`.
-    pub(super) fn parameters(&self, x: &[f64]) -> Vec<Parameter> {
+    pub(super) fn parameters(&self, x: &[f64]) -> Vec<TunedParameter> {
         self.axes
             .iter()
             .zip(x)
-            .map(|(a, &v)| Parameter { name: a.name.clone(), value: v, lower: a.lower, upper: a.upper })
+            .map(|(a, &v)| TunedParameter { name: a.name.clone(), value: v, lower: a.lower, upper: a.upper })
             .collect()
     }
 }

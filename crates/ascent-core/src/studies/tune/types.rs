@@ -83,7 +83,7 @@ impl TuneOptions {
 
 /// One tuned parameter: its vehicle-file key, value and the range searched.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Parameter {
+pub struct TunedParameter {
     /// The key under `[mission.guidance]` (`tau_s`, `kick_angle_deg`,
     /// `points[2].pitch_deg`, …), in its unit.
     pub name: String,
@@ -154,7 +154,7 @@ pub struct Bounds {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Tuning {
     /// The tuned parameters.
-    pub parameters: Vec<Parameter>,
+    pub parameters: Vec<TunedParameter>,
     /// Refinement iterations (golden-section or Nelder–Mead steps).
     pub iterations: u32,
     /// Flights flown, scan and refinement.
