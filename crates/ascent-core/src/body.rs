@@ -117,6 +117,16 @@ impl Body {
     /// Earth: μ = 3.986004418·10¹⁴ (WGS-84/EGM96), equatorial radius 6 378 137 m,
     /// rotation 7.292115·10⁻⁵ rad/s, the U.S. Standard Atmosphere 1976
     /// ([`Atmosphere::Us1976`], vacuum above 121.92 km).
+    ///
+    /// ```
+    /// use ascent_core::body::{Body, PRESETS};
+    /// let earth = Body::earth();
+    /// assert!((earth.surface_gravity() - 9.80).abs() < 0.01);
+    /// assert_eq!(Body::kerbin().radius_m, 600_000.0);
+    /// for name in PRESETS {
+    ///     assert_eq!(Body::preset(name).map(|b| b.name), Some(name.to_string()));
+    /// }
+    /// ```
     pub fn earth() -> Body {
         Body { name: "earth".into(), atmosphere: Atmosphere::US1976, ..Body::earth_exponential() }
     }

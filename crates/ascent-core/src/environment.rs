@@ -22,6 +22,20 @@ use crate::Vec3;
 ///
 /// Queried on the hot path (every right-hand-side evaluation): the
 /// implementations are small, `Copy`-able values dispatched statically.
+///
+/// ```
+/// use ascent_core::body::Body;
+/// use ascent_core::environment::{CoRotating, Environment};
+/// use ascent_core::Vec3;
+/// let earth = Body::earth();
+/// let env = CoRotating::of(&earth);
+/// let pad = Vec3::new(earth.radius_m, 0.0, 0.0); // on the equator
+/// assert!((env.air(&pad, 0.0, 0.0).density_kg_m3 - 1.225).abs() < 1e-3);
+/// // The air turns with the Earth: about 465 m/s eastward at the equator.
+/// let wind = env.air_velocity(&pad, 0.0);
+/// assert!((wind.y - earth.rotation_rate_rad_s * earth.radius_m).abs() < 1e-9 && wind.x == 0.0);
+/// assert!((wind.y - 465.1).abs() < 0.5);
+/// ```
 pub trait Environment {
     /// The state of the air at position `r` and time `t`; `altitude_m` is
     /// |r| − R, worked out once by the caller.

@@ -15,6 +15,15 @@ use crate::Vec3;
 ///
 /// Queried on the hot path (every right-hand-side evaluation): the
 /// implementations are small `Copy` values dispatched statically.
+///
+/// ```
+/// use ascent_core::gravity::{Gravity, InverseSquare};
+/// use ascent_core::Vec3;
+/// let g = InverseSquare { mu_m3_s2: 3.986_004_418e14 };
+/// let r = Vec3::new(6.371e6, 0.0, 0.0);
+/// let a = g.acceleration(&r, 1.0 / r.norm());
+/// assert!((a.x + 9.820).abs() < 1e-3 && a.y == 0.0 && a.z == 0.0); // toward the centre
+/// ```
 pub trait Gravity {
     /// The central term's gravitational parameter μ, m³/s².
     fn mu(&self) -> f64;

@@ -13,8 +13,10 @@
 //! use ascent_core::{file, flight, mission::Options};
 //! let f = file::load_str(file::ZMAP_TOML)?;          // the seed's vehicle
 //! let flight = flight::simulate(&f.vehicle, &f.mission, &Options::default())?;
-//! println!("{:?}: periapsis {:.0} m", flight.outcome,
-//!          flight.final_orbit.unwrap().periapsis_altitude_m);
+//! let orbit = flight.final_orbit.expect("the seed's vehicle reaches orbit");
+//! assert_eq!(flight.outcome, flight::Outcome::Orbit);
+//! assert!(orbit.periapsis_altitude_m > 70e3); // above Kerbin's air
+//! println!("{:?}: periapsis {:.0} m", flight.outcome, orbit.periapsis_altitude_m);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![deny(missing_docs)]

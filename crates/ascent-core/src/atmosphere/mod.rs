@@ -149,6 +149,16 @@ impl Atmosphere {
 
     /// Density, pressure, temperature and speed of sound at `altitude_m`;
     /// all zero above the top and for vacuum.
+    ///
+    /// ```
+    /// use ascent_core::atmosphere::Atmosphere;
+    /// let sea = Atmosphere::US1976.air(0.0);
+    /// assert!((sea.pressure_pa - 101_325.0).abs() < 1.0);
+    /// assert!((sea.temperature_k - 288.15).abs() < 1e-6);
+    /// assert!((sea.speed_of_sound_m_s - 340.29).abs() < 0.01);
+    /// assert!(Atmosphere::US1976.air(11_000.0).density_kg_m3 < 0.4 * sea.density_kg_m3);
+    /// assert_eq!(Atmosphere::Vacuum.air(0.0).density_kg_m3, 0.0);
+    /// ```
     #[inline]
     pub fn air(&self, altitude_m: f64) -> Air {
         match *self {

@@ -73,6 +73,15 @@ pub fn scale_height_molecular(temperature_k: f64, molecule_mass_kg: f64, gravity
 ///
 /// Errors: `CannotLiftOff` for W_s ≤ 1; negative C_x; non-positive mass,
 /// area, ρ0, g or H; non-finite inputs or result.
+///
+/// ```
+/// use ascent_core::estimate::drag::drag_loss;
+/// let q = drag_loss(1.5, 0.3, 10_000.0, 1.0, 1.225, 9.81, 8500.0)?;
+/// let expected = (1.5 - 1.0) * (0.3 / 10_000.0) * 1.0 * 1.225 * 9.81 * 8500.0f64.powi(2);
+/// assert!((q - expected).abs() < 1e-12 * expected);
+/// assert!(drag_loss(1.0, 0.3, 10_000.0, 1.0, 1.225, 9.81, 8500.0).is_err()); // W_s = 1: no lift-off
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn drag_loss(
     w_s: f64,
     c_x: f64,

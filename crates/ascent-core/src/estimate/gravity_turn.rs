@@ -135,6 +135,18 @@ pub struct GravityTurnEstimate {
 ///
 /// Errors: `CannotLiftOff` for W_s ≤ 1; non-positive or non-finite inputs;
 /// negative Q_a.
+///
+/// ```
+/// use ascent_core::estimate::gravity_turn::{ballistic_efficiency_bounds, gravity_turn_circular, start_overload};
+/// let (mu, r0) = (3.5316e12, 600_000.0); // Kerbin
+/// let w_s = start_overload(15.0, mu, r0)?; // 15 m/s² of thrust at lift-off
+/// assert!((w_s - 15.0 / (mu / (r0 * r0))).abs() < 1e-12);
+/// let turn = gravity_turn_circular(mu, r0, w_s, 0.0)?;
+/// let (lo, hi) = ballistic_efficiency_bounds(w_s)?;
+/// assert!(lo <= turn.eta_b && turn.eta_b <= hi);
+/// assert!(turn.v_ch_m_s > turn.circular_speed_m_s); // the turn costs more than orbital speed
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn gravity_turn_circular(mu: f64, r0_m: f64, w_s: f64, drag_loss_m2_s2: f64) -> Result<GravityTurnEstimate> {
     positive("gravitational parameter", mu)?;
     positive("body radius", r0_m)?;

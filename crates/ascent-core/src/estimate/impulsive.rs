@@ -89,6 +89,18 @@ pub struct Hohmann {
 /// Units: `mu` m³/s², radii m; fields as suffixed.
 ///
 /// Errors: non-positive or non-finite inputs.
+///
+/// ```
+/// use ascent_core::estimate::impulsive::hohmann;
+/// let (mu, r1, r2) = (3.986_004_418e14, 6.678e6, 4.2164e7); // LEO to GEO
+/// let h = hohmann(mu, r1, r2)?;
+/// let a: f64 = (r1 + r2) / 2.0;
+/// let v = |r: f64| (mu * (2.0 / r - 1.0 / a)).sqrt(); // vis-viva on the transfer
+/// let dv = (v(r1) - (mu / r1).sqrt()) + ((mu / r2).sqrt() - v(r2));
+/// assert!((h.dv_total_m_s - dv).abs() < 1e-6 && (h.dv_total_m_s - 3893.0).abs() < 5.0);
+/// assert!((h.transfer_time_s - std::f64::consts::PI * (a.powi(3) / mu).sqrt()).abs() < 1e-6);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn hohmann(mu: f64, r1_m: f64, r2_m: f64) -> Result<Hohmann> {
     positive("gravitational parameter", mu)?;
     positive("departure radius", r1_m)?;

@@ -276,6 +276,18 @@ pub fn masses_for_split(stages: &[StageDesign], dv_split_m_s: &[f64], payload_ma
 /// Errors: empty list, bad stage parameters, negative or non-finite ΔV,
 /// non-positive payload, `BeyondLimit` when ΔV ≥ Σ I_n·ln s_n, `NonFinite`
 /// if the masses overflow extremely close to the limit.
+///
+/// ```
+/// use ascent_core::estimate::multistage::{optimal_split, StageDesign};
+/// let stages = [StageDesign { specific_impulse_m_s: 3000.0, structural_parameter: 10.0 }; 2];
+/// let s = optimal_split(&stages, 6000.0, 1000.0)?;
+/// // Two equal stages share the Δv equally.
+/// for st in &s.vehicle.stages {
+///     assert!((st.dv_m_s - 3000.0).abs() < 1e-6);
+/// }
+/// assert!((s.vehicle.total_dv_m_s - 6000.0).abs() < 1e-6 && s.vehicle.lift_off_mass_kg > 1000.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn optimal_split(stages: &[StageDesign], total_dv_m_s: f64, payload_mass_kg: f64) -> Result<OptimalSplit> {
     let limit = vehicle_limit(stages)?;
     non_negative("total delta-v", total_dv_m_s)?;

@@ -124,6 +124,19 @@ pub fn launch_azimuth(inclination_rad: f64, latitude_rad: f64) -> Result<f64> {
 ///
 /// Errors: non-positive V_P, negative V_r, non-finite inputs, i outside
 /// [0, π], |φ| ≥ π/2, `InclinationUnreachable` when i < |φ| or i > π − |φ|.
+///
+/// ```
+/// use ascent_core::estimate::rotation::{launch_azimuth, rotation_correction, surface_rotation_speed};
+/// let v_r = surface_rotation_speed(7.292_115e-5, 6.378_137e6, 0.0)?; // Earth's equator
+/// assert!((v_r - 465.1).abs() < 0.1);
+/// // Due east from the equator the surface's speed is saved in full.
+/// let saving = rotation_correction(7800.0, v_r, 0.0, 0.0)?;
+/// assert!((saving + v_r).abs() < 1e-9);
+/// // From 28.5° N into 28.5°: due east.
+/// let az = launch_azimuth(28.5f64.to_radians(), 28.5f64.to_radians())?;
+/// assert!((az - std::f64::consts::FRAC_PI_2).abs() < 1e-7);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn rotation_correction(v_p_m_s: f64, v_r_equator_m_s: f64, latitude_rad: f64, inclination_rad: f64) -> Result<f64> {
     positive("pericentre speed", v_p_m_s)?;
     non_negative("surface rotation speed", v_r_equator_m_s)?;

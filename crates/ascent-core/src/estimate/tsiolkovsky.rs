@@ -18,6 +18,15 @@ const MAX_EXP_ARG: f64 = 709.782_712_893_384;
 /// Units: exhaust velocity m/s, masses kg, result m/s.
 ///
 /// Errors: non-positive or non-finite inputs, or `m_start_kg < m_final_kg`.
+///
+/// ```
+/// use ascent_core::estimate::tsiolkovsky::delta_v;
+/// // A mass ratio of e gives one exhaust velocity.
+/// let dv = delta_v(3000.0, std::f64::consts::E * 1000.0, 1000.0)?;
+/// assert!((dv - 3000.0).abs() < 1e-9);
+/// assert!(delta_v(3000.0, 1000.0, 2000.0).is_err()); // final mass above start
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn delta_v(exhaust_velocity_m_s: f64, m_start_kg: f64, m_final_kg: f64) -> Result<f64> {
     positive("exhaust velocity", exhaust_velocity_m_s)?;
     positive("start mass", m_start_kg)?;

@@ -130,6 +130,18 @@ pub struct Summary {
 
 impl Summary {
     /// The summary of `f`, with the telemetry's highlights `h`.
+    ///
+    /// ```
+    /// use ascent_core::file;
+    /// use ascent_core::flight::{self, Highlights, Summary};
+    /// let z = file::load_str(file::ZMAP_TOML)?;
+    /// let f = flight::simulate(&z.vehicle, &z.mission, &Default::default())?;
+    /// let s = Summary::new(&f, &Highlights::of(&f.samples));
+    /// assert!(s.reasons.is_empty()); // it reached orbit: nothing to explain
+    /// assert!(s.against_target.is_some() && s.propellant_left_kg >= 0.0);
+    /// assert!(s.highest_point.unwrap().altitude_m > 70e3);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn new(f: &Flight, h: &Highlights) -> Summary {
         let against_target = match (&f.final_orbit, f.outcome) {
             (Some(o), Outcome::Orbit) if o.specific_energy_j_kg < 0.0 => Some(TargetMiss {

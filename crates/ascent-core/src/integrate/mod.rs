@@ -82,6 +82,30 @@ fn all_finite<const N: usize>(y: &[f64; N]) -> bool {
 /// first event or at `t_end`. `observer` sees every accepted step's
 /// interpolant (up to the stop), e.g. to record samples; see
 /// [`solve_observed`] for an observer that needs only some steps.
+///
+/// ```
+/// use ascent_core::integrate::{self, Dense, Method, Settings, Stats, System};
+/// struct Decay; // y' = −y
+/// impl System<1> for Decay {
+///     fn rhs(&self, _t: f64, y: &[f64; 1], dy: &mut [f64; 1]) {
+///         dy[0] = -y[0];
+///     }
+/// }
+/// let settings = Settings {
+///     method: Method::DormandPrince45,
+///     rtol: 1e-10,
+///     atol: [1e-12],
+///     max_step_s: 1.0,
+///     initial_step_s: 0.0,
+///     max_steps: 10_000,
+/// };
+/// let (mut stats, mut steps) = (Stats::default(), 0);
+/// let stop = integrate::solve(&Decay, 0.0, &[1.0], 1.0, &settings, &mut stats, &mut |_: &Dense<1>| steps += 1)?;
+/// assert_eq!((stop.t, stop.event), (1.0, None));
+/// assert!((stop.y[0] - (-1.0f64).exp()).abs() < 1e-9);
+/// assert!(steps > 0 && stats.accepted_steps == steps);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn solve<const N: usize, P: System<N>>(
     problem: &P,
     t0: f64,
@@ -97,6 +121,37 @@ pub fn solve<const N: usize, P: System<N>>(
 
 /// [`solve`] with an [`Observer`], which may decline steps it does not need
 /// ([`Unobserved`] declines all).
+///
+/// ```
+/// use ascent_core::integrate::{self, Direction, Method, Settings, Stats, System, Unobserved};
+/// struct Fall; // height and speed of a stone dropped from 100 m; stops at the ground
+/// impl System<2> for Fall {
+///     fn rhs(&self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+///         *dy = [y[1], -9.81];
+///     }
+///     fn event_count(&self) -> usize {
+///         1
+///     }
+///     fn event(&self, _: usize, _t: f64, y: &[f64; 2]) -> f64 {
+///         y[0]
+///     }
+///     fn event_direction(&self, _: usize) -> Direction {
+///         Direction::Falling
+///     }
+/// }
+/// let settings = Settings {
+///     method: Method::DormandPrince853,
+///     rtol: 1e-10,
+///     atol: [1e-10; 2],
+///     max_step_s: 10.0,
+///     initial_step_s: 0.0,
+///     max_steps: 10_000,
+/// };
+/// let stop = integrate::solve_observed(&Fall, 0.0, &[100.0, 0.0], 60.0, &settings, &mut Stats::default(), &mut Unobserved)?;
+/// assert_eq!(stop.event, Some(0));
+/// assert!((stop.t - (2.0 * 100.0 / 9.81f64).sqrt()).abs() < 1e-8);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn solve_observed<const N: usize, P: System<N>>(
     problem: &P,
     t0: f64,

@@ -110,6 +110,16 @@ pub(super) fn radius_on_conic(p: f64, e: f64, cos_true_anomaly: f64) -> f64 {
 /// A Keplerian conic given by its pericentre P and eccentricity ε
 /// (S2-2.25, 2.26); ellipse for ε < 1, parabola for ε = 1, hyperbola for
 /// ε > 1. Always valid once constructed.
+///
+/// ```
+/// use ascent_core::orbit::Conic;
+/// let gto = Conic::from_apsides(6.678e6, 4.2164e7)?; // pericentre and apocentre radii, m
+/// assert!((gto.semi_major_axis_m() - 2.4421e7).abs() < 1e-3);
+/// assert!((gto.eccentricity() - 35.486 / 48.842).abs() < 1e-9);
+/// assert!((gto.radius_at(std::f64::consts::PI)? - 4.2164e7).abs() < 1e-3);
+/// assert!(Conic::from_apsides(7.0e6, 6.0e6).is_err()); // apocentre below pericentre
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Conic {
     pericentre_m: f64,

@@ -82,6 +82,18 @@ fn eccentricity_from_energy(energy: f64, h: f64, mu: f64) -> f64 {
 
 impl Elements {
     /// Elements of position `r` and velocity `v` about a body of parameter `mu`.
+    ///
+    /// ```
+    /// use ascent_core::{orbit::Elements, Vec3};
+    /// let mu = 3.986_004_418e14;
+    /// let r = Vec3::new(7.0e6, 0.0, 0.0);
+    /// let v = Vec3::new(0.0, (mu / 7.0e6_f64).sqrt(), 0.0); // the circular speed
+    /// let el = Elements::from_state(mu, &r, &v)?;
+    /// assert!(el.eccentricity < 1e-12);
+    /// assert!((el.semi_major_axis_m - 7.0e6).abs() < 1e-3);
+    /// assert!((el.period_s - 2.0 * std::f64::consts::PI * (7.0e6_f64.powi(3) / mu).sqrt()).abs() < 1e-6);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn from_state(mu: f64, r: &Vec3, v: &Vec3) -> Result<Elements, OrbitError> {
         if !(mu.is_finite() && mu > 0.0) {
             return Err(OrbitError::BadMu { mu });

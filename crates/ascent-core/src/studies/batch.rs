@@ -307,6 +307,23 @@ pub struct MonteCarlo {
 
 impl MonteCarlo {
     /// `n` flights of `dispersions` under `seed`.
+    ///
+    /// ```
+    /// use ascent_core::{file, studies::batch};
+    /// use std::ops::ControlFlow;
+    /// let z = file::load_str(file::ZMAP_TOML)?;
+    /// let text = "[[dispersion]]\nfield = \"mission.guidance.tau_s\"\nkind = \"uniform\"\nmin = -2.0\nmax = 2.0\n";
+    /// let dispersions = batch::load_dispersions(text, &z.vehicle, &z.mission)?;
+    /// let mc = batch::MonteCarlo::new(dispersions, 7, 2)?;
+    /// let mut taus = Vec::new();
+    /// let n = batch::run(&z.vehicle, &z.mission, &Default::default(), &mc, 0..2, 1, &mut |row| {
+    ///     taus.push(row.inputs[0]);
+    ///     ControlFlow::Continue(())
+    /// })?;
+    /// assert_eq!(n, 2);
+    /// assert!(taus.iter().all(|t| (t - 170.0).abs() <= 2.0) && taus[0] != taus[1]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn new(dispersions: Vec<Dispersion>, seed: u64, n: u64) -> Result<MonteCarlo, BatchError> {
         if n > MAX_FLIGHTS {
             return Err(BatchError::TooManyFlights { count: n });

@@ -228,6 +228,18 @@ pub struct Budget {
 /// altitude), and `NoConvergence` if the payload bisection fails. A vehicle
 /// that cannot lift off is not an error: `required`, the margins and the
 /// maximum payload are `None` with notes.
+///
+/// ```
+/// use ascent_core::{estimate::budget, file};
+/// let z = file::load_str(file::ZMAP_TOML)?;
+/// let b = budget::budget(&z.vehicle, &z.mission, &Default::default())?;
+/// // The seed's vehicle lifts off and has Δv to spare for its orbit.
+/// let margin = b.margin_m_s.expect("it lifts off");
+/// let need = b.required.as_ref().expect("it lifts off").v_ch_m_s;
+/// assert!((margin - (b.available.dv_effective_m_s - need)).abs() < 1e-9 && margin > 0.0);
+/// assert!(b.max_payload.payload_kg.unwrap() > z.vehicle.payload_kg);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn budget(vehicle: &Vehicle, mission: &Mission, options: &BudgetOptions) -> Result<Budget> {
     vehicle.validate()?;
     mission.validate_for_estimate()?;

@@ -71,6 +71,16 @@ fn merge(bins: &BTreeMap<i32, u64>) -> BTreeMap<i32, u64> {
 
 impl Statistics {
     /// An empty summary.
+    ///
+    /// ```
+    /// use ascent_core::studies::batch::Statistics;
+    /// let mut s = Statistics::new();
+    /// for x in [1.0, 2.0, 3.0, 4.0, f64::NAN] {
+    ///     s.push(x);
+    /// }
+    /// assert_eq!((s.count(), s.non_finite()), (4, 1));
+    /// assert!((s.mean() - 2.5).abs() < 1e-12 && s.min() == 1.0 && s.max() == 4.0);
+    /// ```
     pub fn new() -> Statistics {
         Statistics::default()
     }
