@@ -61,10 +61,10 @@ struct BudgetWords<'a> {
     required: Option<RequiredWords<'a>>,
     margin_m_s: Option<f64>,
     margin_all_vacuum_m_s: Option<f64>,
-    margin_note: &'a str,
+    margin_note: String,
     max_payload: &'a MaxPayload,
     staging: &'a Option<Staging>,
-    staging_note: &'a Option<String>,
+    staging_note: Option<String>,
 }
 
 /// The core's [`Required`] with its burns worded.
@@ -79,16 +79,76 @@ struct RequiredWords<'a> {
     turn_altitude_m: f64,
     turn_circular_speed_m_s: f64,
     v_ch_turn_no_drag_m_s: f64,
-    drag: &'a DragEstimate,
+    drag: DragWords,
     v_ch_turn_m_s: f64,
     ellipse_dv1_m_s: f64,
     ellipse_dv2_m_s: f64,
-    rotation: &'a RotationEstimate,
+    rotation: RotationWords,
     transfer: &'a Option<Transfer>,
     finite_thrust: Vec<BurnWords<'a>>,
     finite_thrust_extra_m_s: f64,
     v_ch_impulsive_m_s: f64,
     v_ch_m_s: f64,
+}
+
+/// The core's [`DragEstimate`], field for field, its note worded.
+#[derive(Serialize)]
+struct DragWords {
+    applied: bool,
+    note: &'static str,
+    density_kg_m3: f64,
+    scale_height_m: Option<f64>,
+    drag_coefficient: f64,
+    reference_area_m2: f64,
+    q_a_m2_s2: f64,
+    loss_m_s: f64,
+}
+
+impl DragWords {
+    fn of(d: &DragEstimate) -> Self {
+        DragWords {
+            applied: d.applied,
+            note: super::text::drag_note_text(d.note),
+            density_kg_m3: d.density_kg_m3,
+            scale_height_m: d.scale_height_m,
+            drag_coefficient: d.drag_coefficient,
+            reference_area_m2: d.reference_area_m2,
+            q_a_m2_s2: d.q_a_m2_s2,
+            loss_m_s: d.loss_m_s,
+        }
+    }
+}
+
+/// The core's [`RotationEstimate`], field for field, its note worded.
+#[derive(Serialize)]
+struct RotationWords {
+    applied: bool,
+    note: &'static str,
+    inclination_rad: f64,
+    inclination_deg: f64,
+    inclination_given: bool,
+    latitude_deg: f64,
+    surface_speed_equator_m_s: f64,
+    surface_speed_site_m_s: f64,
+    pericentre_speed_m_s: f64,
+    correction_m_s: f64,
+}
+
+impl RotationWords {
+    fn of(r: &RotationEstimate) -> Self {
+        RotationWords {
+            applied: r.applied,
+            note: super::text::rotation_note_text(r.note),
+            inclination_rad: r.inclination_rad,
+            inclination_deg: r.inclination_deg,
+            inclination_given: r.inclination_given,
+            latitude_deg: r.latitude_deg,
+            surface_speed_equator_m_s: r.surface_speed_equator_m_s,
+            surface_speed_site_m_s: r.surface_speed_site_m_s,
+            pericentre_speed_m_s: r.pericentre_speed_m_s,
+            correction_m_s: r.correction_m_s,
+        }
+    }
 }
 
 /// One finite-thrust burn: its words first, then the core's fields.
@@ -116,10 +176,10 @@ impl<'a> BudgetWords<'a> {
             required: b.required.as_ref().map(RequiredWords::of),
             margin_m_s: b.margin_m_s,
             margin_all_vacuum_m_s: b.margin_all_vacuum_m_s,
-            margin_note: &b.margin_note,
+            margin_note: super::text::margin_note_text(b.margin_note),
             max_payload: &b.max_payload,
             staging: &b.staging,
-            staging_note: &b.staging_note,
+            staging_note: b.staging_note.as_ref().map(super::text::staging_note_text),
         }
     }
 }
@@ -136,11 +196,11 @@ impl<'a> RequiredWords<'a> {
             turn_altitude_m: r.turn_altitude_m,
             turn_circular_speed_m_s: r.turn_circular_speed_m_s,
             v_ch_turn_no_drag_m_s: r.v_ch_turn_no_drag_m_s,
-            drag: &r.drag,
+            drag: DragWords::of(&r.drag),
             v_ch_turn_m_s: r.v_ch_turn_m_s,
             ellipse_dv1_m_s: r.ellipse_dv1_m_s,
             ellipse_dv2_m_s: r.ellipse_dv2_m_s,
-            rotation: &r.rotation,
+            rotation: RotationWords::of(&r.rotation),
             transfer: &r.transfer,
             finite_thrust: r
                 .finite_thrust
@@ -279,6 +339,16 @@ mod tests {
         );
         assert_eq!(words[3], "transfer burn 2, circularise");
         ours.as_object_mut().unwrap().remove("source");
+        // The notes are the binary's words of the core's typed reasons (not serialised by the core).
+        let top = ours.as_object_mut().unwrap();
+        assert_eq!(top.remove("margin_note").unwrap(), super::super::text::margin_note_text(b.margin_note).as_str());
+        assert_eq!(top.remove("staging_note").unwrap(), serde_json::Value::Null);
+        for (part, words) in [
+            ("drag", super::super::text::drag_note_text(b.required.as_ref().unwrap().drag.note)),
+            ("rotation", super::super::text::rotation_note_text(b.required.as_ref().unwrap().rotation.note)),
+        ] {
+            assert_eq!(ours["required"][part].as_object_mut().unwrap().remove("note").unwrap(), words);
+        }
         // Field for field the core's budget, nothing missing, nothing added.
         // (Both through text: serde_json's parse of a float may differ from the value in its last digit.)
         let core: serde_json::Value = serde_json::from_str(&serde_json::to_string(&b).unwrap()).unwrap();

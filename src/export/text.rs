@@ -13,7 +13,7 @@ use std::borrow::Cow;
 use std::fmt::Write as _;
 
 mod budget;
-pub use budget::{budget, dv_split};
+pub use budget::{budget, drag_note_text, dv_split, margin_note_text, rotation_note_text, staging_note_text};
 
 /// A user string made safe for a terminal: control characters (newline,
 /// escape, ...) and the bidirectional overrides are written as Rust escapes

@@ -2,10 +2,52 @@
 //! only formatting what the core's [`Budget`] and [`DvSplit`] hold.
 
 use super::{esc, km, user_name};
-use ascent_core::estimate::budget::{Budget, DvSplit, FiniteThrustBurn, Required};
+use ascent_core::estimate::budget::{
+    Budget, DragNote, DvSplit, FiniteThrustBurn, MarginNote, Required, RotationNote, StagingNote,
+};
 use ascent_core::mission::Mission;
 use std::borrow::Cow;
 use std::fmt::Write as _;
+
+/// The words of the budget's margin note (JSON `margin_note`).
+pub fn margin_note_text(n: MarginNote) -> String {
+    match n {
+        MarginNote::AvailableMinusRequired => "available dv (first phase at the mean of sea-level and vacuum \
+                                               exhaust velocity, later phases in vacuum) minus the required V_ch"
+            .to_string(),
+        MarginNote::CannotLiftOff { w_s } => {
+            format!("the vehicle cannot lift off: W_s = {w_s:.4} <= 1 (thrust at the pad does not exceed weight)")
+        }
+    }
+}
+
+/// The words of why there is no staging comparison (JSON `staging_note`).
+pub fn staging_note_text(n: &StagingNote) -> String {
+    match n {
+        StagingNote::NoPayload => "no payload: the S2-5.30 optimum is sized for a payload > 0".to_string(),
+        StagingNote::CannotBeSized(e) => format!("the optimum cannot be sized: {e}"),
+    }
+}
+
+/// The words of the drag estimate's note (JSON `required.drag.note`).
+pub fn drag_note_text(n: DragNote) -> &'static str {
+    match n {
+        DragNote::Off => "drag off in this mission",
+        DragNote::NoAtmosphere => "no atmosphere at the pad",
+        DragNote::NoDragArea => "the vehicle has no drag area",
+        DragNote::VerticalClimb => "vertical climb through the dense layers, lift-off mass",
+    }
+}
+
+/// The words of the rotation estimate's note (JSON `required.rotation.note`).
+pub fn rotation_note_text(n: RotationNote) -> &'static str {
+    match n {
+        RotationNote::Off => "rotation off",
+        RotationNote::Pole => "launch from a pole: the surface does not move",
+        RotationNote::Saving => "a saving (prograde launch)",
+        RotationNote::Penalty => "a penalty (retrograde launch)",
+    }
+}
 
 /// A budget phase as printed: its stages' names, each cut by [`user_name`],
 /// joined by " + " (the core's `name`, whole, when it lists no stages).
@@ -321,7 +363,11 @@ fn budget_staging(s: &mut String, b: &Budget) {
             );
         }
         None => {
-            let _ = writeln!(s, "  not applicable: {}", esc(b.staging_note.as_deref().unwrap_or("-")));
+            let _ = writeln!(
+                s,
+                "  not applicable: {}",
+                esc(&b.staging_note.as_ref().map_or("-".to_string(), staging_note_text))
+            );
         }
     }
 }
@@ -366,7 +412,7 @@ fn required_text(s: &mut String, b: &Budget, r: &Required, burn_label: &dyn Fn(&
             d.scale_height_m.map_or("-".to_string(), km)
         );
     } else {
-        row(s, "drag loss", "(S2-4.27)", &signed(0.0), "m/s", &esc(&d.note));
+        row(s, "drag loss", "(S2-4.27)", &signed(0.0), "m/s", &esc(drag_note_text(d.note)));
     }
     row(
         s,
@@ -400,7 +446,7 @@ fn rotation_and_transfer(s: &mut String, r: &Required) {
             ro.surface_speed_site_m_s
         )
     } else {
-        esc(&ro.note).into_owned()
+        esc(rotation_note_text(ro.note)).into_owned()
     };
     row(
         s,

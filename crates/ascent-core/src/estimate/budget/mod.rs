@@ -120,6 +120,8 @@ use payload::max_payload;
 use required::{lift_off, required};
 use split::staging;
 
+mod notes;
+
 mod available;
 mod payload;
 mod required;
@@ -128,6 +130,7 @@ mod split;
 mod test_support;
 
 pub use available::{Available, BurnPhase};
+pub use notes::{DragNote, MarginNote, RotationNote, StagingNote};
 pub use payload::MaxPayload;
 pub use required::{DragEstimate, FiniteThrustBurn, ImpulsiveBurn, LiftOff, Required, RotationEstimate, Transfer};
 pub use split::{split_for_dv, DvSplit, SplitRow, Staging, StagingRow};
@@ -206,14 +209,17 @@ pub struct Budget {
     pub margin_m_s: Option<f64>,
     /// available.dv_vacuum_m_s − required.v_ch_m_s, m/s.
     pub margin_all_vacuum_m_s: Option<f64>,
-    /// What the margin compares, or why there is none.
-    pub margin_note: String,
+    /// What the margin compares, or why there is none (worded by the
+    /// binary; not serialised).
+    #[serde(skip)]
+    pub margin_note: MarginNote,
     /// The largest payload for a zero margin.
     pub max_payload: MaxPayload,
     /// The S2-5.30 comparison; `None` with a note when it does not apply.
     pub staging: Option<Staging>,
     /// Why there is no staging comparison (`None` when there is one).
-    pub staging_note: Option<String>,
+    #[serde(skip)]
+    pub staging_note: Option<StagingNote>,
 }
 
 /// Computes the budget of `vehicle` for `mission` (see the module docs).
@@ -247,13 +253,8 @@ pub fn budget(vehicle: &Vehicle, mission: &Mission, options: &BudgetOptions) -> 
     let core = evaluate(vehicle, mission, options)?;
     let (margin, margin_vac) = margins(&core);
     let margin_note = match &core.required {
-        Some(_) => "available dv (first phase at the mean of sea-level and vacuum exhaust velocity, \
-                    later phases in vacuum) minus the required V_ch"
-            .to_string(),
-        None => format!(
-            "the vehicle cannot lift off: W_s = {:.4} <= 1 (thrust at the pad does not exceed weight)",
-            core.lift_off.w_s
-        ),
+        Some(_) => MarginNote::AvailableMinusRequired,
+        None => MarginNote::CannotLiftOff { w_s: core.lift_off.w_s },
     };
     let max_payload = max_payload(vehicle, mission, options)?;
     let (staging, staging_note) = match staging(vehicle, mission.body.atmosphere.surface_pressure())? {

@@ -8,6 +8,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::super::{drag, finite, gravity_turn, impulsive, rotation, tsiolkovsky, Result};
 use super::available::{first_group, flows, BurnPhase};
+use super::notes::{DragNote, RotationNote};
 use super::BudgetOptions;
 use crate::mission::Mission;
 use crate::vehicle::Vehicle;
@@ -42,8 +43,9 @@ pub struct LiftOff {
 pub struct DragEstimate {
     /// Whether a drag loss was included.
     pub applied: bool,
-    /// Why (or why not).
-    pub note: String,
+    /// Why (or why not); worded by the binary, not serialised.
+    #[serde(skip)]
+    pub note: DragNote,
     /// Air density at the pad ρ0, kg/m³ (0 without atmosphere).
     pub density_kg_m3: f64,
     /// Scale height H, m (`None` without atmosphere).
@@ -63,8 +65,9 @@ pub struct DragEstimate {
 pub struct RotationEstimate {
     /// Whether the body rotates (a correction was computed).
     pub applied: bool,
-    /// What was done.
-    pub note: String,
+    /// What was done; worded by the binary, not serialised.
+    #[serde(skip)]
+    pub note: RotationNote,
     /// Orbit inclination used, rad.
     pub inclination_rad: f64,
     /// Orbit inclination used, degrees.
@@ -245,7 +248,7 @@ fn drag_estimate(vehicle: &Vehicle, mission: &Mission, lift_off: &LiftOff) -> Re
     let area = vehicle.aero.reference_area_m2;
     let mut d = DragEstimate {
         applied: false,
-        note: String::new(),
+        note: DragNote::Off,
         density_kg_m3: rho,
         scale_height_m: h,
         drag_coefficient: cx,
@@ -254,16 +257,16 @@ fn drag_estimate(vehicle: &Vehicle, mission: &Mission, lift_off: &LiftOff) -> Re
         loss_m_s: 0.0,
     };
     d.note = if !mission.drag {
-        "drag off in this mission".into()
+        DragNote::Off
     } else if h.is_none() || rho <= 0.0 {
-        "no atmosphere at the pad".into()
+        DragNote::NoAtmosphere
     } else if cx <= 0.0 || area <= 0.0 {
-        "the vehicle has no drag area".into()
+        DragNote::NoDragArea
     } else {
         d.q_a_m2_s2 =
             drag::drag_loss(lift_off.w_s, cx, lift_off.mass_kg, area, rho, lift_off.gravity_m_s2, h.unwrap_or(0.0))?;
         d.applied = true;
-        "vertical climb through the dense layers, lift-off mass".into()
+        DragNote::VerticalClimb
     };
     Ok(d)
 }
@@ -294,7 +297,7 @@ fn rotation_estimate(mission: &Mission, options: &BudgetOptions, v_p: f64) -> Re
     let site = if pole { 0.0 } else { v_r * phi.cos() };
     let mut r = RotationEstimate {
         applied: false,
-        note: String::new(),
+        note: RotationNote::Off,
         inclination_rad: inclination,
         inclination_deg: inclination.to_degrees(),
         inclination_given: given,
@@ -305,20 +308,16 @@ fn rotation_estimate(mission: &Mission, options: &BudgetOptions, v_p: f64) -> Re
         correction_m_s: 0.0,
     };
     if body.rotation_rate_rad_s == 0.0 {
-        r.note = "rotation off".into();
+        r.note = RotationNote::Off;
     } else if pole {
         r.applied = true;
-        r.note = "launch from a pole: the surface does not move".into();
+        r.note = RotationNote::Pole;
     } else {
         // A body rotating the other way is the mirror case: i -> π − i.
         let (v_r_abs, i_eff) = if v_r >= 0.0 { (v_r, inclination) } else { (-v_r, PI - inclination) };
         r.correction_m_s = rotation::rotation_correction(v_p, v_r_abs, phi, i_eff)?;
         r.applied = true;
-        r.note = if r.correction_m_s <= 0.0 {
-            "a saving (prograde launch)".into()
-        } else {
-            "a penalty (retrograde launch)".into()
-        };
+        r.note = if r.correction_m_s <= 0.0 { RotationNote::Saving } else { RotationNote::Penalty };
     }
     Ok(r)
 }
@@ -461,9 +460,10 @@ pub(super) fn required(
 
 #[cfg(test)]
 mod tests {
-    use super::ImpulsiveBurn;
+    use super::{DragNote, ImpulsiveBurn};
     use crate::body::Body;
     use crate::estimate::budget::test_support::*;
+    use crate::estimate::budget::MarginNote;
     use crate::estimate::budget::{budget, BudgetOptions};
     use crate::estimate::gravity_turn::characteristic_velocity_circular;
     use crate::estimate::{drag, impulsive, rotation, EstimateError};
@@ -485,7 +485,7 @@ mod tests {
         let v = characteristic_velocity_circular(k, r0, r.turn_radius_m, r.eta_b, 0.0).unwrap();
         assert_relative_eq!(r.v_ch_turn_m_s, v, max_relative = 1e-14);
         assert_eq!(r.rotation.correction_m_s, 0.0); // kerbin-seed: no rotation
-        assert!(!r.drag.applied && r.drag.note.contains("drag off"));
+        assert!(!r.drag.applied && r.drag.note == DragNote::Off);
         // Parts add up.
         let parts = r.v_ch_turn_m_s + r.ellipse_dv1_m_s + r.ellipse_dv2_m_s + r.rotation.correction_m_s;
         assert_relative_eq!(r.v_ch_impulsive_m_s, parts, max_relative = 1e-14);
@@ -587,7 +587,7 @@ mod tests {
         assert!(b.lift_off.w_s <= 1.0 && !b.lift_off.can_lift_off);
         assert!(b.required.is_none());
         assert!(b.margin_m_s.is_none() && b.margin_all_vacuum_m_s.is_none());
-        assert!(b.margin_note.contains("cannot lift off"));
+        assert!(matches!(b.margin_note, MarginNote::CannotLiftOff { .. }));
         assert!(b.max_payload.payload_kg.is_none());
         assert!(b.max_payload.note.contains("cannot lift off"));
         // The vehicle's own Δv is still reported, finite.

@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use super::super::{finite, multistage, non_negative, positive, tsiolkovsky, EstimateError, Result};
 use super::available::flows;
+use super::notes::StagingNote;
 use crate::vehicle::Vehicle;
 
 /// One stage of the S2-5.30 comparison.
@@ -171,9 +172,9 @@ fn actual_stages(vehicle: &Vehicle, p_sl: f64) -> Result<Vec<multistage::ActualS
 }
 
 /// `Ok(Err(note))` when the comparison does not apply.
-pub(super) fn staging(vehicle: &Vehicle, p_sl: f64) -> Result<std::result::Result<Staging, String>> {
+pub(super) fn staging(vehicle: &Vehicle, p_sl: f64) -> Result<std::result::Result<Staging, StagingNote>> {
     if vehicle.payload_kg <= 0.0 {
-        return Ok(Err("no payload: the S2-5.30 optimum is sized for a payload > 0".into()));
+        return Ok(Err(StagingNote::NoPayload));
     }
     let actual = actual_stages(vehicle, p_sl)?;
     let perf = multistage::actual_performance(&actual, vehicle.payload_kg)?;
@@ -181,7 +182,7 @@ pub(super) fn staging(vehicle: &Vehicle, p_sl: f64) -> Result<std::result::Resul
     let opt = match multistage::optimal_split(&design, perf.total_dv_m_s, vehicle.payload_kg) {
         Ok(o) => o,
         Err(e @ (EstimateError::BeyondLimit { .. } | EstimateError::NonFinite { .. })) => {
-            return Ok(Err(format!("the optimum cannot be sized: {e}")));
+            return Ok(Err(StagingNote::CannotBeSized(e)));
         }
         Err(e) => return Err(e),
     };
@@ -250,7 +251,7 @@ mod tests {
         }
         // No payload: not applicable, said so.
         let b = budget(&two_stage(0.0), &mission(Body::kerbin(), 80e3), &BudgetOptions::default()).unwrap();
-        assert!(b.staging.is_none() && b.staging_note.unwrap().contains("payload"));
+        assert!(b.staging.is_none() && b.staging_note == Some(StagingNote::NoPayload));
     }
 
     #[test]
