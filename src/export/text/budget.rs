@@ -575,3 +575,55 @@ pub fn dv_split(source: &str, vehicle: &str, d: &DvSplit) -> String {
     );
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ascent_core::estimate::EstimateError;
+
+    /// The words of every note are the strings the core wrote before its
+    /// notes were typed: `ascent budget`'s text and JSON keep them byte for byte.
+    #[test]
+    fn every_budget_note_keeps_its_old_words() {
+        assert_eq!(
+            margin_note_text(MarginNote::AvailableMinusRequired),
+            "available dv (first phase at the mean of sea-level and vacuum exhaust velocity, later phases in \
+             vacuum) minus the required V_ch"
+        );
+        assert_eq!(
+            margin_note_text(MarginNote::CannotLiftOff { w_s: 0.05704 }),
+            "the vehicle cannot lift off: W_s = 0.0570 <= 1 (thrust at the pad does not exceed weight)"
+        );
+        assert_eq!(
+            staging_note_text(&StagingNote::NoPayload),
+            "no payload: the S2-5.30 optimum is sized for a payload > 0"
+        );
+        let e = EstimateError::NonFinite { what: "x", value: f64::NAN };
+        assert_eq!(
+            staging_note_text(&StagingNote::CannotBeSized(e.clone())),
+            format!("the optimum cannot be sized: {e}")
+        );
+        let drag =
+            [DragNote::Off, DragNote::NoAtmosphere, DragNote::NoDragArea, DragNote::VerticalClimb].map(drag_note_text);
+        assert_eq!(
+            drag,
+            [
+                "drag off in this mission",
+                "no atmosphere at the pad",
+                "the vehicle has no drag area",
+                "vertical climb through the dense layers, lift-off mass"
+            ]
+        );
+        let rotation = [RotationNote::Off, RotationNote::Pole, RotationNote::Saving, RotationNote::Penalty]
+            .map(rotation_note_text);
+        assert_eq!(
+            rotation,
+            [
+                "rotation off",
+                "launch from a pole: the surface does not move",
+                "a saving (prograde launch)",
+                "a penalty (retrograde launch)"
+            ]
+        );
+    }
+}
