@@ -110,7 +110,7 @@ pub fn characteristic_velocity_circular(mu: f64, r0_m: f64, r_m: f64, eta_b: f64
 
 /// Estimate of a constant-overload gravity turn to circular speed.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct GravityTurn {
+pub struct GravityTurnEstimate {
     /// Start overload W_s (S2-4.11).
     pub w_s: f64,
     /// Ballistic efficiency η_b (S2-4.15).
@@ -135,14 +135,26 @@ pub struct GravityTurn {
 ///
 /// Errors: `CannotLiftOff` for W_s ≤ 1; non-positive or non-finite inputs;
 /// negative Q_a.
-pub fn gravity_turn_circular(mu: f64, r0_m: f64, w_s: f64, drag_loss_m2_s2: f64) -> Result<GravityTurn> {
+///
+/// ```
+/// use ascent_core::estimate::gravity_turn::{ballistic_efficiency_bounds, gravity_turn_circular, start_overload};
+/// let (mu, r0) = (3.5316e12, 600_000.0); // Kerbin
+/// let w_s = start_overload(15.0, mu, r0)?; // 15 m/s² of thrust at lift-off
+/// assert!((w_s - 15.0 / (mu / (r0 * r0))).abs() < 1e-12);
+/// let turn = gravity_turn_circular(mu, r0, w_s, 0.0)?;
+/// let (lo, hi) = ballistic_efficiency_bounds(w_s)?;
+/// assert!(lo <= turn.eta_b && turn.eta_b <= hi);
+/// assert!(turn.v_ch_m_s > turn.circular_speed_m_s); // the turn costs more than orbital speed
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn gravity_turn_circular(mu: f64, r0_m: f64, w_s: f64, drag_loss_m2_s2: f64) -> Result<GravityTurnEstimate> {
     positive("gravitational parameter", mu)?;
     positive("body radius", r0_m)?;
     let eta_b = ballistic_efficiency(w_s)?;
     let radius_ratio = turn_radius_ratio(w_s)?;
     let radius_m = finite("turn radius", radius_ratio * r0_m)?;
     let v_ch_m_s = characteristic_velocity_circular(mu, r0_m, radius_m, eta_b, drag_loss_m2_s2)?;
-    Ok(GravityTurn {
+    Ok(GravityTurnEstimate {
         w_s,
         eta_b,
         radius_ratio,
@@ -157,7 +169,7 @@ pub fn gravity_turn_circular(mu: f64, r0_m: f64, w_s: f64, drag_loss_m2_s2: f64)
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EllipticLaunch {
     /// The underlying gravity turn to circular speed at radius R.
-    pub turn: GravityTurn,
+    pub turn: GravityTurnEstimate,
     /// Pericentre of the target orbit, m.
     pub pericentre_m: f64,
     /// Apocentre of the target orbit, m.

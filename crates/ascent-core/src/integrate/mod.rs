@@ -20,13 +20,13 @@
 //! of event functions.
 //!
 //! This file holds [`solve`] and the event-time tolerance; the interface a
-//! caller implements ([`Problem`], [`Observer`]) is in `problem.rs`, what
+//! caller implements ([`System`], [`Observer`]) is in `problem.rs`, what
 //! goes in and comes out ([`Method`], [`Settings`], [`Stats`], [`Stop`],
 //! [`IntegrateError`]) in `settings.rs`, the interpolant [`Dense`] in
 //! `dense.rs`, the one adaptive driver in `embedded.rs`.
 //!
 //! States are fixed-size arrays `[f64; N]`; the only allocation is the event
-//! bookkeeping, sized once per [`solve`] call from [`Problem::event_count`].
+//! bookkeeping, sized once per [`solve`] call from [`System::event_count`].
 
 mod control;
 mod dense;
@@ -40,7 +40,7 @@ mod rk4;
 mod settings;
 
 pub use dense::Dense;
-pub use problem::{Direction, Observer, Problem, Unobserved};
+pub use problem::{Direction, Observer, System, Unobserved};
 pub use rk4::RK4_STABILITY_LIMIT;
 pub use settings::{IntegrateError, Method, Settings, Stats, Stop};
 
@@ -82,7 +82,31 @@ fn all_finite<const N: usize>(y: &[f64; N]) -> bool {
 /// first event or at `t_end`. `observer` sees every accepted step's
 /// interpolant (up to the stop), e.g. to record samples; see
 /// [`solve_observed`] for an observer that needs only some steps.
-pub fn solve<const N: usize, P: Problem<N>>(
+///
+/// ```
+/// use ascent_core::integrate::{self, Dense, Method, Settings, Stats, System};
+/// struct Decay; // y' = −y
+/// impl System<1> for Decay {
+///     fn rhs(&self, _t: f64, y: &[f64; 1], dy: &mut [f64; 1]) {
+///         dy[0] = -y[0];
+///     }
+/// }
+/// let settings = Settings {
+///     method: Method::DormandPrince45,
+///     rtol: 1e-10,
+///     atol: [1e-12],
+///     max_step_s: 1.0,
+///     initial_step_s: 0.0,
+///     max_steps: 10_000,
+/// };
+/// let (mut stats, mut steps) = (Stats::default(), 0);
+/// let stop = integrate::solve(&Decay, 0.0, &[1.0], 1.0, &settings, &mut stats, &mut |_: &Dense<1>| steps += 1)?;
+/// assert_eq!((stop.t, stop.event), (1.0, None));
+/// assert!((stop.y[0] - (-1.0f64).exp()).abs() < 1e-9);
+/// assert!(steps > 0 && stats.accepted_steps == steps);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn solve<const N: usize, P: System<N>>(
     problem: &P,
     t0: f64,
     y0: &[f64; N],
@@ -97,7 +121,38 @@ pub fn solve<const N: usize, P: Problem<N>>(
 
 /// [`solve`] with an [`Observer`], which may decline steps it does not need
 /// ([`Unobserved`] declines all).
-pub fn solve_observed<const N: usize, P: Problem<N>>(
+///
+/// ```
+/// use ascent_core::integrate::{self, Direction, Method, Settings, Stats, System, Unobserved};
+/// struct Fall; // height and speed of a stone dropped from 100 m; stops at the ground
+/// impl System<2> for Fall {
+///     fn rhs(&self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+///         *dy = [y[1], -9.81];
+///     }
+///     fn event_count(&self) -> usize {
+///         1
+///     }
+///     fn event(&self, _: usize, _t: f64, y: &[f64; 2]) -> f64 {
+///         y[0]
+///     }
+///     fn event_direction(&self, _: usize) -> Direction {
+///         Direction::Falling
+///     }
+/// }
+/// let settings = Settings {
+///     method: Method::DormandPrince853,
+///     rtol: 1e-10,
+///     atol: [1e-10; 2],
+///     max_step_s: 10.0,
+///     initial_step_s: 0.0,
+///     max_steps: 10_000,
+/// };
+/// let stop = integrate::solve_observed(&Fall, 0.0, &[100.0, 0.0], 60.0, &settings, &mut Stats::default(), &mut Unobserved)?;
+/// assert_eq!(stop.event, Some(0));
+/// assert!((stop.t - (2.0 * 100.0 / 9.81f64).sqrt()).abs() < 1e-8);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn solve_observed<const N: usize, P: System<N>>(
     problem: &P,
     t0: f64,
     y0: &[f64; N],
@@ -144,7 +199,7 @@ mod tests {
         events: Vec<TestEvent>,
     }
 
-    impl Problem<4> for Kepler {
+    impl System<4> for Kepler {
         fn rhs(&self, _t: f64, y: &[f64; 4], dy: &mut [f64; 4]) {
             let r3 = (y[0] * y[0] + y[1] * y[1]).powf(1.5);
             dy[0] = y[2];
@@ -211,7 +266,7 @@ mod tests {
         slope: bool,
     }
 
-    impl Problem<2> for Dip {
+    impl System<2> for Dip {
         fn rhs(&self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
             dy[0] = y[1];
             dy[1] = 1.6;
@@ -389,7 +444,7 @@ mod tests {
     /// from step to step.
     struct ShrinkingTimeToGo;
 
-    impl Problem<2> for ShrinkingTimeToGo {
+    impl System<2> for ShrinkingTimeToGo {
         fn rhs(&self, t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
             let tau = ((130.0 - t).powi(2) + 25.0).sqrt();
             dy[0] = y[1];
@@ -513,7 +568,7 @@ mod tests {
         }
     }
 
-    impl Problem<1> for ManyEvents {
+    impl System<1> for ManyEvents {
         fn rhs(&self, _t: f64, _y: &[f64; 1], dy: &mut [f64; 1]) {
             dy[0] = 1.0;
         }
@@ -557,7 +612,7 @@ mod tests {
     /// only inside the step, so its step-end values bracket nothing.
     struct PastAtTheStop;
 
-    impl Problem<1> for PastAtTheStop {
+    impl System<1> for PastAtTheStop {
         fn rhs(&self, _t: f64, _y: &[f64; 1], dy: &mut [f64; 1]) {
             dy[0] = 1.0;
         }
@@ -596,7 +651,7 @@ mod tests {
     /// An event function that is NaN inside a step (but finite at its ends).
     struct NanEvent;
 
-    impl Problem<1> for NanEvent {
+    impl System<1> for NanEvent {
         fn rhs(&self, _t: f64, _y: &[f64; 1], dy: &mut [f64; 1]) {
             dy[0] = 1.0;
         }

@@ -22,7 +22,7 @@
 //! | `batch.rs` | [`run`], [`Variants`], [`Grid`], [`MonteCarlo`], [`CampaignRow`], [`shard`] |
 //! | `batch/paths.rs` | [`FieldPath`]: vehicle-file key paths → typed setters |
 //! | `batch/dispersion.rs` | the dispersions file, distributions, the counter-based stream |
-//! | `batch/stats.rs` | [`Summary`]: Welford mean/std, percentiles in flat memory |
+//! | `batch/stats.rs` | [`Statistics`]: Welford mean/std, percentiles in flat memory |
 //!
 //! **Units:** SI, except a field's value, which is in the unit its key names.
 
@@ -32,7 +32,7 @@ mod stats;
 
 pub use dispersion::{load_dispersions, uniform, Dispersion, Distribution, MAX_DISPERSIONS, MAX_TRUNCATED_TRIES};
 pub use paths::{FieldPath, PathError};
-pub use stats::{Summary, RELATIVE_ACCURACY, ZERO_BAND};
+pub use stats::{Statistics, RELATIVE_ACCURACY, ZERO_BAND};
 
 use crate::flight::{self, Discard, Flight, FlightError, Outcome};
 use crate::mission::{Guidance, Mission, MissionError, Options};
@@ -307,6 +307,23 @@ pub struct MonteCarlo {
 
 impl MonteCarlo {
     /// `n` flights of `dispersions` under `seed`.
+    ///
+    /// ```
+    /// use ascent_core::{file, studies::batch};
+    /// use std::ops::ControlFlow;
+    /// let z = file::load_str(file::ZMAP_TOML)?;
+    /// let text = "[[dispersion]]\nfield = \"mission.guidance.tau_s\"\nkind = \"uniform\"\nmin = -2.0\nmax = 2.0\n";
+    /// let dispersions = batch::load_dispersions(text, &z.vehicle, &z.mission)?;
+    /// let mc = batch::MonteCarlo::new(dispersions, 7, 2)?;
+    /// let mut taus = Vec::new();
+    /// let n = batch::run(&z.vehicle, &z.mission, &Default::default(), &mc, 0..2, 1, &mut |row| {
+    ///     taus.push(row.inputs[0]);
+    ///     ControlFlow::Continue(())
+    /// })?;
+    /// assert_eq!(n, 2);
+    /// assert!(taus.iter().all(|t| (t - 170.0).abs() <= 2.0) && taus[0] != taus[1]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn new(dispersions: Vec<Dispersion>, seed: u64, n: u64) -> Result<MonteCarlo, BatchError> {
         if n > MAX_FLIGHTS {
             return Err(BatchError::TooManyFlights { count: n });

@@ -6,7 +6,7 @@
 //! [`budget`] answers four questions for one vehicle and one mission:
 //!
 //! 1. **What the vehicle has.** The staging sequence is walked at full
-//!    throttle in time order ([`Phase`], the walk of [`crate::staging`] from
+//!    throttle in time order ([`BurnPhase`], the walk of [`crate::staging`] from
 //!    the pad): a burn group (a run of
 //!    `burns_with_next` stages and the stage after them) burns until the
 //!    first of its stages is empty; that ends a phase; burnt-out stages are
@@ -101,7 +101,7 @@
 //!
 //! # Where each question lives
 //!
-//! `available.rs` what the vehicle has ([`Phase`], [`Available`]);
+//! `available.rs` what the vehicle has ([`BurnPhase`], [`Available`]);
 //! `required.rs` what the target needs ([`LiftOff`], [`Required`] and its
 //! parts); `payload.rs` the largest payload ([`MaxPayload`]); `split.rs` the
 //! S2-5.30 split ([`Staging`], [`split_for_dv`]). The inputs are checked by
@@ -120,6 +120,8 @@ use payload::max_payload;
 use required::{lift_off, required};
 use split::staging;
 
+mod notes;
+
 mod available;
 mod payload;
 mod required;
@@ -127,7 +129,8 @@ mod split;
 #[cfg(test)]
 mod test_support;
 
-pub use available::{Available, Phase};
+pub use available::{Available, BurnPhase};
+pub use notes::{DragNote, MarginNote, RotationNote, StagingNote};
 pub use payload::MaxPayload;
 pub use required::{DragEstimate, FiniteThrustBurn, ImpulsiveBurn, LiftOff, Required, RotationEstimate, Transfer};
 pub use split::{split_for_dv, DvSplit, SplitRow, Staging, StagingRow};
@@ -195,7 +198,7 @@ pub struct Budget {
     /// Target apoapsis altitude, m.
     pub target_apoapsis_altitude_m: f64,
     /// The burn phases in time order.
-    pub phases: Vec<Phase>,
+    pub phases: Vec<BurnPhase>,
     /// Their sums.
     pub available: Available,
     /// The state on the pad, W_s.
@@ -206,14 +209,17 @@ pub struct Budget {
     pub margin_m_s: Option<f64>,
     /// available.dv_vacuum_m_s − required.v_ch_m_s, m/s.
     pub margin_all_vacuum_m_s: Option<f64>,
-    /// What the margin compares, or why there is none.
-    pub margin_note: String,
+    /// What the margin compares, or why there is none (worded by the
+    /// binary; not serialised).
+    #[serde(skip)]
+    pub margin_note: MarginNote,
     /// The largest payload for a zero margin.
     pub max_payload: MaxPayload,
     /// The S2-5.30 comparison; `None` with a note when it does not apply.
     pub staging: Option<Staging>,
     /// Why there is no staging comparison (`None` when there is one).
-    pub staging_note: Option<String>,
+    #[serde(skip)]
+    pub staging_note: Option<StagingNote>,
 }
 
 /// Computes the budget of `vehicle` for `mission` (see the module docs).
@@ -228,6 +234,18 @@ pub struct Budget {
 /// altitude), and `NoConvergence` if the payload bisection fails. A vehicle
 /// that cannot lift off is not an error: `required`, the margins and the
 /// maximum payload are `None` with notes.
+///
+/// ```
+/// use ascent_core::{estimate::budget, file};
+/// let z = file::load_str(file::ZMAP_TOML)?;
+/// let b = budget::budget(&z.vehicle, &z.mission, &Default::default())?;
+/// // The seed's vehicle lifts off and has Δv to spare for its orbit.
+/// let margin = b.margin_m_s.expect("it lifts off");
+/// let need = b.required.as_ref().expect("it lifts off").v_ch_m_s;
+/// assert!((margin - (b.available.dv_effective_m_s - need)).abs() < 1e-9 && margin > 0.0);
+/// assert!(b.max_payload.payload_kg.unwrap() > z.vehicle.payload_kg);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn budget(vehicle: &Vehicle, mission: &Mission, options: &BudgetOptions) -> Result<Budget> {
     vehicle.validate()?;
     mission.validate_for_estimate()?;
@@ -235,13 +253,8 @@ pub fn budget(vehicle: &Vehicle, mission: &Mission, options: &BudgetOptions) -> 
     let core = evaluate(vehicle, mission, options)?;
     let (margin, margin_vac) = margins(&core);
     let margin_note = match &core.required {
-        Some(_) => "available dv (first phase at the mean of sea-level and vacuum exhaust velocity, \
-                    later phases in vacuum) minus the required V_ch"
-            .to_string(),
-        None => format!(
-            "the vehicle cannot lift off: W_s = {:.4} <= 1 (thrust at the pad does not exceed weight)",
-            core.lift_off.w_s
-        ),
+        Some(_) => MarginNote::AvailableMinusRequired,
+        None => MarginNote::CannotLiftOff { w_s: core.lift_off.w_s },
     };
     let max_payload = max_payload(vehicle, mission, options)?;
     let (staging, staging_note) = match staging(vehicle, mission.body.atmosphere.surface_pressure())? {
@@ -272,7 +285,7 @@ pub fn budget(vehicle: &Vehicle, mission: &Mission, options: &BudgetOptions) -> 
 
 /// Both sides of one evaluation.
 pub(super) struct Core {
-    phases: Vec<Phase>,
+    phases: Vec<BurnPhase>,
     available: Available,
     lift_off: LiftOff,
     required: Option<Required>,
