@@ -644,6 +644,10 @@ impl<E: Environment, G: Gravity> System<STATE_LEN> for Segment<'_, E, G> {
     /// the acceleration from `dy` (the right-hand side writes the derived
     /// acceleration there), so the step ends need no second derivation;
     /// the values are those of [`System::event`] to the bit.
+    // Kept out of line: inlined into `events_at`, the compiler hoisted the
+    // MaxQ and eccentricity branches' work out of its match and ran it for
+    // every event of every step (+1.5 % instructions on a Falcon 9 flight).
+    #[inline(never)]
     fn event_with_derivative(&self, index: usize, t: f64, y: &State, dy: &State) -> f64 {
         match self.events.get(index) {
             Some(EventKind::EccentricityMinimum) => {
