@@ -8,6 +8,7 @@ use super::names::EventName;
 use super::telemetry::Sample;
 use crate::integrate::{IntegrateError, Stats};
 use crate::mission::{Cutoff, MissionError};
+use crate::staging::StageFuel;
 use crate::vehicle::VehicleError;
 use serde::Serialize;
 use thiserror::Error;
@@ -212,6 +213,20 @@ impl Flight {
     /// flight's propellant margin.
     pub fn propellant_left_kg(&self) -> f64 {
         self.stages.iter().filter(|s| s.separation_t_s.is_none()).map(|s| s.propellant_left_kg).sum()
+    }
+
+    /// The state of each stage at the end, for a staging walk from there
+    /// (what the propellant left is worth: `staging::Burns`).
+    pub fn end_fuel(&self) -> Vec<StageFuel> {
+        self.stages
+            .iter()
+            .map(|s| StageFuel {
+                propellant_kg: s.propellant_left_kg,
+                ignited: s.ignition_t_s.is_some(),
+                burnt_out: s.burnout_t_s.is_some(),
+                separated: s.separation_t_s.is_some(),
+            })
+            .collect()
     }
 }
 

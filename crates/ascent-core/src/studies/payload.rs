@@ -50,7 +50,7 @@
 use crate::estimate::budget::{self, BudgetOptions};
 use crate::flight::{DeltaVBudget, Flight, FlightError};
 use crate::mission::{Mission, MissionError, Problem};
-use crate::staging::{self, StageFuel};
+use crate::staging;
 use crate::studies::tune::{self, Shortfall, TuneError, TuneOptions, Tuning};
 use crate::vehicle::Vehicle;
 use serde::Serialize;
@@ -231,16 +231,7 @@ fn pad_dv(v: &Vehicle) -> f64 {
 
 /// The ideal vacuum Δv of the propellant left at the end of `f` flown by `v`, m/s.
 pub fn dv_to_spare_m_s(v: &Vehicle, f: &Flight) -> f64 {
-    let fuel: Vec<StageFuel> = f
-        .stages
-        .iter()
-        .map(|s| StageFuel {
-            propellant_kg: s.propellant_left_kg,
-            ignited: s.ignition_t_s.is_some(),
-            burnt_out: s.burnout_t_s.is_some(),
-            separated: s.separation_t_s.is_some(),
-        })
-        .collect();
+    let fuel = f.end_fuel();
     let dv: f64 = staging::burns(v, &fuel).map(|b| b.dv_vac_m_s).sum();
     // No propellant left sums to −0.0; report it as 0.
     if dv > 0.0 {

@@ -47,19 +47,6 @@ pub(super) const IMPACT_PENALTY_KG: f64 = 1e9;
 /// pad has a near-radial conic whose apsis Δv is unbounded), m/s.
 pub(super) const MAX_MISS_DV_M_S: f64 = 1e5;
 
-/// The state of each stage at the end of `f`, for the staging walk.
-pub(super) fn end_fuel(f: &Flight) -> Vec<StageFuel> {
-    f.stages
-        .iter()
-        .map(|s| StageFuel {
-            propellant_kg: s.propellant_left_kg,
-            ignited: s.ignition_t_s.is_some(),
-            burnt_out: s.burnout_t_s.is_some(),
-            separated: s.separation_t_s.is_some(),
-        })
-        .collect()
-}
-
 /// Propellant left in the stages still attached at the end of `f`, kg.
 pub fn propellant_left_kg(f: &Flight) -> f64 {
     f.propellant_left_kg()
@@ -266,7 +253,7 @@ impl Judge<'_> {
         // crashing early with full tanks.
         let usable =
             matches!(f.outcome, Outcome::Orbit | Outcome::Suborbital | Outcome::OutOfPropellant | Outcome::Escape);
-        let spent = if usable { propellant_for_dv(self.vehicle, &end_fuel(&f), dv) } else { Err(dv) };
+        let spent = if usable { propellant_for_dv(self.vehicle, &f.end_fuel(), dv) } else { Err(dv) };
         let (mut merit, short_dv) = match spent {
             Ok(spent) => (propellant_kg - spent, 0.0),
             Err(missing) => match payload_for_dv(self.vehicle, missing) {
