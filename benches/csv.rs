@@ -14,9 +14,8 @@ mod csv_writer;
 
 mod csv_baseline;
 
-use ascent_core::file;
-use ascent_core::flight::{simulate, Sample};
-use ascent_core::mission::Options;
+use ascent_core::Options;
+use ascent_core::{simulate, Sample};
 use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion, Throughput};
 use std::hint::black_box;
 
@@ -61,7 +60,7 @@ fn flight_rows(
 }
 
 fn rows(c: &mut Criterion) {
-    let z = file::load_str(file::ZMAP_TOML).expect("the embedded vehicle loads");
+    let z = ascent_core::load_str(ascent_core::ZMAP_TOML).expect("the embedded vehicle loads");
     let names: Vec<String> = z.vehicle.stages.iter().map(|s| s.name.clone()).collect();
     let mut group = c.benchmark_group("telemetry csv");
     let mut mission = z.mission.clone();

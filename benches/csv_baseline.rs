@@ -4,13 +4,13 @@
 
 #![allow(dead_code)]
 
-use ascent_core::flight::{self, Cell, Sample};
+use ascent_core::{Cell, Sample};
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
 /// Column names of the telemetry CSV, units in the names: the core's
 /// telemetry schema, defined once there.
-pub const CSV_HEADER: [&str; flight::COLUMN_COUNT] = flight::COLUMNS;
+pub const CSV_HEADER: [&str; ascent_core::COLUMN_COUNT] = ascent_core::COLUMNS;
 
 /// Writes the telemetry CSV: [`write_header`](Self::write_header) once, then
 /// [`write_row`](Self::write_row) per sample in time order, then
@@ -68,7 +68,7 @@ impl<W: Write> TelemetryWriter<W> {
 
     /// A number field: empty for NaN (not applicable), else as the user would
     /// write it (`inf`, `-inf`, or Rust's shortest round-trip decimal), the
-    /// same text as `ascent_core::file::fmt_num`.
+    /// same text as `ascent_core::fmt_num`.
     fn num(&mut self, x: f64) -> io::Result<()> {
         self.buf.clear();
         if x.is_nan() {

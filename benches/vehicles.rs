@@ -6,9 +6,8 @@
 //! right-hand-side evaluations and steps its flight costs, then times it.
 //! `cargo bench --bench vehicles -- falcon9` times one.
 
-use ascent_core::file;
-use ascent_core::flight::simulate;
-use ascent_core::mission::Options;
+use ascent_core::simulate;
+use ascent_core::Options;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::path::Path;
@@ -25,7 +24,7 @@ fn library_vehicles(c: &mut Criterion) {
     for path in paths {
         let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("vehicle").to_string();
         let text = std::fs::read_to_string(&path).expect("the vehicle file is readable");
-        let f = file::load_str(&text).expect("every library vehicle loads");
+        let f = ascent_core::load_str(&text).expect("every library vehicle loads");
         let flight = simulate(&f.vehicle, &f.mission, &options).expect("every library vehicle flies");
         eprintln!(
             "{name}: {:?}, {} right-hand-side evaluations, {} accepted + {} rejected steps",

@@ -12,9 +12,9 @@
 
 use crate::message::echo;
 use crate::units;
-use ascent_core::studies::batch::MAX_FLIGHTS;
-use ascent_core::studies::payload::PayloadOptions;
-use ascent_core::studies::tune::TuneOptions;
+use ascent_core::batch::MAX_FLIGHTS;
+use ascent_core::payload::PayloadOptions;
+use ascent_core::tune::TuneOptions;
 use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 

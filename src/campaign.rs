@@ -9,8 +9,8 @@ use crate::output;
 use crate::resolve::{Campaign, Plan};
 use crate::work::{self, effective_threads, PROBE_FLIGHTS, PROBE_TIME};
 use anyhow::Result;
-use ascent_core::mission::{Mission, Options};
-use ascent_core::studies::batch::{self, CampaignRow, Variants};
+use ascent_core::{batch, batch::CampaignRow, batch::Variants};
+use ascent_core::{Mission, Options};
 use std::cell::Cell;
 use std::ops::{ControlFlow, Range};
 use std::path::PathBuf;
@@ -169,7 +169,7 @@ pub mod plot {
     use crate::output::{self, Output};
     use crate::resolve::Campaign as Resolved;
     use anyhow::Result;
-    use ascent_core::studies::batch::{CampaignRow, Variants};
+    use ascent_core::{batch::CampaignRow, batch::Variants};
     use std::ops::Range;
     use std::path::Path;
 
@@ -270,8 +270,8 @@ pub mod plot {
             #[cfg(feature = "plot")]
             {
                 use crate::export::plot::campaign::{CampaignPoint, Ended};
-                use ascent_core::flight::Outcome;
-                use ascent_core::studies::batch::RowOutcome;
+                use ascent_core::batch::RowOutcome;
+                use ascent_core::Outcome;
                 let row = _row;
                 let outcome = match row.outcome {
                     RowOutcome::Flown(o) => Ended::Flown(*o),
@@ -279,7 +279,7 @@ pub mod plot {
                     RowOutcome::Failed(_) => Ended::Error,
                 };
                 let n = row.numbers;
-                let get = |f: fn(&ascent_core::studies::batch::FlightNumbers) -> f64| n.as_ref().map_or(f64::NAN, f);
+                let get = |f: fn(&ascent_core::batch::FlightNumbers) -> f64| n.as_ref().map_or(f64::NAN, f);
                 // The margin is the CSV's propellant_left_kg, of the flights that reached orbit.
                 let margin_kg =
                     if outcome == Ended::Flown(Outcome::Orbit) { get(|n| n.propellant_left_kg) } else { f64::NAN };

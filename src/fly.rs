@@ -7,9 +7,9 @@ use crate::export::text::Highlights;
 use crate::output;
 use crate::resolve::{Flying, Plan};
 use anyhow::Result;
-use ascent_core::flight::Flight;
-use ascent_core::mission::Mission;
-use ascent_core::studies::tune::Tuning;
+use ascent_core::tune::Tuning;
+use ascent_core::Flight;
+use ascent_core::Mission;
 
 /// The outputs of a flying command: `-o` and `--plot`, opened by [`open_outputs`].
 pub struct Outputs {
@@ -88,8 +88,8 @@ pub mod plot {
     use crate::message::bad_flag;
     use crate::output::{self, Output};
     use anyhow::Result;
-    use ascent_core::flight::{Flight, Sample};
-    use ascent_core::mission::Mission;
+    use ascent_core::Mission;
+    use ascent_core::{Flight, Sample};
     use std::path::Path;
 
     /// Where the page goes and what it is built from.

@@ -6,7 +6,7 @@
 use crate::message::{bad_flag, echo, BadInput};
 use crate::output;
 use anyhow::Result;
-use ascent_core::file::{self, VehicleFile};
+use ascent_core::VehicleFile;
 use std::io::Read;
 use std::path::Path;
 
@@ -33,10 +33,10 @@ pub struct Loaded {
 /// standard input), with [`read_input`].
 pub fn load(path: Option<&Path>) -> Result<Loaded> {
     let (text, source) = match path {
-        None => (file::ZMAP_TOML.to_string(), "embedded zmap.toml".to_string()),
+        None => (ascent_core::ZMAP_TOML.to_string(), "embedded zmap.toml".to_string()),
         Some(p) => read_input(p, &VEHICLE_FILE)?,
     };
-    match file::load_str(&text) {
+    match ascent_core::load_str(&text) {
         Ok(f) => Ok(Loaded { file: f, source, text }),
         Err(e) => Err(BadInput {
             message: format!("{source}: {e}"),

@@ -8,7 +8,7 @@
 //!   a long one, and [`cut_in`] for a message made elsewhere.
 
 use anyhow::Result;
-use ascent_core::file;
+
 use std::fmt;
 
 /// Bad input or usage: the message goes to stderr and the exit code is 2.
@@ -45,7 +45,7 @@ pub fn bad<T>(msg: impl Into<String>) -> Result<T> {
 
 /// A value the user gave, as every message of the binary echoes it: whole
 /// up to 80 characters, else cut with its full length noted
-/// ([`ascent_core::file::echo`], which the core's loader uses too). A 100 kB
+/// ([`ascent_core::echo`], which the core's loader uses too). A 100 kB
 /// `--vary` or `--body` would otherwise be printed whole, and more than once.
 /// A value already cut (by this or by the core) is returned as it is, so a
 /// value cut twice still notes its first length.
@@ -54,16 +54,16 @@ pub fn echo(value: impl fmt::Display) -> String {
     if is_cut(&text) {
         return text;
     }
-    match file::echo(&text) {
+    match ascent_core::echo(&text) {
         std::borrow::Cow::Borrowed(_) => text,
         std::borrow::Cow::Owned(cut) => cut,
     }
 }
 
-/// Whether `text` is what [`file::echo`] makes of a long value: its first
-/// [`file::MAX_ECHO_CHARS`] characters, then `… (N bytes)`.
+/// Whether `text` is what [`ascent_core::echo`] makes of a long value: its first
+/// [`ascent_core::MAX_ECHO_CHARS`] characters, then `… (N bytes)`.
 fn is_cut(text: &str) -> bool {
-    let Some((end, _)) = text.char_indices().nth(file::MAX_ECHO_CHARS) else { return false };
+    let Some((end, _)) = text.char_indices().nth(ascent_core::MAX_ECHO_CHARS) else { return false };
     let Some(n) = text[end..].strip_prefix("… (").and_then(|t| t.strip_suffix(" bytes)")) else { return false };
     !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit())
 }

@@ -7,11 +7,11 @@ use crate::export::campaign::WorkEstimate;
 use crate::message::BadInput;
 use crate::resolve::Solver;
 use crate::work::{self, PROBE_TIME};
-use ascent_core::flight::{self, Discard, Outcome};
-use ascent_core::integrate::Method;
-use ascent_core::mission::{Mission, Options};
-use ascent_core::studies::tune::TuneError;
-use ascent_core::vehicle::Vehicle;
+use ascent_core::tune::TuneError;
+use ascent_core::Method;
+use ascent_core::Vehicle;
+use ascent_core::{Discard, Outcome};
+use ascent_core::{Mission, Options};
 use std::time::Instant;
 
 /// The time one flight of `mission` takes with `solver`, s. The flight is
@@ -22,7 +22,8 @@ use std::time::Instant;
 /// So the timing itself takes about [`PROBE_TIME`] at most, whatever the step.
 pub fn time_one_flight(vehicle: &Vehicle, mission: &Mission, solver: &Options) -> f64 {
     let quick = Options { max_time_s: solver.max_time_s, sample_interval_s: None, ..Options::default() };
-    let length = flight::simulate_with(vehicle, mission, &quick, &mut Discard).map_or(solver.max_time_s, |f| f.end_t_s);
+    let length =
+        ascent_core::simulate_with(vehicle, mission, &quick, &mut Discard).map_or(solver.max_time_s, |f| f.end_t_s);
     let mut horizon = match solver.method {
         Method::Rk4 { step_s } => 1000.0 * step_s,
         _ => 1.0,
@@ -31,7 +32,7 @@ pub fn time_one_flight(vehicle: &Vehicle, mission: &Mission, solver: &Options) -
         let cut = horizon < solver.max_time_s && horizon < length;
         let opts = Options { max_time_s: horizon.min(solver.max_time_s), sample_interval_s: None, ..*solver };
         let started = Instant::now();
-        let result = flight::simulate_with(vehicle, mission, &opts, &mut Discard);
+        let result = ascent_core::simulate_with(vehicle, mission, &opts, &mut Discard);
         let secs = started.elapsed().as_secs_f64();
         match result {
             // Stopped by the horizon: long enough to extrapolate, or fly further.
@@ -77,7 +78,7 @@ pub fn step_limit_error(what: &str, solver: &Solver, e: &TuneError) -> Option<an
     );
     Some(match solver.sampled.method {
         Method::Rk4 { step_s } => {
-            let value = format!("{}s", ascent_core::file::fmt_num(step_s));
+            let value = format!("{}s", ascent_core::fmt_num(step_s));
             BadInput {
                 message: format!(
                     "{stopped}: --step {value} is too small for these flights; use a larger --step \
@@ -98,7 +99,7 @@ mod tests {
     use super::*;
     use crate::args::FlightArgs;
     use crate::message::BadInput;
-    use ascent_core::mission::MissionError;
+    use ascent_core::MissionError;
     use clap::Parser;
 
     #[derive(Parser)]

@@ -3,7 +3,7 @@
 //! (Ok or an error), never panic, and its error must format.
 #![no_main]
 
-use ascent_core::estimate::budget::{budget, BudgetOptions};
+use ascent_core::{budget::budget, budget::BudgetOptions};
 use libfuzzer_sys::fuzz_target;
 
 #[path = "common.rs"]

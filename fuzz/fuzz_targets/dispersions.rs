@@ -4,8 +4,8 @@
 //! must never panic.
 #![no_main]
 
-use ascent_core::file::{self, VehicleFile};
-use ascent_core::studies::batch::load_dispersions;
+use ascent_core::batch::load_dispersions;
+use ascent_core::VehicleFile;
 use libfuzzer_sys::fuzz_target;
 use std::sync::OnceLock;
 
@@ -14,7 +14,7 @@ fn vehicles() -> &'static [VehicleFile] {
     FILES.get_or_init(|| {
         [include_str!("../../vehicles/zmap.toml"), include_str!("../../vehicles/falcon9.toml")]
             .iter()
-            .filter_map(|t| file::load_str(t).ok())
+            .filter_map(|t| ascent_core::load_str(t).ok())
             .collect()
     })
 }

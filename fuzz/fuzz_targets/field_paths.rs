@@ -4,8 +4,8 @@
 //! the field, writing the value and validating the variant must never panic.
 #![no_main]
 
-use ascent_core::file::{self, VehicleFile};
-use ascent_core::studies::batch::FieldPath;
+use ascent_core::batch::FieldPath;
+use ascent_core::VehicleFile;
 use libfuzzer_sys::fuzz_target;
 use std::sync::OnceLock;
 
@@ -24,7 +24,7 @@ fn vehicles() -> &'static [VehicleFile] {
             include_str!("../../tests/data/custom-body-named-like-preset.toml"),
         ]
         .iter()
-        .filter_map(|t| file::load_str(t).ok())
+        .filter_map(|t| ascent_core::load_str(t).ok())
         .collect()
     })
 }

@@ -3,7 +3,7 @@
 //! never panic.
 #![no_main]
 
-use ascent_core::{flight, mission::Options};
+use ascent_core::Options;
 use libfuzzer_sys::fuzz_target;
 
 #[path = "common.rs"]
@@ -14,9 +14,9 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let options = Options { max_time_s: 2e4, sample_interval_s: Some(10.0), ..Options::default() };
-    match flight::simulate(&f.vehicle, &f.mission, &options) {
+    match ascent_core::simulate(&f.vehicle, &f.mission, &options) {
         Ok(flight) => {
-            let _ = flight::Summary::new(&flight, &flight::Highlights::of(&flight.samples));
+            let _ = ascent_core::Summary::new(&flight, &ascent_core::Highlights::of(&flight.samples));
         }
         Err(e) => {
             let _ = e.to_string();

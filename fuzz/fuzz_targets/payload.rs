@@ -4,9 +4,9 @@
 //! format.
 #![no_main]
 
-use ascent_core::mission::Options;
-use ascent_core::studies::payload::{payload, PayloadOptions};
-use ascent_core::studies::tune::{TuneOptions, MIN_FLIGHTS};
+use ascent_core::Options;
+use ascent_core::{payload::payload, payload::PayloadOptions};
+use ascent_core::{tune::TuneOptions, tune::MIN_FLIGHTS};
 use libfuzzer_sys::fuzz_target;
 
 #[path = "common.rs"]

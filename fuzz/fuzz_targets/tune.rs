@@ -3,8 +3,8 @@
 //! tuning or a `TuneError`), never panic, and both must format.
 #![no_main]
 
-use ascent_core::mission::Options;
-use ascent_core::studies::tune::{tune, TuneOptions};
+use ascent_core::Options;
+use ascent_core::{tune::tune, tune::TuneOptions};
 use libfuzzer_sys::fuzz_target;
 
 #[path = "common.rs"]

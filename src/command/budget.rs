@@ -1,5 +1,5 @@
 //! `ascent budget`: seed 002's estimators for one vehicle and one target, as a
-//! readable table or JSON. All computation is in `ascent_core::estimate::budget`;
+//! readable table or JSON. All computation is in `ascent_core::budget`;
 //! this module calls it and hands the result to the exporter.
 
 use crate::export::report::{self, BudgetReport, SplitReport};
@@ -7,8 +7,8 @@ use crate::message::{bad, bad_flag};
 use crate::output;
 use crate::resolve::{Budget, Budgeted};
 use anyhow::Result;
-use ascent_core::estimate::budget::{self, FiniteThrustBurn, ImpulsiveBurn};
-use ascent_core::estimate::EstimateError;
+use ascent_core::EstimateError;
+use ascent_core::{budget, budget::FiniteThrustBurn, budget::ImpulsiveBurn};
 
 /// Run `ascent budget`.
 pub fn run(r: &Budget) -> Result<()> {

@@ -10,9 +10,9 @@ use crate::output;
 use crate::resolve::Search;
 use crate::search::{estimate_search, step_limit_error};
 use anyhow::{Context, Result};
-use ascent_core::flight::{self, FlightError, Sample};
-use ascent_core::studies::payload::{self, PayloadError, PayloadOptions};
-use ascent_core::studies::tune::TuneError;
+use ascent_core::tune::TuneError;
+use ascent_core::{payload, payload::PayloadError, payload::PayloadOptions};
+use ascent_core::{FlightError, Sample};
 use std::io::Write;
 use std::ops::ControlFlow;
 
@@ -56,7 +56,7 @@ pub fn run(r: &Search<PayloadOptions>) -> Result<()> {
             p.observe(s);
             ControlFlow::Continue(())
         };
-        let flight = flight::simulate_with(&w, &search.tuning.mission, &f.solver.sampled, &mut sink)
+        let flight = ascent_core::simulate_with(&w, &search.tuning.mission, &f.solver.sampled, &mut sink)
             .context("simulation of the payload's tuned flight failed")?;
         p.finish(&flight)?;
     }

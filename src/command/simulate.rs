@@ -5,7 +5,7 @@ use crate::fly::{self, Outputs};
 use crate::output;
 use crate::resolve::Flying;
 use anyhow::{Context, Result};
-use ascent_core::flight::{self as core_flight, Sample};
+use ascent_core::Sample;
 use std::ops::ControlFlow;
 
 /// Run `ascent simulate`.
@@ -40,7 +40,7 @@ pub fn run(r: &Flying) -> Result<()> {
         }
         ControlFlow::Continue(())
     };
-    let result = core_flight::simulate_with(vehicle, mission, &r.solver.sampled, &mut sink);
+    let result = ascent_core::simulate_with(vehicle, mission, &r.solver.sampled, &mut sink);
     if let Some(e) = write_error {
         return Err(cannot_write(e));
     }

@@ -9,7 +9,7 @@ use crate::export::report::{self, SweepReport};
 use crate::fly::print_summary;
 use crate::resolve::Sweep;
 use anyhow::{Context, Result};
-use ascent_core::studies::batch::Variants;
+use ascent_core::batch::Variants;
 
 /// Run `ascent sweep`.
 pub fn run(r: &Sweep) -> Result<()> {

@@ -9,8 +9,8 @@ use crate::output;
 use crate::resolve::Search;
 use crate::search::{estimate_search, step_limit_error};
 use anyhow::{Context, Result};
-use ascent_core::flight::{self, FlightError, Sample};
-use ascent_core::studies::tune::{self, TuneError, TuneOptions};
+use ascent_core::{tune, tune::TuneError, tune::TuneOptions};
+use ascent_core::{FlightError, Sample};
 use std::io::Write;
 use std::ops::ControlFlow;
 
@@ -52,7 +52,7 @@ pub fn run(r: &Search<TuneOptions>) -> Result<()> {
         }
         ControlFlow::Continue(())
     };
-    let flight = flight::simulate_with(vehicle, &tuning.mission, &f.solver.sampled, &mut sink)
+    let flight = ascent_core::simulate_with(vehicle, &tuning.mission, &f.solver.sampled, &mut sink)
         .context("simulation of the tuned flight failed")?;
     if let Some(p) = plot {
         p.finish(&flight)?;

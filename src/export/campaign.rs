@@ -9,7 +9,7 @@
 //! shortest form that reads back to the same f64; a missing one (no final
 //! orbit, an invalid variant) is an empty cell.
 
-use ascent_core::studies::batch::{CampaignRow, Statistics, OUTCOME_NAMES};
+use ascent_core::{batch::CampaignRow, batch::Statistics, batch::OUTCOME_NAMES};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::io::{self, IsTerminal, Write};

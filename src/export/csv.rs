@@ -8,12 +8,12 @@
 //! The stage set changes a few times a flight: its text is kept and written
 //! again until it does.
 
-use ascent_core::flight::{self, Sample, StageSet};
+use ascent_core::{Sample, StageSet};
 use std::io::{self, BufWriter, Write};
 
 /// Column names of the telemetry CSV, units in the names: the core's
 /// telemetry schema, defined once there.
-pub const CSV_HEADER: [&str; flight::COLUMN_COUNT] = flight::COLUMNS;
+pub const CSV_HEADER: [&str; ascent_core::COLUMN_COUNT] = ascent_core::COLUMNS;
 
 /// Writes the telemetry CSV: [`write_header`](Self::write_header) once, then
 /// [`write_row`](Self::write_row) per sample in time order, then
@@ -62,7 +62,7 @@ impl<W: Write> TelemetryWriter<W> {
 
     /// One sample's row, its cells in the order of the core's schema: the
     /// leading cells (time, phase, stages, event) by kind, then the numbers
-    /// straight from [`Sample::numbers`] (no [`Cell`](ascent_core::flight::Cell) array per row).
+    /// straight from [`Sample::numbers`] (no [`Cell`](ascent_core::Cell) array per row).
     pub fn write_row(&mut self, s: &Sample) -> io::Result<()> {
         self.row.clear();
         push_number(&mut self.row, &mut self.digits, s.t_s);
@@ -133,7 +133,7 @@ fn push_text(row: &mut Vec<u8>, text: &[u8]) {
 /// A number cell: empty for NaN (not applicable), `inf`/`-inf`, else the
 /// shortest round-trip decimal written out in full as Rust's `{}` does
 /// (`1e21` as `1000000000000000000000`, `1e-7` as `0.0000001`, `1.0` as `1`,
-/// `-0.0` as `-0`); the same text as `ascent_core::file::fmt_num` for
+/// `-0.0` as `-0`); the same text as `ascent_core::fmt_num` for
 /// ordinary values.
 fn push_number(row: &mut Vec<u8>, digits_buf: &mut zmij::Buffer, x: f64) {
     if x.is_nan() {
@@ -292,15 +292,14 @@ pub fn write_all<W: Write>(out: W, samples: &[Sample], stage_names: Vec<String>)
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ascent_core::file;
-    use ascent_core::flight;
-    use ascent_core::mission::Options;
+
+    use ascent_core::Options;
 
     /// The CSV as it was built before the row writer: whole records of
     /// formatted strings.
     fn reference(samples: &[Sample], names: &[String]) -> Vec<u8> {
         // The CSV keeps Rust's shortest round-trip decimal, as it always
-        // has (messages use file::fmt_num, which turns to scientific
+        // has (messages use ascent_core::fmt_num, which turns to scientific
         // notation for extreme values).
         let num = |x: f64| {
             if x.is_nan() {
@@ -427,7 +426,7 @@ mod tests {
     }
 
     /// Every number cell of a sample, in the order of [`Sample::numbers`].
-    fn numbers_mut(s: &mut Sample) -> [&mut f64; flight::COLUMN_COUNT - flight::LEADING_COLUMNS] {
+    fn numbers_mut(s: &mut Sample) -> [&mut f64; ascent_core::COLUMN_COUNT - ascent_core::LEADING_COLUMNS] {
         [
             &mut s.mass_kg,
             &mut s.altitude_m,
@@ -463,8 +462,8 @@ mod tests {
 
     #[test]
     fn repeated_and_alternating_cells_never_print_stale_text() {
-        let f = file::load_str(file::ZMAP_TOML).unwrap();
-        let flight = flight::simulate(&f.vehicle, &f.mission, &Options::default()).unwrap();
+        let f = ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap();
+        let flight = ascent_core::simulate(&f.vehicle, &f.mission, &Options::default()).unwrap();
         let names: Vec<String> = f.vehicle.stages.iter().map(|s| s.name.clone()).collect();
         let template = flight.samples[flight.samples.len() / 2].clone();
         // Values whose bits differ but whose texts are close or equal in
@@ -520,10 +519,10 @@ mod tests {
                 s.stages.insert(i * 3);
             }
             if next(3) == 0 {
-                s.stages.insert(flight::STAGE_SET_CAPACITY - 1);
+                s.stages.insert(ascent_core::STAGE_SET_CAPACITY - 1);
             }
             s.event = (row % 7 == 0)
-                .then_some(flight::SampleEvent { name: flight::EventName::Ignition, stage: Some(row % 3) });
+                .then_some(ascent_core::SampleEvent { name: ascent_core::EventName::Ignition, stage: Some(row % 3) });
             samples.push(s);
         }
         let csv = write_all(Vec::new(), &samples, names.clone()).unwrap();
@@ -533,12 +532,12 @@ mod tests {
     #[test]
     fn rows_are_byte_identical_to_whole_records() {
         // Stage names that need quoting reach the event column.
-        let text = file::ZMAP_TOML.replace("name = \"boosters\"", "name = \"boo,\\\"sters\\\"\\n\"");
-        let f = file::load_str(&text).unwrap();
+        let text = ascent_core::ZMAP_TOML.replace("name = \"boosters\"", "name = \"boo,\\\"sters\\\"\\n\"");
+        let f = ascent_core::load_str(&text).unwrap();
         for drag in [false, true] {
             let mut m = f.mission.clone();
             m.drag = drag;
-            let flight = flight::simulate(&f.vehicle, &m, &Options::default()).unwrap();
+            let flight = ascent_core::simulate(&f.vehicle, &m, &Options::default()).unwrap();
             assert!(flight.samples.len() > 100);
             let names: Vec<String> = f.vehicle.stages.iter().map(|s| s.name.clone()).collect();
             assert!(flight.samples.iter().any(|s| s.event.is_some_and(|e| e.label(&names).contains('"'))));

@@ -1,14 +1,15 @@
 //! The JSON documents: a flight summary, a budget, a Δv split, and an error.
 //! Field names carry their units and are a contract: add, never rename.
 
-use ascent_core::estimate::budget::{
-    Available, Budget, BurnPhase, DragEstimate, DvSplit, FiniteThrustBurn, LiftOff, MaxPayload, Required,
-    RotationEstimate, Staging, Transfer,
+use ascent_core::tune::Tuning;
+use ascent_core::Mission;
+use ascent_core::Vehicle;
+use ascent_core::{
+    budget::Available, budget::Budget, budget::BurnPhase, budget::DragEstimate, budget::DvSplit,
+    budget::FiniteThrustBurn, budget::LiftOff, budget::MaxPayload, budget::Required, budget::RotationEstimate,
+    budget::Staging, budget::Transfer,
 };
-use ascent_core::flight::{Flight, Summary};
-use ascent_core::mission::Mission;
-use ascent_core::studies::tune::Tuning;
-use ascent_core::vehicle::Vehicle;
+use ascent_core::{Flight, Summary};
 use serde::Serialize;
 
 /// The JSON summary of a flight: what was flown and what happened.
@@ -297,17 +298,17 @@ pub fn error(e: &ErrorObject) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ascent_core::estimate::budget::{self as est, BudgetOptions};
-    use ascent_core::file;
-    use ascent_core::flight::{self, Highlights};
-    use ascent_core::mission::{Options, Target};
+    use ascent_core::{budget as est, budget::BudgetOptions};
+
+    use ascent_core::Highlights;
+    use ascent_core::{Options, Target};
 
     #[test]
     fn the_summary_reaches_the_json_beside_the_old_fields() {
-        let f = file::load_str(file::ZMAP_TOML).unwrap();
+        let f = ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap();
         let mut m = f.mission.clone();
         m.target = Target::circular(2_000_000.0);
-        let fl = flight::simulate(&f.vehicle, &m, &Options::default()).unwrap();
+        let fl = ascent_core::simulate(&f.vehicle, &m, &Options::default()).unwrap();
         let summary = Summary::new(&fl, &Highlights::of(&fl.samples));
         let text = flight_summary("zmap", &f.vehicle, &m, "dopri5", 1e-9, &fl, &summary, None).unwrap();
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -324,7 +325,7 @@ mod tests {
 
     #[test]
     fn the_budget_json_is_the_cores_plus_the_burns_words() {
-        let f = file::load_str(file::ZMAP_TOML).unwrap();
+        let f = ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap();
         let opts = BudgetOptions { transfer_to_altitude_m: Some(500e3), ..Default::default() };
         let b = est::budget(&f.vehicle, &f.mission, &opts).unwrap();
         let mut ours: serde_json::Value = serde_json::from_str(&budget("zmap", &b).unwrap()).unwrap();

@@ -4,8 +4,8 @@
 
 use super::text::{esc, user_name};
 use super::tuning;
-use ascent_core::mission::Mission;
-use ascent_core::studies::payload::PayloadSearch;
+use ascent_core::payload::PayloadSearch;
+use ascent_core::Mission;
 use serde::Serialize;
 use std::fmt::Write;
 

@@ -8,12 +8,12 @@
 
 use super::campaign::{CampaignSummary, JsonAxis, SweepSummary};
 use super::{json, payload, text, tuning};
-use ascent_core::estimate::budget::{Budget, DvSplit, FiniteThrustBurn};
-use ascent_core::flight::{self, Flight};
-use ascent_core::mission::Mission;
-use ascent_core::studies::payload::PayloadSearch;
-use ascent_core::studies::tune::Tuning;
-use ascent_core::vehicle::Vehicle;
+use ascent_core::payload::PayloadSearch;
+use ascent_core::tune::Tuning;
+use ascent_core::Flight;
+use ascent_core::Mission;
+use ascent_core::Vehicle;
+use ascent_core::{budget::Budget, budget::DvSplit, budget::FiniteThrustBurn};
 use std::ops::Range;
 
 /// How a result is written.
@@ -67,7 +67,7 @@ pub struct FlightReport<'a> {
 
 impl Report for FlightReport<'_> {
     fn text(&self) -> String {
-        let summary = flight::Summary::new(self.flight, self.highlights);
+        let summary = ascent_core::Summary::new(self.flight, self.highlights);
         let solver = text::SolverSetting {
             integrator: self.integrator,
             tolerance: self.tolerance.to_string(),
@@ -88,7 +88,7 @@ impl Report for FlightReport<'_> {
             self.integrator,
             self.rtol,
             self.flight,
-            &flight::Summary::new(self.flight, self.highlights),
+            &ascent_core::Summary::new(self.flight, self.highlights),
             self.tuning,
         )
     }
@@ -192,7 +192,7 @@ pub struct SweepReport<'a> {
 
 impl<'a> SweepReport<'a> {
     /// The axes as the summary names them.
-    pub fn axes(names: &'a [String], axes: &[ascent_core::studies::batch::Axis]) -> Vec<JsonAxis<'a>> {
+    pub fn axes(names: &'a [String], axes: &[ascent_core::batch::Axis]) -> Vec<JsonAxis<'a>> {
         names.iter().zip(axes).map(|(field, a)| JsonAxis { field, start: a.start, stop: a.stop, n: a.n }).collect()
     }
 }

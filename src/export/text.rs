@@ -5,10 +5,10 @@
 //! names, the file's path) goes through [`esc`], so a name with a newline or
 //! a terminal escape cannot forge a line of the summary.
 
-use ascent_core::estimate::budget::ImpulsiveBurn;
-use ascent_core::flight::{self, Flight, GuidanceEnd, Reason, Summary};
-use ascent_core::mission::{Cutoff, Guidance, KickTrigger, LaunchDirection, Mission, Upper};
-use ascent_core::vehicle::Vehicle;
+use ascent_core::budget::ImpulsiveBurn;
+use ascent_core::Vehicle;
+use ascent_core::{Cutoff, Guidance, KickTrigger, LaunchDirection, Mission, Upper};
+use ascent_core::{Flight, GuidanceEnd, Reason, Summary};
 use std::borrow::Cow;
 use std::fmt::Write as _;
 
@@ -36,11 +36,11 @@ pub fn esc(s: &str) -> Cow<'_, str> {
 
 /// A name from the user's file (vehicle, stage, body, jettison) as the
 /// summary prints it: cut to its first 80 characters and its length when
-/// longer (`ascent_core::file::echo`: a 5 MB stage name printed four times
+/// longer (`ascent_core::echo`: a 5 MB stage name printed four times
 /// made a 20 MB budget), then [`esc`]. The JSON and CSV keep names whole
 /// (they are data).
 pub fn user_name(s: &str) -> Cow<'_, str> {
-    match ascent_core::file::echo(s) {
+    match ascent_core::echo(s) {
         Cow::Borrowed(b) => esc(b),
         Cow::Owned(o) => Cow::Owned(esc(&o).into_owned()),
     }
@@ -56,7 +56,7 @@ pub fn km(m: f64) -> String {
 }
 
 /// What the summary's "why" lines need from the telemetry (the core's).
-pub use ascent_core::flight::Highlights;
+pub use ascent_core::Highlights;
 
 /// How the flight was integrated, for the summary's last lines.
 pub struct SolverSetting<'a> {
@@ -69,8 +69,8 @@ pub struct SolverSetting<'a> {
 }
 
 /// The outcome of a flight in plain words (the JSON's `outcome_description`).
-pub fn outcome_text(o: flight::Outcome) -> &'static str {
-    use flight::Outcome;
+pub fn outcome_text(o: ascent_core::Outcome) -> &'static str {
+    use ascent_core::Outcome;
     match o {
         Outcome::Orbit => "orbit reached",
         Outcome::Suborbital => "suborbital: periapsis inside the atmosphere or below the surface",
@@ -125,17 +125,17 @@ fn reason_text(r: &Reason) -> String {
 
 fn guidance_text(g: &Guidance) -> String {
     match g {
-        Guidance::Exponential(ascent_core::guidance::Exponential { tau_s }) => {
+        Guidance::Exponential(ascent_core::Exponential { tau_s }) => {
             format!("exponential pitch program, tau = {tau_s} s (S0-10)")
         }
-        Guidance::GravityTurn(ascent_core::guidance::GravityTurn { trigger, kick_angle_rad }) => {
+        Guidance::GravityTurn(ascent_core::GravityTurn { trigger, kick_angle_rad }) => {
             let t = match trigger {
                 KickTrigger::Speed(v) => format!("at {v} m/s"),
                 KickTrigger::Altitude(h) => format!("at {}", km(*h)),
             };
             format!("gravity turn, {:.2} deg kick {t}", kick_angle_rad.to_degrees())
         }
-        Guidance::PitchTable(ascent_core::guidance::PitchTable { points, .. }) => {
+        Guidance::PitchTable(ascent_core::PitchTable { points, .. }) => {
             format!("pitch table ({} points)", points.len())
         }
     }
@@ -252,7 +252,7 @@ fn outcome_section(s: &mut String, f: &Flight, summary: &Summary) {
             let _ = writeln!(
                 s,
                 "  {}: apoapsis {}, periapsis {}, e {:.5}, i {:.2} deg, period {:.1} min",
-                if f.outcome == flight::Outcome::Orbit { "final orbit" } else { "osculating orbit at the end" },
+                if f.outcome == ascent_core::Outcome::Orbit { "final orbit" } else { "osculating orbit at the end" },
                 km(o.apoapsis_altitude_m),
                 km(o.periapsis_altitude_m),
                 o.eccentricity,
@@ -279,7 +279,7 @@ fn outcome_section(s: &mut String, f: &Flight, summary: &Summary) {
         km(f.end_altitude_m),
         f.end_mass_kg
     );
-    if f.outcome != flight::Outcome::Orbit {
+    if f.outcome != ascent_core::Outcome::Orbit {
         for r in &summary.reasons {
             let _ = writeln!(s, "  {}", reason_text(r));
         }
@@ -366,7 +366,7 @@ fn flight_reports(s: &mut String, f: &Flight) {
 }
 
 /// The closed-loop guidance's lines.
-fn guidance_report(s: &mut String, g: &flight::GuidanceReport) {
+fn guidance_report(s: &mut String, g: &ascent_core::GuidanceReport) {
     let ended = match g.ended_by {
         GuidanceEnd::TargetReached => "target reached",
         GuidanceEnd::OutOfPropellant => "out of propellant",
@@ -391,7 +391,7 @@ fn guidance_report(s: &mut String, g: &flight::GuidanceReport) {
 }
 
 /// The circularisation's lines: the impulsive estimate and the burn flown.
-fn circularisation_report(s: &mut String, c: &flight::CircularisationReport) {
+fn circularisation_report(s: &mut String, c: &ascent_core::CircularisationReport) {
     let _ = writeln!(s, "Circularisation at apoapsis {}:", km(c.apoapsis_altitude_m));
     let burn = if c.impulsive_burn_time_s.is_finite() {
         format!("Tsiolkovsky burn time {:.1} s", c.impulsive_burn_time_s)
@@ -457,7 +457,7 @@ mod tests {
 
     #[test]
     fn every_outcome_has_its_own_words() {
-        use flight::Outcome::*;
+        use ascent_core::Outcome::*;
         let all = [Orbit, Suborbital, Impact, OutOfPropellant, Escape, TimeLimit, NoLiftOff];
         let words: std::collections::HashSet<&str> = all.iter().map(|o| outcome_text(*o)).collect();
         assert_eq!(words.len(), all.len());

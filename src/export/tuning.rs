@@ -2,7 +2,7 @@
 //! miss distances, and the answer — reached, or short by how much Δv and
 //! payload.
 
-use ascent_core::studies::tune::{ShortfallBasis, Tuning};
+use ascent_core::{tune::ShortfallBasis, tune::Tuning};
 use std::fmt::Write;
 
 /// A number to `digits` significant digits, without trailing zeros.

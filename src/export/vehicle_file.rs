@@ -8,9 +8,9 @@
 //! them. Numbers are written in Rust's shortest round-trip form, and angles
 //! as the degrees whose conversion gives back the very radians flown.
 
-use ascent_core::file::schema::{self, Kind};
-use ascent_core::guidance::law::FileValue;
-use ascent_core::mission::{Cutoff, LaunchDirection, Mission, Upper};
+use ascent_core::law::FileValue;
+use ascent_core::{schema, schema::Kind};
+use ascent_core::{Cutoff, LaunchDirection, Mission, Upper};
 use toml_edit::{value, Array, DocumentMut, InlineTable, Item, Table, Value};
 
 /// Degrees whose `to_radians()` is exactly `rad` (searched within a few
@@ -192,7 +192,7 @@ pub fn tuned(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ascent_core::mission::{Guidance, KickTrigger, TableAxis};
+    use ascent_core::{Guidance, KickTrigger, TableAxis};
 
     #[test]
     fn degrees_round_trip_to_the_same_radians() {
@@ -205,39 +205,39 @@ mod tests {
 
     #[test]
     fn the_tuned_file_loads_as_the_mission_flown() {
-        let z = ascent_core::file::load_str(ascent_core::file::ZMAP_TOML).unwrap();
+        let z = ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap();
         let mut m = z.mission.clone();
-        m.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+        m.guidance = Guidance::GravityTurn(ascent_core::GravityTurn {
             trigger: KickTrigger::Speed(41.123456789012345),
             kick_angle_rad: 6.7301f64.to_radians(),
         });
         m.launch.azimuth_rad = 45.3f64.to_radians();
         m.throttle.max_dynamic_pressure_pa = Some(20_000.5);
-        let text = tuned(ascent_core::file::ZMAP_TOML, &m, "kerbin-seed", Some(1234.5), "tuned\nby a test").unwrap();
+        let text = tuned(ascent_core::ZMAP_TOML, &m, "kerbin-seed", Some(1234.5), "tuned\nby a test").unwrap();
         assert!(text.starts_with("# tuned\n# by a test\n"));
         // The user's comments are kept.
         assert!(text.contains("# Stage 1: LV-T45 \"Swivel\" on an FL-T800 tank."));
-        let back = ascent_core::file::load_str(&text).unwrap();
+        let back = ascent_core::load_str(&text).unwrap();
         assert_eq!(back.mission, m);
         assert_eq!(back.vehicle.payload_kg, 1234.5);
     }
 
     /// The Z-MAP's vehicle part, without its `[mission]`.
     fn vehicle_only() -> String {
-        let text = ascent_core::file::ZMAP_TOML;
+        let text = ascent_core::ZMAP_TOML;
         text[..text.find("[mission]").unwrap()].to_string()
     }
 
     #[test]
     fn a_file_without_a_mission_or_with_mission_subtables_gets_the_mission_flown() {
-        let z = ascent_core::file::load_str(ascent_core::file::ZMAP_TOML).unwrap();
+        let z = ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap();
         let mut m = z.mission.clone();
-        m.guidance = Guidance::PitchTable(ascent_core::guidance::PitchTable {
+        m.guidance = Guidance::PitchTable(ascent_core::PitchTable {
             axis: TableAxis::Altitude,
             points: vec![(0.0, 89.5f64.to_radians()), (1e4, 0.1f64.to_radians() / 3.0)],
         });
         m.cutoff = Cutoff::FlatField;
-        m.target = ascent_core::mission::Target { apoapsis_altitude_m: 1.0e5 / 3.0 + 9e4, periapsis_altitude_m: 8e4 };
+        m.target = ascent_core::Target { apoapsis_altitude_m: 1.0e5 / 3.0 + 9e4, periapsis_altitude_m: 8e4 };
         let subtables = format!(
             "{}[mission]\nbody = \"kerbin-seed\"\ndrag = false\n\n[mission.target]\naltitude_m = 90000.0 # a comment\n\n\
              [mission.guidance]\nprogram = \"gravity-turn\"\nkick_speed_m_s = 40.0\nkick_angle_deg = 4.0\n\n\
@@ -246,7 +246,7 @@ mod tests {
         );
         for text in [vehicle_only(), subtables] {
             let out = tuned(&text, &m, "kerbin-seed", None, "t").unwrap();
-            let back = ascent_core::file::load_str(&out).unwrap_or_else(|e| panic!("{e}\n{out}"));
+            let back = ascent_core::load_str(&out).unwrap_or_else(|e| panic!("{e}\n{out}"));
             assert_eq!(back.mission, m, "{out}");
         }
     }
@@ -268,13 +268,13 @@ mod tests {
                 }
                 _ => "{ program = \"exponential\", tau_s = 170.0 }",
             };
-            let base = ascent_core::file::ZMAP_TOML.replace(
+            let base = ascent_core::ZMAP_TOML.replace(
                 "guidance = { program = \"exponential\", tau_s = 170.0 }",
                 &format!(
                 "guidance = {guidance}\nthrottle = {{ max_acceleration_g = 4.0, max_dynamic_pressure_pa = 20000.0 }}"
             ),
             );
-            let nominal = ascent_core::file::load_str(&base).unwrap();
+            let nominal = ascent_core::load_str(&base).unwrap();
             let x = access.get_si_in(&nominal.mission).unwrap();
             let x = if matches!(schema::key(&path).map(|k| k.kind), Some(Kind::Number { unit: "deg", .. })) {
                 x.to_degrees()
@@ -296,10 +296,10 @@ mod tests {
                 table.remove("periapsis_m");
             }
             table.insert(parts[1], value(v));
-            let first = ascent_core::file::load_str(&doc.to_string()).unwrap_or_else(|e| panic!("{path}: {e}"));
+            let first = ascent_core::load_str(&doc.to_string()).unwrap_or_else(|e| panic!("{path}: {e}"));
             assert_ne!(first.mission, nominal.mission, "{path}");
-            let out = tuned(ascent_core::file::ZMAP_TOML, &first.mission, "kerbin-seed", None, "t").unwrap();
-            let second = ascent_core::file::load_str(&out).unwrap_or_else(|e| panic!("{path}: {e}\n{out}"));
+            let out = tuned(ascent_core::ZMAP_TOML, &first.mission, "kerbin-seed", None, "t").unwrap();
+            let second = ascent_core::load_str(&out).unwrap_or_else(|e| panic!("{path}: {e}\n{out}"));
             assert_eq!(second.mission, first.mission, "{path}");
             written += 1;
         }
@@ -308,7 +308,7 @@ mod tests {
 
     #[test]
     fn a_file_that_is_not_toml_is_an_error_not_a_panic() {
-        let z = ascent_core::file::load_str(ascent_core::file::ZMAP_TOML).unwrap();
+        let z = ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap();
         assert!(tuned("name = [", &z.mission, "kerbin-seed", None, "t").is_err());
     }
 }

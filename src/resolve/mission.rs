@@ -8,9 +8,9 @@ use crate::args::{CutoffArg, FlightArgs, GuidanceArg, MissionArgs, UpperArgs};
 use crate::input::Loaded;
 use crate::message::{bad, bad_flag, echo};
 use anyhow::Result;
-use ascent_core::body::PRESETS;
-use ascent_core::guidance::{Exponential, GravityTurn};
-use ascent_core::mission::{ClosedLoop, Cutoff, Guidance, KickTrigger, LaunchDirection, Mission, Target, Upper};
+use ascent_core::PRESETS;
+use ascent_core::{ClosedLoop, Cutoff, Guidance, KickTrigger, LaunchDirection, Mission, Target, Upper};
+use ascent_core::{Exponential, GravityTurn};
 
 /// The file's mission with the mission flags applied (not yet validated).
 pub(super) fn mission_flags(a: &MissionArgs, loaded: &Loaded) -> Result<Mission> {

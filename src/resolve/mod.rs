@@ -27,12 +27,14 @@ use crate::args::{
 use crate::input::{self, Loaded, DISPERSIONS_FILE};
 use crate::message::{bad, bad_flag, cut_in, echo, BadInput};
 use anyhow::Result;
-use ascent_core::estimate::budget::BudgetOptions;
-use ascent_core::integrate::Method;
-use ascent_core::mission::{Mission, MissionError, Options};
-use ascent_core::studies::batch::{self, load_dispersions, Axis, FieldPath, Grid, MonteCarlo, Variants};
-use ascent_core::studies::payload::PayloadOptions;
-use ascent_core::studies::tune::TuneOptions;
+use ascent_core::budget::BudgetOptions;
+use ascent_core::payload::PayloadOptions;
+use ascent_core::tune::TuneOptions;
+use ascent_core::Method;
+use ascent_core::{
+    batch, batch::load_dispersions, batch::Axis, batch::FieldPath, batch::Grid, batch::MonteCarlo, batch::Variants,
+};
+use ascent_core::{Mission, MissionError, Options};
 use std::ops::Range;
 
 /// A command line, resolved: what each command takes.
@@ -330,7 +332,7 @@ fn search_option_error(e: &MissionError) -> Result<()> {
         MissionError::OutOfRange { field: "max_tunes", .. } => "--max-tunes",
         _ => return bad(format!("option {e}")),
     };
-    let value = e.value().map(ascent_core::file::fmt_num).unwrap_or_default();
+    let value = e.value().map(ascent_core::fmt_num).unwrap_or_default();
     bad_flag(flag, &value, format!("{flag} {value}: {}", e.reason()))
 }
 

@@ -10,18 +10,18 @@
 //! - the reference flight to the top of the atmosphere (the phases
 //!   tools/bench_scipy.py flies with scipy's DOP853, for the cross-tool ratio).
 
-use ascent_core::body::Body;
-use ascent_core::dynamics::{Propulsion, Segment, State};
-use ascent_core::file;
-use ascent_core::flight::{simulate, simulate_with, Discard, EventName};
-use ascent_core::guidance::Steer;
-use ascent_core::integrate::{Method, System};
-use ascent_core::mission::Options;
+use ascent_core::Body;
+use ascent_core::{Propulsion, Segment, State};
+
+use ascent_core::Options;
+use ascent_core::Steer;
+use ascent_core::{simulate, simulate_with, Discard, EventName};
+use ascent_core::{Method, System};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 
 fn flights(c: &mut Criterion) {
-    let z = file::load_str(file::ZMAP_TOML).expect("the embedded vehicle loads");
+    let z = ascent_core::load_str(ascent_core::ZMAP_TOML).expect("the embedded vehicle loads");
     let mut drag = z.mission.clone();
     drag.drag = true;
     let mut kerbin = z.mission.clone();
@@ -71,7 +71,7 @@ fn flights(c: &mut Criterion) {
 /// cross-tool ratio (tools/bench_scipy.py runs both).
 fn reference_flight(c: &mut Criterion) {
     let text = include_str!("../tests/data/reference-flight.toml");
-    let z = file::load_str(text).expect("the reference vehicle loads");
+    let z = ascent_core::load_str(text).expect("the reference vehicle loads");
     let full = Options { rtol: 1e-12, sample_interval_s: None, ..Options::default() };
     let f = simulate(&z.vehicle, &z.mission, &full).expect("the flight runs");
     let Some(exit) = f.events.iter().find(|e| e.name == EventName::AtmosphereExit) else {
@@ -99,7 +99,7 @@ fn rhs(c: &mut Criterion) {
     let body = Body::kerbin_seed();
     let propulsion = Propulsion { thrust_vac_n: 454_000.0, thrust_pressure_n: -58_000.0, mass_flow_kg_s: 305.9 };
     let mut seg = Segment::point_mass(body.mu_m3_s2, body.radius_m, propulsion, 20_980.0, Steer::Exponential(170.0));
-    seg.environment = ascent_core::environment::CoRotating { atmosphere: body.atmosphere, rotation_rate_rad_s: 0.0 };
+    seg.environment = ascent_core::CoRotating { atmosphere: body.atmosphere, rotation_rate_rad_s: 0.0 };
     seg.p_sl = 101_325.0;
     seg.cd_area_m2 = 0.3 * 2.0;
     seg.mass_floor_kg = 5_000.0;

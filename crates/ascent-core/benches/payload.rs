@@ -5,14 +5,13 @@
 //! `cargo bench -p ascent-core --bench payload` — prints the time per search
 //! and, once per case, the payload, tunes and flights it flies.
 
-use ascent_core::file;
-use ascent_core::studies::payload::{payload, PayloadOptions};
-use ascent_core::studies::tune::TuneOptions;
+use ascent_core::tune::TuneOptions;
+use ascent_core::{payload::payload, payload::PayloadOptions};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 
 fn searches(c: &mut Criterion) {
-    let z = file::load_str(file::ZMAP_TOML).expect("the embedded vehicle loads");
+    let z = ascent_core::load_str(ascent_core::ZMAP_TOML).expect("the embedded vehicle loads");
     let mut kerbin = z.mission.clone();
     kerbin.body = z.body("kerbin", true).expect("a preset");
     kerbin.drag = true;

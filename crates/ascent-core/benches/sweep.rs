@@ -5,9 +5,8 @@
 //! `cargo bench -p ascent-core --bench sweep` (or `-- --quick` for one short
 //! measurement). Criterion's "thrpt" line is in flights/s.
 
-use ascent_core::file;
-use ascent_core::mission::Options;
-use ascent_core::studies::batch::{self, Axis, FieldPath, Grid};
+use ascent_core::Options;
+use ascent_core::{batch, batch::Axis, batch::FieldPath, batch::Grid};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::ops::ControlFlow;
 use std::time::Duration;
@@ -15,7 +14,7 @@ use std::time::Duration;
 const FLIGHTS: u64 = 10_000;
 
 fn sweep(c: &mut Criterion) {
-    let z = file::load_str(file::ZMAP_TOML).expect("the embedded vehicle loads");
+    let z = ascent_core::load_str(ascent_core::ZMAP_TOML).expect("the embedded vehicle loads");
     let field = |p: &str| FieldPath::resolve(p, &z.vehicle, &z.mission).expect("a Z-MAP field");
     let grid = Grid::new(
         vec![field("mission.guidance.tau_s"), field("payload.mass_kg")],

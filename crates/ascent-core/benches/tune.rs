@@ -3,16 +3,15 @@
 //! `cargo bench -p ascent-core --bench tune` — prints the time per tune and,
 //! once per case, the flights it flies and whether it reached the target.
 
-use ascent_core::file;
-use ascent_core::mission::{Guidance, KickTrigger};
-use ascent_core::studies::tune::{tune, TuneOptions};
+use ascent_core::{tune::tune, tune::TuneOptions};
+use ascent_core::{Guidance, KickTrigger};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 
 fn tunes(c: &mut Criterion) {
-    let z = file::load_str(file::ZMAP_TOML).expect("the embedded vehicle loads");
+    let z = ascent_core::load_str(ascent_core::ZMAP_TOML).expect("the embedded vehicle loads");
     let mut turn = z.mission.clone();
-    turn.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+    turn.guidance = Guidance::GravityTurn(ascent_core::GravityTurn {
         trigger: KickTrigger::Speed(50.0),
         kick_angle_rad: 5f64.to_radians(),
     });

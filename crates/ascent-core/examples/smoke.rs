@@ -1,11 +1,11 @@
-use ascent_core::{file, flight, mission::Options};
+use ascent_core::Options;
 fn main() {
-    let f = file::load_str(file::ZMAP_TOML).unwrap();
+    let f = ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap();
     let mut m = f.mission.clone();
     if std::env::args().any(|a| a == "drag") {
         m.drag = true;
     }
-    let fl = flight::simulate(&f.vehicle, &m, &Options::default()).unwrap();
+    let fl = ascent_core::simulate(&f.vehicle, &m, &Options::default()).unwrap();
     for e in &fl.events {
         println!(
             "{:10.3} {:24} {:12?} {:10.1} {:8.1} {:9.1}",

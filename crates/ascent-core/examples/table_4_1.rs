@@ -1,9 +1,9 @@
 //! Seed 002's table 4.1 from the simulator, beside the book's (a Markdown table).
 //!
 //! `cargo run --release -p ascent-core --example table_4_1`
-use ascent_core::estimate::gravity_turn::TABLE_4_1;
-use ascent_core::estimate::{EARTH_MU_BOOK_M3_S2, EARTH_RADIUS_BOOK_M};
-use ascent_core::studies::gravity_turn;
+use ascent_core::gravity_turn;
+use ascent_core::gravity_turn::TABLE_4_1;
+use ascent_core::{EARTH_MU_BOOK_M3_S2, EARTH_RADIUS_BOOK_M};
 
 fn main() {
     let rtol = 1e-11;

@@ -4,12 +4,12 @@
 //! on impact).
 //!
 //! `cargo run --release -p ascent-core --example work_precision`
-use ascent_core::file;
-use ascent_core::integrate::Method;
-use ascent_core::studies::work_precision;
+
+use ascent_core::work_precision;
+use ascent_core::Method;
 
 fn main() {
-    let z = file::load_str(file::ZMAP_TOML).expect("embedded vehicle");
+    let z = ascent_core::load_str(ascent_core::ZMAP_TOML).expect("embedded vehicle");
     let reference = 1e-13;
     let mut cases: Vec<(Method, f64)> = [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12]
         .iter()

@@ -119,7 +119,7 @@ impl Body {
     /// ([`Atmosphere::Us1976`], vacuum above 121.92 km).
     ///
     /// ```
-    /// use ascent_core::body::{Body, PRESETS};
+    /// use ascent_core::{Body, PRESETS};
     /// let earth = Body::earth();
     /// assert!((earth.surface_gravity() - 9.80).abs() < 0.01);
     /// assert_eq!(Body::kerbin().radius_m, 600_000.0);

@@ -217,8 +217,6 @@ pub struct Segment<'a, E = CoRotating, G = InverseSquare> {
     pub throttle_command: guidance::ThrottleCommand,
 }
 
-pub use crate::guidance::Q_LIMITER_GAIN;
-
 /// Quantities derived from a state (for the right-hand side, events and telemetry).
 #[derive(Debug, Clone, Copy)]
 pub struct Derived {

@@ -24,8 +24,8 @@ use crate::Vec3;
 /// implementations are small, `Copy`-able values dispatched statically.
 ///
 /// ```
-/// use ascent_core::body::Body;
-/// use ascent_core::environment::{CoRotating, Environment};
+/// use ascent_core::Body;
+/// use ascent_core::{CoRotating, Environment};
 /// use ascent_core::Vec3;
 /// let earth = Body::earth();
 /// let env = CoRotating::of(&earth);

@@ -17,7 +17,7 @@ use crate::Vec3;
 /// implementations are small `Copy` values dispatched statically.
 ///
 /// ```
-/// use ascent_core::gravity::{Gravity, InverseSquare};
+/// use ascent_core::{Gravity, InverseSquare};
 /// use ascent_core::Vec3;
 /// let g = InverseSquare { mu_m3_s2: 3.986_004_418e14 };
 /// let r = Vec3::new(6.371e6, 0.0, 0.0);

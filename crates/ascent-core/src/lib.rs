@@ -10,11 +10,11 @@
 //! rad) inside; states are in the body-centred inertial frame.
 //!
 //! ```
-//! use ascent_core::{file, flight, mission::Options};
-//! let f = file::load_str(file::ZMAP_TOML)?;          // the seed's vehicle
-//! let flight = flight::simulate(&f.vehicle, &f.mission, &Options::default())?;
+//! use ascent_core::Options;
+//! let f = ascent_core::load_str(ascent_core::ZMAP_TOML)?;          // the seed's vehicle
+//! let flight = ascent_core::simulate(&f.vehicle, &f.mission, &Options::default())?;
 //! let orbit = flight.final_orbit.expect("the seed's vehicle reaches orbit");
-//! assert_eq!(flight.outcome, flight::Outcome::Orbit);
+//! assert_eq!(flight.outcome, ascent_core::Outcome::Orbit);
 //! assert!(orbit.periapsis_altitude_m > 70e3); // above Kerbin's air
 //! println!("{:?}: periapsis {:.0} m", flight.outcome, orbit.periapsis_altitude_m);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -24,24 +24,103 @@
 // without AddressSanitizer on that account (fuzz/RESULTS.md).
 #![forbid(unsafe_code)]
 
-pub mod atmosphere;
-pub mod body;
-pub mod check;
-pub mod constants;
-pub mod dynamics;
-pub mod environment;
-pub mod estimate;
-pub mod file;
-pub mod flight;
-pub mod gravity;
-pub mod guidance;
-pub mod integrate;
-pub mod mission;
-pub mod orbit;
-pub mod roots;
-pub mod staging;
-pub mod studies;
-pub mod vehicle;
+mod atmosphere;
+mod body;
+mod check;
+mod constants;
+mod dynamics;
+mod environment;
+mod estimate;
+mod file;
+mod flight;
+mod gravity;
+mod guidance;
+mod integrate;
+mod mission;
+mod orbit;
+mod roots;
+mod staging;
+mod studies;
+mod vehicle;
+
+// The public surface: every module above is private, and what a user of
+// the crate reaches is listed here, by hand. A new public item is a line
+// below (and a doc example); an item not listed is the crate's own.
+
+// The vehicle file: load, echo, the schema of its keys.
+pub use file::schema;
+pub use file::{custom_body_name, line_col, load_str, parse_cutoff, parse_direction, LoadError, VehicleFile};
+pub use file::{echo, fmt_num, MAX_ECHO_CHARS, MAX_IGNITIONS, ZMAP_TOML};
+
+// The vehicle, its parts and its sequence of events.
+pub use check::{Problem, MAX_THRUST_N};
+pub use vehicle::sequence;
+pub use vehicle::{stage_place, Aero, DragTable, DragTableProblem, Engine, Field, Place, Stage, Vehicle, VehicleError};
+pub use vehicle::{
+    MAX_AREA_M2, MAX_DRAG_COEFFICIENT, MAX_DRAG_TABLE_POINTS, MAX_ENGINE_COUNT, MAX_EXHAUST_VELOCITY_M_S,
+    MAX_MASS_FLOW_KG_S, MAX_MASS_KG, MAX_PROPELLANT_RATIO, MAX_STAGES, MIN_EXHAUST_VELOCITY_M_S, MIN_MASS_FLOW_KG_S,
+    MIN_MASS_KG,
+};
+
+// The planet: bodies, atmospheres, the environment and gravity seams.
+pub use atmosphere::{ksp, us76};
+pub use atmosphere::{Air, Atmosphere, AIR_GAMMA, ORBIT_DENSITY_KG_M3, US76_DEFAULT_TOP_M};
+pub use atmosphere::{KSP_KERBIN_EQUIVALENT_SCALE_HEIGHT_M, US76_EQUIVALENT_SCALE_HEIGHT_M};
+pub use body::{Body, PRESETS};
+pub use body::{MAX_ATMOSPHERE_TOP_M, MAX_MU_M3_S2, MAX_RADIUS_M, MAX_SCALE_HEIGHT_M, MAX_SURFACE_DENSITY_KG_M3};
+pub use body::{MAX_SURFACE_PRESSURE_PA, MIN_ATMOSPHERE_TOP_M, MIN_MU_M3_S2, MIN_RADIUS_M, MIN_SCALE_HEIGHT_M};
+pub use constants::{G0, G_SEED_000};
+pub use environment::{CoRotating, Environment};
+pub use gravity::{Gravity, InverseSquare};
+
+// The mission: target, site, guidance and the numerical options.
+pub use guidance::law::{self, Law};
+pub use guidance::{exponential_pitch, interpolate, null_radial_pitch, CIRCULARISATION_MAX_PITCH_RAD, Q_LIMITER_GAIN};
+pub use guidance::{Exponential, GravityTurn, PitchTable, Steer, MAX_PITCH_TABLE_POINTS};
+pub use mission::{ClosedLoop, Cutoff, LaunchDirection, LaunchSite, Mission, MissionError, Options, Target};
+pub use mission::{Guidance, KickTrigger, TableAxis, Targeting, ThrottleLimits, Upper};
+
+// A flight: simulate, its report, its telemetry.
+pub use flight::{method_by_name, segment_limit, simulate, simulate_with, BASE_SEGMENTS, GROUND_M, MAX_SEGMENTS};
+pub use flight::{
+    Cell, Discard, Sample, SampleEvent, StageSet, TelemetrySink, COLUMNS, COLUMN_COUNT, LEADING_COLUMNS,
+    STAGE_SET_CAPACITY,
+};
+pub use flight::{
+    CircularisationEnd, CircularisationReport, CutoffReport, DeltaVBudget, EventName, EventRecord, FinalOrbit, Flight,
+    FlightError, GuidanceEnd, GuidanceReport, HighestPoint, Highlights, MaxQ, Outcome, Phase, Reason, StageReport,
+    Summary, TargetMiss,
+};
+
+// The equations of motion and the integrators.
+pub use dynamics::{EventKind, Propulsion, Segment, State, IDEAL, STATE_LEN};
+pub use integrate::{solve, solve_observed, Dense, Direction, IntegrateError, Method, Observer, Settings, Stats};
+pub use integrate::{Stop, System, Unobserved, RK4_STABILITY_LIMIT};
+pub use roots::{anderson_bjorck, illinois, Bracket, IllinoisSettings, Root, RootError, Termination};
+
+// The staging walk: the stages' burns and masses.
+pub use staging::{attached_mass_kg, burn_time_for_dv, burns, next_group, pad_state, separating, Burn, Burns};
+
+// Orbits from states, and Kepler's equation.
+pub use orbit::PARABOLIC_TOLERANCE;
+pub use orbit::{apsides, perifocal_state, time_to_apoapsis, Conic, ConicKind, Elements, OrbitError};
+pub use orbit::{
+    barker_mean_anomaly, eccentric_anomaly, eccentric_to_true_anomaly, hyperbolic_anomaly, hyperbolic_max_true_anomaly,
+    hyperbolic_to_true_anomaly, mean_anomaly_elliptic, mean_anomaly_hyperbolic, parabolic_true_anomaly,
+    true_to_eccentric_anomaly, true_to_hyperbolic_anomaly,
+};
+pub use orbit::{circular_speed, hyperbolic_excess_speed, parabolic_speed, period, vis_viva_speed};
+
+// The textbook estimators of seed 002, one namespace per chapter, and the
+// budget built from them.
+pub use estimate::budget;
+pub use estimate::{drag, gravity_turn, impulsive, multistage, rotation, tsiolkovsky};
+pub use estimate::{EstimateError, EARTH_MU_BOOK_M3_S2, EARTH_RADIUS_BOOK_M, GRAVITATIONAL_CONSTANT_BOOK};
+
+// Studies of many flights: tuning, payload, sweeps and Monte Carlo, the
+// published experiments.
+pub use studies::{batch, payload, tune};
+pub use studies::{gravity_turn, work_precision, ExperimentError, GravityTurnRun, WorkPrecisionPoint};
 
 /// A 3-vector of f64 (positions in m, velocities in m/s, …).
 pub type Vec3 = nalgebra::Vector3<f64>;

@@ -4,12 +4,12 @@
 //! coefficient table, and the orbit/suborbital rule.
 
 use approx::assert_relative_eq;
-use ascent_core::atmosphere::{ksp, us76, Atmosphere, ORBIT_DENSITY_KG_M3, US76_DEFAULT_TOP_M};
-use ascent_core::body::{Body, G0};
-use ascent_core::file;
-use ascent_core::flight::{self, Outcome, COLUMNS};
-use ascent_core::mission::Options;
-use ascent_core::vehicle::{DragTable, MAX_DRAG_TABLE_POINTS};
+use ascent_core::{ksp, us76, Atmosphere, ORBIT_DENSITY_KG_M3, US76_DEFAULT_TOP_M};
+use ascent_core::{Body, G0};
+
+use ascent_core::Options;
+use ascent_core::{DragTable, MAX_DRAG_TABLE_POINTS};
+use ascent_core::{Outcome, COLUMNS};
 
 // ---------------------------------------------------------------- US76 ----
 
@@ -226,9 +226,9 @@ fn exponential_speed_of_sound_is_the_isothermal_one_of_its_scale_height() {
 
 // --------------------------------------------------- Mach in telemetry ----
 
-fn zmap_on(body: &str) -> file::VehicleFile {
+fn zmap_on(body: &str) -> ascent_core::VehicleFile {
     let text = include_str!("../vehicles/zmap.toml").replace("body = \"kerbin-seed\"", &format!("body = \"{body}\""));
-    file::load_str(&text).unwrap()
+    ascent_core::load_str(&text).unwrap()
 }
 
 #[test]
@@ -236,7 +236,7 @@ fn telemetry_carries_mach_and_the_speed_of_sound() {
     let n = COLUMNS.len();
     assert_eq!(&COLUMNS[n - 2..], &["mach", "speed_of_sound_m_s"]);
     let f = zmap_on("kerbin");
-    let flight = flight::simulate(&f.vehicle, &f.mission, &Options::default()).unwrap();
+    let flight = ascent_core::simulate(&f.vehicle, &f.mission, &Options::default()).unwrap();
     let mut supersonic = false;
     for s in &flight.samples {
         let a = Atmosphere::KERBIN_KSP.air(s.altitude_m).speed_of_sound_m_s;
@@ -287,29 +287,29 @@ fn zmap_with_drag(body: &str) -> String {
         .replace("diameter_m = 5.14", "diameter_m = 1.25")
 }
 
-fn with_table(body: &str, table: &str) -> file::VehicleFile {
+fn with_table(body: &str, table: &str) -> ascent_core::VehicleFile {
     let text = zmap_with_drag(body)
         .replace("body = \"kerbin-seed\"", &format!("body = \"{body}\""))
         .replace("drag = false", "drag = true")
         .replace("drag_coefficient = 0.52", &format!("drag_coefficient_table = {table}"));
-    file::load_str(&text).unwrap()
+    ascent_core::load_str(&text).unwrap()
 }
 
 #[test]
 fn a_flat_table_flies_as_the_constant_and_a_transonic_rise_costs_drag() {
     let options = Options { sample_interval_s: None, ..Options::default() };
     let constant = {
-        let f = file::load_str(&zmap_with_drag("kerbin")).unwrap();
+        let f = ascent_core::load_str(&zmap_with_drag("kerbin")).unwrap();
         assert!(f.mission.drag);
-        flight::simulate(&f.vehicle, &f.mission, &options).unwrap()
+        ascent_core::simulate(&f.vehicle, &f.mission, &options).unwrap()
     };
     let flat = with_table("kerbin", "[[0.0, 0.52], [5.0, 0.52]]");
     assert_eq!(flat.vehicle.aero.drag_coefficient, 0.52);
-    let flat = flight::simulate(&flat.vehicle, &flat.mission, &options).unwrap();
+    let flat = ascent_core::simulate(&flat.vehicle, &flat.mission, &options).unwrap();
     assert_eq!(flat.delta_v.drag_loss_m_s, constant.delta_v.drag_loss_m_s);
     assert_eq!(flat.end_position_m, constant.end_position_m);
     let rise = with_table("kerbin", "[[0.0, 0.52], [0.8, 0.52], [1.1, 1.0], [2.0, 0.7], [5.0, 0.52]]");
-    let rise = flight::simulate(&rise.vehicle, &rise.mission, &options).unwrap();
+    let rise = ascent_core::simulate(&rise.vehicle, &rise.mission, &options).unwrap();
     assert_eq!(constant.outcome, Outcome::Orbit);
     assert!(rise.delta_v.drag_loss_m_s > constant.delta_v.drag_loss_m_s * 1.05, "{:?}", rise.delta_v);
 }
@@ -319,7 +319,7 @@ fn bad_drag_tables_name_the_file_field_and_value() {
     let load = |table: &str| {
         let text = include_str!("../vehicles/zmap.toml")
             .replace("drag_coefficient = 0.52", &format!("drag_coefficient_table = {table}"));
-        file::load_str(&text).unwrap_err()
+        ascent_core::load_str(&text).unwrap_err()
     };
     let e = load("[[0.0, 0.5], [1.5, 0.7], [1.2, 0.6]]");
     assert_eq!(e.field.as_deref(), Some("aero.drag_coefficient_table[2]"));
@@ -337,18 +337,18 @@ fn bad_drag_tables_name_the_file_field_and_value() {
         "drag_coefficient = 0.52",
         "drag_coefficient = 0.52\ndrag_coefficient_table = [[0.0, 0.5], [1.0, 0.6]]",
     );
-    let e = file::load_str(&text).unwrap_err();
+    let e = ascent_core::load_str(&text).unwrap_err();
     assert!(e.message.contains("not both"), "{}", e.message);
 }
 
 // ------------------------------------------------- files and atmospheres ----
 
-fn custom_body(atmosphere: &str) -> Result<file::VehicleFile, file::LoadError> {
+fn custom_body(atmosphere: &str) -> Result<ascent_core::VehicleFile, ascent_core::LoadError> {
     let text = include_str!("../vehicles/zmap.toml").replace("body = \"kerbin-seed\"", "body = \"planet\"")
         + &format!(
             "\n[body]\nname = \"planet\"\ngm_m3_s2 = 3.986004418e14\nradius_m = 6378137.0\natmosphere = {atmosphere}\n"
         );
-    file::load_str(&text)
+    ascent_core::load_str(&text)
 }
 
 #[test]
@@ -425,8 +425,8 @@ upper = { mode = "closed-loop" }
 fn a_130_km_circular_earth_orbit_is_an_orbit() {
     let options = Options { sample_interval_s: None, ..Options::default() };
     for body in ["earth-exponential", "earth"] {
-        let f = file::load_str(&LEO.replace("BODY", body)).unwrap();
-        let flight = flight::simulate(&f.vehicle, &f.mission, &options).unwrap();
+        let f = ascent_core::load_str(&LEO.replace("BODY", body)).unwrap();
+        let flight = ascent_core::simulate(&f.vehicle, &f.mission, &options).unwrap();
         let orbit = flight.final_orbit.unwrap();
         assert!(orbit.periapsis_altitude_m > 129_000.0 && orbit.periapsis_altitude_m < 131_000.0, "{body}: {orbit:?}");
         assert_eq!(flight.outcome, Outcome::Orbit, "{body}: {orbit:?}");
@@ -461,13 +461,13 @@ fn every_model_serialises_the_exponential_keys() {
 /// is: zero air at and above the top, the model's own below it.
 #[test]
 fn every_recorded_state_sees_the_atmosphere_cut_at_its_top() {
-    let falcon = file::load_str(include_str!("data/falcon9.toml")).unwrap();
+    let falcon = ascent_core::load_str(include_str!("data/falcon9.toml")).unwrap();
     let cases = [zmap_on("kerbin-seed"), zmap_on("kerbin-exponential"), falcon];
     for f in &cases {
         let body = &f.mission.body;
         let top = body.atmosphere.top().unwrap();
         let options = Options { sample_interval_s: Some(0.05), ..Options::default() };
-        let flight = flight::simulate(&f.vehicle, &f.mission, &options).unwrap();
+        let flight = ascent_core::simulate(&f.vehicle, &f.mission, &options).unwrap();
         let (mut above, mut below) = (0, 0);
         for s in &flight.samples {
             let air = body.atmosphere.air(s.altitude_m);
@@ -488,8 +488,8 @@ fn every_recorded_state_sees_the_atmosphere_cut_at_its_top() {
         }
         assert!(above > 100 && below > 100, "{}: {above} above, {below} below", body.name);
         // The segment ended at the top (the closed loop engages there on the Falcon 9).
-        let at_top = |e: &&flight::EventRecord| {
-            matches!(e.name, flight::EventName::AtmosphereExit | flight::EventName::GuidanceEngaged)
+        let at_top = |e: &&ascent_core::EventRecord| {
+            matches!(e.name, ascent_core::EventName::AtmosphereExit | ascent_core::EventName::GuidanceEngaged)
                 && (e.altitude_m - top).abs() < 1e-3
         };
         assert!(flight.events.iter().any(|e| at_top(&e)), "{}: no event at the top", body.name);

@@ -1,16 +1,19 @@
 //! The batch API (`studies::batch`): rows independent of the thread count
-//! and of the range split, each row the flight `flight::simulate_with` flies
+//! and of the range split, each row the flight `ascent_core::simulate_with` flies
 //! on a freshly edited copy, field paths in the keys' units, invalid variants
 //! as rows, the counter-based stream, shards and the dispersions file.
 
-use ascent_core::file::{self, VehicleFile};
-use ascent_core::flight::{self, Discard};
-use ascent_core::mission::Options;
-use ascent_core::studies::batch::{self, Axis, FieldPath, FlightNumbers, Grid, MonteCarlo, RowOutcome, Variants};
+use ascent_core::Discard;
+use ascent_core::Options;
+use ascent_core::VehicleFile;
+use ascent_core::{
+    batch, batch::Axis, batch::FieldPath, batch::FlightNumbers, batch::Grid, batch::MonteCarlo, batch::RowOutcome,
+    batch::Variants,
+};
 use std::ops::ControlFlow;
 
 fn zmap() -> VehicleFile {
-    file::load_str(file::ZMAP_TOML).unwrap()
+    ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap()
 }
 
 /// Every row of `range`, owned: (index, inputs, outcome, numbers).
@@ -70,10 +73,9 @@ fn each_row_is_the_flight_of_a_freshly_edited_vehicle() {
         v.stages[1].propellant_kg = inputs[0];
         v.payload_kg = inputs[2];
         let mut m = z.mission.clone();
-        m.guidance =
-            ascent_core::mission::Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: inputs[1] });
+        m.guidance = ascent_core::Guidance::Exponential(ascent_core::Exponential { tau_s: inputs[1] });
         let options = Options { sample_interval_s: None, ..Options::default() };
-        match flight::simulate_with(&v, &m, &options, &mut Discard) {
+        match ascent_core::simulate_with(&v, &m, &options, &mut Discard) {
             Ok(f) => {
                 assert_eq!(*outcome, RowOutcome::Flown(f.outcome), "row {i}");
                 assert_eq!(*numbers, Some(FlightNumbers::of(&f)), "row {i}");
@@ -119,7 +121,7 @@ fn field_paths_are_in_the_keys_units_and_name_stages_by_index_or_name() {
     assert!(err("aero.cd").contains("unknown field"));
     // An airless body has no density to disperse.
     let mut airless = z.mission.clone();
-    airless.body.atmosphere = ascent_core::atmosphere::Atmosphere::Vacuum;
+    airless.body.atmosphere = ascent_core::Atmosphere::Vacuum;
     let e = FieldPath::resolve("body.atmosphere.density_factor", &z.vehicle, &airless).unwrap_err();
     assert!(e.to_string().contains("has no atmosphere"), "{e}");
     assert!(err("mission.throttle.max_acceleration_g").contains("sets no throttle.max_acceleration_g"));
@@ -129,12 +131,12 @@ fn field_paths_are_in_the_keys_units_and_name_stages_by_index_or_name() {
 fn the_density_factor_multiplies_the_base_density() {
     let z = zmap();
     let mut m0 = z.mission.clone();
-    m0.body = ascent_core::body::Body::preset("kerbin").unwrap();
+    m0.body = ascent_core::Body::preset("kerbin").unwrap();
     let f = FieldPath::resolve("body.atmosphere.density_factor", &z.vehicle, &m0).unwrap();
     let (mut v, mut m) = (z.vehicle.clone(), m0.clone());
     f.set(&mut v, &mut m, &m0, 1.1);
     f.set(&mut v, &mut m, &m0, 1.2);
-    let rho = |m: &ascent_core::mission::Mission| m.body.atmosphere.density(0.0);
+    let rho = |m: &ascent_core::Mission| m.body.atmosphere.density(0.0);
     assert!((rho(&m) / rho(&m0) - 1.2).abs() < 1e-12, "a factor of the base, not compounded");
 }
 

@@ -174,7 +174,7 @@ fn embedded_default_vehicle_is_the_users_vehicles_zmap_toml() {
         "crates/ascent-core/vehicles/zmap.toml (embedded as file::ZMAP_TOML) differs from \
          vehicles/zmap.toml: copy one over the other"
     );
-    assert_eq!(ascent_core::file::ZMAP_TOML.as_bytes(), &user[..]);
+    assert_eq!(ascent_core::ZMAP_TOML.as_bytes(), &user[..]);
 }
 
 /// The packaged crate's tests read their vehicle files from

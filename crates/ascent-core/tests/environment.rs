@@ -2,14 +2,14 @@
 //! gravity field, written outside the crate, flies through the unchanged
 //! right-hand side.
 
-use ascent_core::atmosphere::Air;
-use ascent_core::body::Body;
-use ascent_core::dynamics::{Propulsion, Segment, State, STATE_LEN};
-use ascent_core::environment::{CoRotating, Environment};
-use ascent_core::gravity::{Gravity, InverseSquare};
-use ascent_core::guidance::Steer;
-use ascent_core::integrate::System;
+use ascent_core::Air;
+use ascent_core::Body;
+use ascent_core::Steer;
+use ascent_core::System;
 use ascent_core::Vec3;
+use ascent_core::{CoRotating, Environment};
+use ascent_core::{Gravity, InverseSquare};
+use ascent_core::{Propulsion, Segment, State, STATE_LEN};
 
 /// A test wind: the co-rotating air plus a uniform velocity.
 #[derive(Debug, Clone, Copy)]

@@ -3,10 +3,10 @@
 //! where it is asked, the masses add up, and the propellant a profile uses
 //! is what its integral says.
 
-use ascent_core::body::G0;
-use ascent_core::file;
-use ascent_core::flight::{self, EventName, Flight};
-use ascent_core::mission::Options;
+use ascent_core::G0;
+
+use ascent_core::Options;
+use ascent_core::{EventName, Flight};
 
 const ZMAP_STAGES: &str = r#"
 [[stage]]
@@ -57,14 +57,14 @@ fn solo(engines: &str, extra: &str) -> String {
 
 const SOLO_ENGINE: &str = "[{ mass_flow_kg_s = 40.0, isp_sl_s = 200.0, isp_vac_s = 220.0 }]";
 
-fn fly(text: &str, max_time_s: f64) -> (file::VehicleFile, Flight) {
-    let f = file::load_str(text).unwrap_or_else(|e| panic!("{e}\n{text}"));
+fn fly(text: &str, max_time_s: f64) -> (ascent_core::VehicleFile, Flight) {
+    let f = ascent_core::load_str(text).unwrap_or_else(|e| panic!("{e}\n{text}"));
     let options = Options { max_time_s, sample_interval_s: Some(1.0), ..Options::default() };
-    let flight = flight::simulate(&f.vehicle, &f.mission, &options).unwrap();
+    let flight = ascent_core::simulate(&f.vehicle, &f.mission, &options).unwrap();
     (f, flight)
 }
 
-fn event<'a>(f: &'a Flight, name: EventName, stage: Option<&str>) -> &'a flight::EventRecord {
+fn event<'a>(f: &'a Flight, name: EventName, stage: Option<&str>) -> &'a ascent_core::EventRecord {
     f.events
         .iter()
         .find(|e| e.name == name && (stage.is_none() || e.stage.as_deref() == stage))
@@ -72,13 +72,13 @@ fn event<'a>(f: &'a Flight, name: EventName, stage: Option<&str>) -> &'a flight:
 }
 
 /// The telemetry sample recorded at an event (the state just after it).
-fn sample_at(f: &Flight, name: EventName) -> &flight::Sample {
+fn sample_at(f: &Flight, name: EventName) -> &ascent_core::Sample {
     f.samples.iter().find(|s| s.event.is_some_and(|e| e.name == name)).unwrap_or_else(|| panic!("no sample at {name}"))
 }
 
 /// Lift-off mass − propellant burnt − what separated − what was jettisoned
 /// = the final mass, to 1e-9.
-fn assert_masses_add_up(vf: &file::VehicleFile, f: &Flight) {
+fn assert_masses_add_up(vf: &ascent_core::VehicleFile, f: &Flight) {
     let v = &vf.vehicle;
     let mut m = v.lift_off_mass();
     for (st, r) in v.stages.iter().zip(&f.stages) {
@@ -155,9 +155,12 @@ fn a_jettison_lightens_the_vehicle_by_its_mass() {
     // drop the two agree, after it they differ by exactly its mass.
     let keep = fly(&zmap("", "", ""), 25.0).1;
     let text = zmap("", "", "[[jettison]]\nname = \"f\"\nmass_kg = 400.0\nat = { time_s = 20.0 }\n");
-    let vf = file::load_str(&text).unwrap();
+    let vf = ascent_core::load_str(&text).unwrap();
     assert!(
-        (vf.vehicle.lift_off_mass() - 400.0 - file::load_str(&zmap("", "", "")).unwrap().vehicle.lift_off_mass()).abs()
+        (vf.vehicle.lift_off_mass()
+            - 400.0
+            - ascent_core::load_str(&zmap("", "", "")).unwrap().vehicle.lift_off_mass())
+        .abs()
             < 1e-9
     );
     let drop = fly(&text, 25.0).1;
@@ -322,9 +325,9 @@ fn many_plans_fly_and_add_up() {
 
 #[test]
 fn a_plan_is_checked_by_the_vehicle_rules() {
-    use ascent_core::vehicle::sequence::{Jettison, JettisonAt, Sequence, StageEvents};
-    use ascent_core::vehicle::VehicleError;
-    let v = file::load_str(&zmap("", "", "")).unwrap().vehicle;
+    use ascent_core::VehicleError;
+    use ascent_core::{sequence::Jettison, sequence::JettisonAt, sequence::Sequence, sequence::StageEvents};
+    let v = ascent_core::load_str(&zmap("", "", "")).unwrap().vehicle;
     let bad_stage = Sequence {
         jettisons: vec![Jettison { name: "f".into(), mass_kg: 10.0, stage: 9, at: JettisonAt::Time(1.0) }],
         stages: vec![],

@@ -1,13 +1,13 @@
 //! The closed-loop upper-stage guidance, the target inclination, stage
 //! ignitions and the two defects of issue 9 (cut-off while falling), flown
-//! end to end through `flight::simulate`.
+//! end to end through `ascent_core::simulate`.
 
-use ascent_core::body::Body;
-use ascent_core::estimate::budget::{budget, BudgetOptions};
-use ascent_core::file;
-use ascent_core::flight::{self, EventName, Flight, GuidanceEnd, Outcome};
-use ascent_core::mission::{ClosedLoop, Guidance, LaunchDirection, Mission, MissionError, Options, Target, Upper};
-use ascent_core::vehicle::Vehicle;
+use ascent_core::Body;
+use ascent_core::{budget::budget, budget::BudgetOptions};
+
+use ascent_core::Vehicle;
+use ascent_core::{ClosedLoop, Guidance, LaunchDirection, Mission, MissionError, Options, Target, Upper};
+use ascent_core::{EventName, Flight, GuidanceEnd, Outcome};
 
 const FALCON: &str = include_str!("data/falcon9-like.toml");
 
@@ -16,19 +16,19 @@ fn options() -> Options {
 }
 
 fn zmap_on_kerbin(target: Target, inclination_deg: Option<f64>) -> (Vehicle, Mission) {
-    let z = file::load_str(file::ZMAP_TOML).expect("the embedded Z-MAP loads");
+    let z = ascent_core::load_str(ascent_core::ZMAP_TOML).expect("the embedded Z-MAP loads");
     let mut m = z.mission.clone();
     m.body = Body::kerbin();
     m.target = target;
     // A hand-picked open-loop phase (tuning is `studies/tune.rs`'s job).
-    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 60.0 });
+    m.guidance = Guidance::Exponential(ascent_core::Exponential { tau_s: 60.0 });
     m.targeting.inclination_rad = inclination_deg.map(f64::to_radians);
     m.targeting.upper = Upper::ClosedLoop(ClosedLoop::default());
     (z.vehicle, m)
 }
 
 fn falcon(inclination_deg: f64) -> (Vehicle, Mission) {
-    let f = file::load_str(FALCON).expect("the test Falcon 9-like file loads");
+    let f = ascent_core::load_str(FALCON).expect("the test Falcon 9-like file loads");
     let mut m = f.mission.clone();
     m.targeting.inclination_rad = Some(inclination_deg.to_radians());
     m.targeting.upper = Upper::ClosedLoop(ClosedLoop::default());
@@ -58,7 +58,7 @@ fn zmap_on_kerbin_reaches_circular_and_elliptic_targets_at_every_inclination() {
     for inc in [0.0, 45.0, 90.0] {
         for target in [Target::circular(80e3), Target { apoapsis_altitude_m: 250e3, periapsis_altitude_m: 80e3 }] {
             let (v, m) = zmap_on_kerbin(target, Some(inc));
-            let f = flight::simulate(&v, &m, &options()).expect("flies");
+            let f = ascent_core::simulate(&v, &m, &options()).expect("flies");
             assert_on_target(&f, &m, &format!("Z-MAP i = {inc}, {target:?}"));
         }
     }
@@ -68,13 +68,13 @@ fn zmap_on_kerbin_reaches_circular_and_elliptic_targets_at_every_inclination() {
 fn earth_vehicle_reaches_200_km_from_28_5_degrees() {
     for inc in [28.5, 51.6] {
         let (v, m) = falcon(inc);
-        let f = flight::simulate(&v, &m, &options()).expect("flies");
+        let f = ascent_core::simulate(&v, &m, &options()).expect("flies");
         assert_on_target(&f, &m, &format!("Falcon 9-like i = {inc}"));
     }
     // Southerly into 51.6° as well.
     let (v, mut m) = falcon(51.6);
     m.targeting.direction = LaunchDirection::Southerly;
-    let f = flight::simulate(&v, &m, &options()).expect("flies");
+    let f = ascent_core::simulate(&v, &m, &options()).expect("flies");
     assert_on_target(&f, &m, "Falcon 9-like southerly");
     // Southerly: the plane's ascending node is on the other side.
     assert!(f.end_velocity_m_s[2] < 0.0 || f.final_orbit.is_some());
@@ -82,11 +82,11 @@ fn earth_vehicle_reaches_200_km_from_28_5_degrees() {
 
 #[test]
 fn the_closed_loop_beats_the_seed_sequence_on_the_default_mission() {
-    let z = file::load_str(file::ZMAP_TOML).expect("loads");
-    let seed = flight::simulate(&z.vehicle, &z.mission, &options()).expect("flies");
+    let z = ascent_core::load_str(ascent_core::ZMAP_TOML).expect("loads");
+    let seed = ascent_core::simulate(&z.vehicle, &z.mission, &options()).expect("flies");
     let mut m = z.mission.clone();
     m.targeting.upper = Upper::ClosedLoop(ClosedLoop::default());
-    let closed = flight::simulate(&z.vehicle, &m, &options()).expect("flies");
+    let closed = ascent_core::simulate(&z.vehicle, &m, &options()).expect("flies");
     assert_on_target(&closed, &m, "default mission, closed loop");
     // The seed's sequence overshoots the apoapsis (issue 9: 97 × 80 km).
     let seed_apo = seed.final_orbit.expect("orbit").apoapsis_altitude_m;
@@ -97,16 +97,16 @@ fn the_closed_loop_beats_the_seed_sequence_on_the_default_mission() {
 #[test]
 fn the_same_input_flies_the_same_flight_byte_for_byte() {
     let (v, m) = zmap_on_kerbin(Target { apoapsis_altitude_m: 250e3, periapsis_altitude_m: 80e3 }, Some(45.0));
-    let a = serde_json::to_string(&flight::simulate(&v, &m, &options()).expect("flies")).expect("serialises");
-    let b = serde_json::to_string(&flight::simulate(&v, &m, &options()).expect("flies")).expect("serialises");
+    let a = serde_json::to_string(&ascent_core::simulate(&v, &m, &options()).expect("flies")).expect("serialises");
+    let b = serde_json::to_string(&ascent_core::simulate(&v, &m, &options()).expect("flies")).expect("serialises");
     assert_eq!(a, b);
 }
 
 #[test]
 fn an_unreachable_target_reports_the_dv_to_go() {
     let (v, mut m) = zmap_on_kerbin(Target::circular(2_000e3), None);
-    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 60.0 });
-    let f = flight::simulate(&v, &m, &options()).expect("flies");
+    m.guidance = Guidance::Exponential(ascent_core::Exponential { tau_s: 60.0 });
+    let f = ascent_core::simulate(&v, &m, &options()).expect("flies");
     let g = f.guidance.expect("engaged");
     assert_eq!(g.ended_by, GuidanceEnd::OutOfPropellant);
     assert!(!g.converged);
@@ -125,7 +125,7 @@ fn an_inclination_below_the_latitude_is_refused_at_its_field() {
         other => panic!("{other:?}"),
     }
     assert_eq!(err.field().as_deref(), Some("mission.target.inclination_deg"));
-    assert!(flight::simulate(&v, &m, &options()).is_err());
+    assert!(ascent_core::simulate(&v, &m, &options()).is_err());
     m.targeting.inclination_rad = Some(175f64.to_radians());
     assert!(m.validate().is_err());
     m.targeting.inclination_rad = Some(151.5f64.to_radians());
@@ -133,7 +133,7 @@ fn an_inclination_below_the_latitude_is_refused_at_its_field() {
     // From the file: line, field and value.
     let text = FALCON
         .replace("target = { altitude_m = 200000.0 }", "target = { altitude_m = 200000.0, inclination_deg = 12.5 }");
-    let e = file::load_str(&text).expect_err("refused");
+    let e = ascent_core::load_str(&text).expect_err("refused");
     assert_eq!(e.field.as_deref(), Some("mission.target.inclination_deg"));
     assert_eq!(e.value.as_deref(), Some("12.5"));
     assert!(e.line.is_some(), "{e:?}");
@@ -142,28 +142,28 @@ fn an_inclination_below_the_latitude_is_refused_at_its_field() {
 #[test]
 fn ignitions_are_read_checked_and_respected() {
     // The file's key.
-    let f = file::load_str(FALCON).expect("loads");
+    let f = ascent_core::load_str(FALCON).expect("loads");
     assert_eq!(f.vehicle.stages[1].ignitions, Some(3));
     assert_eq!(f.vehicle.stages[0].ignitions, None);
     let bad = FALCON.replace("ignitions = 3", "ignitions = 0");
-    let e = file::load_str(&bad).expect_err("refused");
+    let e = ascent_core::load_str(&bad).expect_err("refused");
     assert_eq!(e.field.as_deref(), Some("stage[1].ignitions"));
     assert_eq!(e.value.as_deref(), Some("0"));
 
     // The seed sequence on the Z-MAP: the upper stage is cut off at the
     // apoapsis target and relit for the circularisation. With one ignition
     // it cannot relight: it is dropped and the kick stage lights instead.
-    let z = file::load_str(file::ZMAP_TOML).expect("loads");
+    let z = ascent_core::load_str(ascent_core::ZMAP_TOML).expect("loads");
     let mut m = z.mission.clone();
-    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 60.0 });
-    let free = flight::simulate(&z.vehicle, &m, &options()).expect("flies");
+    m.guidance = Guidance::Exponential(ascent_core::Exponential { tau_s: 60.0 });
+    let free = ascent_core::simulate(&z.vehicle, &m, &options()).expect("flies");
     let ignitions_of = |f: &Flight, stage: usize| {
         f.events.iter().filter(|e| e.name == EventName::Ignition && e.stage_index == Some(stage)).count()
     };
     assert!(free.stages[2].propellant_left_kg > 0.0 && free.stages[3].ignition_t_s.is_none());
     let mut v = z.vehicle.clone();
     v.stages[2].ignitions = Some(1);
-    let once = flight::simulate(&v, &m, &options()).expect("flies");
+    let once = ascent_core::simulate(&v, &m, &options()).expect("flies");
     assert_eq!(ignitions_of(&once, 2), 1);
     let circ = once.circularisation.expect("planned").start_t_s.expect("started");
     assert_eq!(once.stages[3].ignition_t_s, Some(circ), "the kick stage lights for the circularisation");
@@ -184,12 +184,12 @@ fn the_budget_and_the_flight_agree_on_the_plane() {
     assert!((r.rotation.inclination_deg - 51.6).abs() < 1e-9);
     // An azimuth only (the seed's sequence, no yaw steering): the budget's
     // plane is the one the flight ends in (issue 9: Kerbin, azimuth 45°).
-    let z = file::load_str(file::ZMAP_TOML).expect("loads");
+    let z = ascent_core::load_str(ascent_core::ZMAP_TOML).expect("loads");
     let mut m = z.mission.clone();
     m.body = Body::kerbin();
     m.launch.azimuth_rad = 45f64.to_radians();
-    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 60.0 });
-    let f = flight::simulate(&z.vehicle, &m, &options()).expect("flies");
+    m.guidance = Guidance::Exponential(ascent_core::Exponential { tau_s: 60.0 });
+    let f = ascent_core::simulate(&z.vehicle, &m, &options()).expect("flies");
     let b = budget(&z.vehicle, &m, &BudgetOptions::default()).expect("budget");
     let i_budget = b.required.expect("a target").rotation.inclination_deg;
     let i_flight = f.final_orbit.expect("orbit").inclination_deg;
@@ -210,16 +210,16 @@ fn a_cut_off_never_fires_while_falling_into_the_ground() {
     // Issue 9 defect (b): a lofted Falcon 9-like flight under max-Q and
     // acceleration limits peaks at 150 km below the Keplerian target and,
     // falling, used to "cut off" at 91 km when its energy passed the target's.
-    let f = file::load_str(FALCON).expect("loads");
+    let f = ascent_core::load_str(FALCON).expect("loads");
     let mut v = f.vehicle.clone();
     v.payload_kg = 24_500.0;
     let mut m = f.mission.clone();
-    if let Guidance::GravityTurn(ascent_core::guidance::GravityTurn { kick_angle_rad, .. }) = &mut m.guidance {
+    if let Guidance::GravityTurn(ascent_core::GravityTurn { kick_angle_rad, .. }) = &mut m.guidance {
         *kick_angle_rad = 4f64.to_radians();
     }
     m.throttle.max_dynamic_pressure_pa = Some(25e3);
     m.throttle.max_acceleration_g = Some(4.0);
-    let fl = flight::simulate(&v, &m, &options()).expect("flies");
+    let fl = ascent_core::simulate(&v, &m, &options()).expect("flies");
     let apex = fl.events.iter().find(|e| e.name == EventName::Apex).map(|e| e.t_s).expect("it peaks");
     assert!(fl.events.iter().filter(|e| e.name == EventName::CutOff).all(|e| e.t_s < apex), "{:?}", fl.events);
     assert!(fl.cutoff.is_none());
@@ -234,12 +234,12 @@ fn a_falling_cut_off_whose_coast_clears_the_ground_goes_once_round_to_its_apoaps
     // ground. Cutting off there and coasting once round reaches orbit; refusing
     // every falling cut-off would run it dry (the flown payload limit fell
     // from 3132 to 2932 kg when it did).
-    let z = file::load_str(file::ZMAP_TOML).expect("loads");
+    let z = ascent_core::load_str(ascent_core::ZMAP_TOML).expect("loads");
     let mut v = z.vehicle.clone();
     v.payload_kg = 3100.0;
     let mut m = z.mission.clone();
-    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 36.724156 });
-    let fl = flight::simulate(&v, &m, &options()).expect("flies");
+    m.guidance = Guidance::Exponential(ascent_core::Exponential { tau_s: 36.724156 });
+    let fl = ascent_core::simulate(&v, &m, &options()).expect("flies");
     assert_eq!(fl.outcome, Outcome::Orbit, "{:?}", fl.final_orbit);
     let at = |n: EventName| fl.events.iter().find(|e| e.name == n).map(|e| (e.t_s, e.altitude_m)).expect("event");
     let (t_apex, h_apex) = at(EventName::Apex);
@@ -253,21 +253,21 @@ fn a_weak_last_stage_circularises_instead_of_pitching_up() {
     // stage. The null-radial law used to pitch it to ~80° (it cannot hold
     // the radial velocity), stop on the eccentricity minimum with 151 of
     // 200 kg unburnt and call the flight suborbital (periapsis −118 km).
-    let w = file::load_str(include_str!("data/zmap-weak-kick.toml")).expect("loads");
+    let w = ascent_core::load_str(include_str!("data/zmap-weak-kick.toml")).expect("loads");
     let mut m = w.mission.clone();
     m.body = Body::kerbin();
-    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 120.0 });
-    let f = flight::simulate(&w.vehicle, &m, &Options::default()).expect("flies");
+    m.guidance = Guidance::Exponential(ascent_core::Exponential { tau_s: 120.0 });
+    let f = ascent_core::simulate(&w.vehicle, &m, &Options::default()).expect("flies");
     assert_eq!(f.outcome, Outcome::Orbit, "{:?}", f.final_orbit);
     let kick_ignition = f.stages[3].ignition_t_s.expect("the kick stage burns");
-    let limit = ascent_core::guidance::CIRCULARISATION_MAX_PITCH_RAD.to_degrees() + 1e-9;
+    let limit = ascent_core::CIRCULARISATION_MAX_PITCH_RAD.to_degrees() + 1e-9;
     let kick: Vec<_> = f.samples.iter().filter(|s| s.t_s > kick_ignition && s.thrust_n > 0.0).collect();
     assert!(!kick.is_empty());
     assert!(kick.iter().all(|s| s.pitch_deg.abs() <= limit), "pitch above {limit}°");
     // The closed loop flies the same vehicle to the target.
     m.targeting.upper = Upper::ClosedLoop(ClosedLoop::default());
-    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 60.0 });
-    let f = flight::simulate(&w.vehicle, &m, &options()).expect("flies");
+    m.guidance = Guidance::Exponential(ascent_core::Exponential { tau_s: 60.0 });
+    let f = ascent_core::simulate(&w.vehicle, &m, &options()).expect("flies");
     assert_on_target(&f, &m, "weak kick stage, closed loop");
 }
 
@@ -275,7 +275,7 @@ fn a_weak_last_stage_circularises_instead_of_pitching_up() {
 fn the_coast_plan_inserts_into_a_transfer_and_circularises_at_its_apoapsis() {
     let (v, mut m) = zmap_on_kerbin(Target::circular(150e3), Some(0.0));
     m.targeting.upper = Upper::ClosedLoop(ClosedLoop { coast: true, ..ClosedLoop::default() });
-    let f = flight::simulate(&v, &m, &options()).expect("flies");
+    let f = ascent_core::simulate(&v, &m, &options()).expect("flies");
     assert_on_target(&f, &m, "coast to 150 km");
     // The closed loop cut off on the transfer, then the seed's burn flew.
     let c = f.circularisation.expect("circularised");
@@ -287,7 +287,7 @@ fn the_coast_plan_inserts_into_a_transfer_and_circularises_at_its_apoapsis() {
     assert!(f.stages[3].ignition_t_s.is_none());
     let mut once = v.clone();
     once.stages[2].ignitions = Some(1);
-    let f1 = flight::simulate(&once, &m, &options()).expect("flies");
+    let f1 = ascent_core::simulate(&once, &m, &options()).expect("flies");
     let start = f1.circularisation.expect("planned").start_t_s.expect("started");
     assert_eq!(f1.stages[2].separation_t_s, Some(start));
     assert_eq!(f1.stages[3].ignition_t_s, Some(start));

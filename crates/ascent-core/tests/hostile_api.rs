@@ -15,20 +15,21 @@
 //! values into every field at once), so it runs the same cases every time;
 //! flights are short (at most 400 s of flight time, rtol 1e-6).
 
-use ascent_core::atmosphere::Atmosphere;
-use ascent_core::estimate::budget::{self, BudgetOptions};
-use ascent_core::estimate::{multistage, tsiolkovsky, EstimateError};
-use ascent_core::file;
-use ascent_core::flight;
-use ascent_core::integrate::Method;
-use ascent_core::mission::{Guidance, KickTrigger, Mission, Options, TableAxis};
-use ascent_core::orbit::{self, Conic, Elements};
-use ascent_core::staging;
-use ascent_core::studies::batch;
-use ascent_core::studies::batch::{self as dispersion, Axis, FieldPath, Grid, MonteCarlo, Variants};
-use ascent_core::studies::{payload, tune};
-use ascent_core::vehicle::{DragTable, Engine, Stage, Vehicle};
+use ascent_core::Atmosphere;
+use ascent_core::{budget, budget::BudgetOptions};
+use ascent_core::{multistage, tsiolkovsky, EstimateError};
+
+use ascent_core::Method;
+use ascent_core::{Conic, Elements};
+use ascent_core::{Guidance, KickTrigger, Mission, Options, TableAxis};
+
+use ascent_core::batch;
 use ascent_core::Vec3;
+use ascent_core::{
+    batch as dispersion, batch::Axis, batch::FieldPath, batch::Grid, batch::MonteCarlo, batch::Variants,
+};
+use ascent_core::{payload, tune};
+use ascent_core::{DragTable, Engine, Stage, Vehicle};
 use std::ops::ControlFlow;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -76,8 +77,8 @@ impl Panics {
     }
 }
 
-fn zmap() -> file::VehicleFile {
-    file::load_str(file::ZMAP_TOML).unwrap()
+fn zmap() -> ascent_core::VehicleFile {
+    ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap()
 }
 
 /// Short flights: the hostile cases need not reach orbit.
@@ -110,10 +111,14 @@ fn everything(p: &mut Panics, label: &str, v: &Vehicle, m: &Mission, o: &Options
     p.call(
         || format!("{} staging", l()),
         || {
-            let fuel = staging::pad_state(v);
-            let _ = (staging::next_group(v, &fuel), staging::separating(v, &fuel), staging::attached_mass_kg(v, &fuel));
-            let _ = staging::burn_time_for_dv(v, &fuel, 1000.0);
-            for b in staging::burns(v, &fuel).take(1000) {
+            let fuel = ascent_core::pad_state(v);
+            let _ = (
+                ascent_core::next_group(v, &fuel),
+                ascent_core::separating(v, &fuel),
+                ascent_core::attached_mass_kg(v, &fuel),
+            );
+            let _ = ascent_core::burn_time_for_dv(v, &fuel, 1000.0);
+            for b in ascent_core::burns(v, &fuel).take(1000) {
                 let _ = (b.exhaust_velocity_vac_m_s(), b.thrust_n(v, 0.0, 1.0));
             }
             if v.validate().is_ok() {
@@ -121,7 +126,7 @@ fn everything(p: &mut Panics, label: &str, v: &Vehicle, m: &Mission, o: &Options
             }
         },
     );
-    p.call(|| format!("{} simulate", l()), || flight::simulate(v, m, o).map(|f| f.samples.len()));
+    p.call(|| format!("{} simulate", l()), || ascent_core::simulate(v, m, o).map(|f| f.samples.len()));
     let b = p.call(|| format!("{} budget", l()), || budget::budget(v, m, &BudgetOptions::default()).map(|_| ()));
     // What the rules accept, the budget estimates or refuses for a reason
     // that names a rule or a limit, not an intermediate that overflowed.
@@ -262,24 +267,18 @@ const MISSION_FIELDS: [MissionEdit; 14] = [
     ("azimuth", |m, x| m.launch.azimuth_rad = x),
     ("apoapsis", |m, x| m.target.apoapsis_altitude_m = x),
     ("periapsis", |m, x| m.target.periapsis_altitude_m = x),
-    ("tau", |m, x| m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: x })),
+    ("tau", |m, x| m.guidance = Guidance::Exponential(ascent_core::Exponential { tau_s: x })),
     ("kick speed", |m, x| {
-        m.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
-            trigger: KickTrigger::Speed(x),
-            kick_angle_rad: 0.1,
-        })
+        m.guidance =
+            Guidance::GravityTurn(ascent_core::GravityTurn { trigger: KickTrigger::Speed(x), kick_angle_rad: 0.1 })
     }),
     ("kick angle", |m, x| {
-        m.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
-            trigger: KickTrigger::Altitude(100.0),
-            kick_angle_rad: x,
-        })
+        m.guidance =
+            Guidance::GravityTurn(ascent_core::GravityTurn { trigger: KickTrigger::Altitude(100.0), kick_angle_rad: x })
     }),
     ("pitch table", |m, x| {
-        m.guidance = Guidance::PitchTable(ascent_core::guidance::PitchTable {
-            axis: TableAxis::Time,
-            points: vec![(0.0, 1.5), (x, x)],
-        })
+        m.guidance =
+            Guidance::PitchTable(ascent_core::PitchTable { axis: TableAxis::Time, points: vec![(0.0, 1.5), (x, x)] })
     }),
     ("max q", |m, x| m.throttle.max_dynamic_pressure_pa = Some(x)),
     ("inclination", |m, x| m.targeting.inclination_rad = Some(x)),
@@ -387,7 +386,7 @@ fn hostile_missions_and_options_panic_nowhere() {
     let tables = [vec![], vec![(0.0, f64::NAN)], vec![(5.0, 1.0), (1.0, 0.5)], vec![(0.0, 1.5); 10_000]];
     for (k, points) in tables.into_iter().enumerate() {
         let m = Mission {
-            guidance: Guidance::PitchTable(ascent_core::guidance::PitchTable { axis: TableAxis::Altitude, points }),
+            guidance: Guidance::PitchTable(ascent_core::PitchTable { axis: TableAxis::Altitude, points }),
             ..m.clone()
         };
         everything(&mut p, &format!("pitch table {k}"), v, &m, o, false);
@@ -400,7 +399,7 @@ fn hostile_missions_and_options_panic_nowhere() {
             ("sample interval", Options { sample_interval_s: Some(x), ..*o }),
             ("rk4 step", Options { method: Method::Rk4 { step_s: x }, ..*o }),
         ] {
-            p.call(|| format!("options {name} = {x}"), || flight::simulate(v, m, &o).map(|_| ()));
+            p.call(|| format!("options {name} = {x}"), || ascent_core::simulate(v, m, &o).map(|_| ()));
         }
     }
     p.check();
@@ -494,21 +493,27 @@ fn hostile_orbits_panic_nowhere() {
             p.call(
                 || format!("conic functions ({a}, {b})"),
                 || {
-                    let _ = (orbit::circular_speed(a, b), orbit::parabolic_speed(a, b), orbit::period(a, b));
-                    let _ = (orbit::hyperbolic_excess_speed(a, b, a), orbit::vis_viva_speed(a, b, -b));
-                    let _ = orbit::apsides(a, b, a);
-                    let _ = orbit::perifocal_state(a, b, a, b);
+                    let _ = (
+                        ascent_core::circular_speed(a, b),
+                        ascent_core::parabolic_speed(a, b),
+                        ascent_core::period(a, b),
+                    );
+                    let _ = (ascent_core::hyperbolic_excess_speed(a, b, a), ascent_core::vis_viva_speed(a, b, -b));
+                    let _ = ascent_core::apsides(a, b, a);
+                    let _ = ascent_core::perifocal_state(a, b, a, b);
                 },
             );
             p.call(
                 || format!("kepler ({a}, {b})"),
                 || {
-                    let _ = (orbit::eccentric_anomaly(a, b), orbit::hyperbolic_anomaly(a, b));
-                    let _ = (orbit::mean_anomaly_elliptic(a, b), orbit::mean_anomaly_hyperbolic(a, b));
-                    let _ = (orbit::barker_mean_anomaly(a), orbit::parabolic_true_anomaly(b));
-                    let _ = (orbit::true_to_eccentric_anomaly(a, b), orbit::eccentric_to_true_anomaly(a, b));
-                    let _ = (orbit::hyperbolic_max_true_anomaly(a), orbit::true_to_hyperbolic_anomaly(a, b));
-                    let _ = orbit::hyperbolic_to_true_anomaly(a, b);
+                    let _ = (ascent_core::eccentric_anomaly(a, b), ascent_core::hyperbolic_anomaly(a, b));
+                    let _ = (ascent_core::mean_anomaly_elliptic(a, b), ascent_core::mean_anomaly_hyperbolic(a, b));
+                    let _ = (ascent_core::barker_mean_anomaly(a), ascent_core::parabolic_true_anomaly(b));
+                    let _ =
+                        (ascent_core::true_to_eccentric_anomaly(a, b), ascent_core::eccentric_to_true_anomaly(a, b));
+                    let _ =
+                        (ascent_core::hyperbolic_max_true_anomaly(a), ascent_core::true_to_hyperbolic_anomaly(a, b));
+                    let _ = ascent_core::hyperbolic_to_true_anomaly(a, b);
                 },
             );
             p.call(
@@ -531,7 +536,7 @@ fn hostile_orbits_panic_nowhere() {
                     let (r, v) = (Vec3::new(a, b, 0.0), Vec3::new(b, a, b));
                     for mu in [a, 3.5316e12] {
                         if let Ok(el) = Elements::from_state(mu, &r, &v) {
-                            let _ = (el.radius_at(b), orbit::time_to_apoapsis(mu, &r, &v, &el));
+                            let _ = (el.radius_at(b), ascent_core::time_to_apoapsis(mu, &r, &v, &el));
                         }
                     }
                 },
@@ -555,7 +560,7 @@ fn regressions_found_by_the_hostile_grid() {
     assert!(Options { max_step_s: 1e-6, ..o }.validate().is_ok());
     // μ = 1e-308 passed the body's rules; the budget's thrust-to-weight was
     // infinite (an error naming no field).
-    let mut body = ascent_core::body::Body::kerbin();
+    let mut body = ascent_core::Body::kerbin();
     body.mu_m3_s2 = 1e-308;
     let e = body.validate().unwrap_err().to_string();
     assert!(e.contains("body.gm_m3_s2") && e.contains("at least"), "{e}");
@@ -571,8 +576,8 @@ fn regressions_found_by_the_hostile_grid() {
 /// mass flow of 1e-300 kg/s made the finite-thrust factor infinite.
 #[test]
 fn every_accepted_vehicle_has_a_budget_or_a_reason() {
-    use ascent_core::vehicle::{MAX_EXHAUST_VELOCITY_M_S, MAX_MASS_KG, MIN_EXHAUST_VELOCITY_M_S, MIN_MASS_KG};
-    use ascent_core::vehicle::{MAX_MASS_FLOW_KG_S, MIN_MASS_FLOW_KG_S};
+    use ascent_core::{MAX_EXHAUST_VELOCITY_M_S, MAX_MASS_KG, MIN_EXHAUST_VELOCITY_M_S, MIN_MASS_KG};
+    use ascent_core::{MAX_MASS_FLOW_KG_S, MIN_MASS_FLOW_KG_S};
     let z = zmap();
     let mut p = Panics::default();
     let (mut refused, mut accepted) = (Vec::new(), 0);

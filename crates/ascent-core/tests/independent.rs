@@ -12,9 +12,8 @@
 //! "skipped: python3 with scipy not found" and passes, unless the environment
 //! variable CI is set (to anything but "", "0" or "false"), where it fails.
 
-use ascent_core::file;
-use ascent_core::flight::{self, EventRecord, Flight, Sample};
-use ascent_core::mission::Options;
+use ascent_core::Options;
+use ascent_core::{EventRecord, Flight, Sample};
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::process::Command;
@@ -191,8 +190,9 @@ fn library_flight_matches_the_independent_scipy_integration() {
     let py = Reference(parse_flat_json(&String::from_utf8_lossy(&out.stdout)).expect("parse the script's JSON"));
 
     // The library.
-    let f = file::load_str(&std::fs::read_to_string(&data).expect("read the vehicle file")).expect("load");
-    let fl = flight::simulate(&f.vehicle, &f.mission, &Options { rtol: 1e-12, ..Default::default() }).expect("fly");
+    let f = ascent_core::load_str(&std::fs::read_to_string(&data).expect("read the vehicle file")).expect("load");
+    let fl =
+        ascent_core::simulate(&f.vehicle, &f.mission, &Options { rtol: 1e-12, ..Default::default() }).expect("fly");
 
     eprintln!(
         "reference: scipy {} numpy {} python {}, {} at rtol {}",
@@ -327,18 +327,18 @@ fn evaluations_at_equal_error_are_at_most_scipys_dop853() {
         eprintln!("skipped: python3 with scipy not found");
         return;
     }
-    use ascent_core::integrate::Method;
+    use ascent_core::Method;
     let root = repo_root();
     let data = root.join("tests/data/reference-flight.toml");
     let script = root.join("tools/reference_flight.py");
-    let f = file::load_str(&std::fs::read_to_string(&data).expect("read the vehicle file")).expect("load");
+    let f = ascent_core::load_str(&std::fs::read_to_string(&data).expect("read the vehicle file")).expect("load");
     let (t_exit, scipy_ref, _) = scipy_exit(&script, &data, 1e-13);
     // The same flight cut at scipy's exit instant, no samples after the
     // first (so DOP853 builds its interpolant only where an event needs it,
     // as solve_ivp does).
     let fly = |method: Method, rtol: f64| {
         let options = Options { method, rtol, max_time_s: t_exit, sample_interval_s: Some(1e5), ..Default::default() };
-        let fl = flight::simulate(&f.vehicle, &f.mission, &options).expect("fly");
+        let fl = ascent_core::simulate(&f.vehicle, &f.mission, &options).expect("fly");
         (fl.end_position_m, fl.solver.rhs_evaluations as f64)
     };
     let (ascent_ref, _) = fly(Method::DormandPrince853, 1e-14);

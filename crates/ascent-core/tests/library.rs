@@ -19,11 +19,11 @@
 //! These read the repository at test time (from `CARGO_MANIFEST_DIR`), so
 //! they belong to the repository, not to the published crate.
 
-use ascent_core::body::G0;
-use ascent_core::file::{load_str, VehicleFile};
-use ascent_core::flight::{self, EventName, EventRecord, Outcome};
-use ascent_core::mission::Options;
-use ascent_core::vehicle::sequence::JettisonAt;
+use ascent_core::sequence::JettisonAt;
+use ascent_core::Options;
+use ascent_core::G0;
+use ascent_core::{load_str, VehicleFile};
+use ascent_core::{EventName, EventRecord, Outcome};
 use std::fs;
 use std::path::Path;
 
@@ -105,14 +105,14 @@ fn lift_off_tw(f: &VehicleFile) -> f64 {
 }
 
 /// The file's own mission, flown without telemetry.
-fn fly(f: &VehicleFile) -> flight::Flight {
+fn fly(f: &VehicleFile) -> ascent_core::Flight {
     let options = Options { sample_interval_s: None, ..Options::default() };
-    flight::simulate(&f.vehicle, &f.mission, &options).unwrap_or_else(|e| panic!("{}: {e}", f.vehicle.name))
+    ascent_core::simulate(&f.vehicle, &f.mission, &options).unwrap_or_else(|e| panic!("{}: {e}", f.vehicle.name))
 }
 
 /// The one event of `flight` named `name` for stage `stage` (and `item`, when
 /// given); fails when there is none or more than one.
-fn event<'a>(fl: &'a flight::Flight, name: EventName, stage: &str, item: Option<&str>) -> &'a EventRecord {
+fn event<'a>(fl: &'a ascent_core::Flight, name: EventName, stage: &str, item: Option<&str>) -> &'a EventRecord {
     let found: Vec<&EventRecord> = fl
         .events
         .iter()
@@ -127,7 +127,7 @@ fn event<'a>(fl: &'a flight::Flight, name: EventName, stage: &str, item: Option<
 /// The file's jettison `name`: its mass, carrying stage and time must be
 /// the published ones, and in flight it must fire once, at that time, from
 /// that stage, in the air.
-fn check_jettison(f: &VehicleFile, fl: &flight::Flight, name: &str, mass_kg: f64, stage: &str, t_s: f64) {
+fn check_jettison(f: &VehicleFile, fl: &ascent_core::Flight, name: &str, mass_kg: f64, stage: &str, t_s: f64) {
     let j = f
         .vehicle
         .sequence
@@ -546,8 +546,8 @@ fn soyuz_reaches_the_iss_inclination() {
 
 // ---- issue 9's "done means": `ascent tune` on every file and a spread of targets ----
 
-use ascent_core::mission::{ClosedLoop, Mission, Target, Upper};
-use ascent_core::studies::tune::{self as tuner, TuneOptions, Tuning, INCLINATION_TOLERANCE_DEG};
+use ascent_core::{tune as tuner, tune::TuneOptions, tune::Tuning, tune::INCLINATION_TOLERANCE_DEG};
+use ascent_core::{ClosedLoop, Mission, Target, Upper};
 
 /// Every file of vehicles/, by name.
 fn library() -> Vec<String> {
@@ -601,7 +601,7 @@ fn tune_reaches_the_kerbin_spread_with_the_zmap() {
     for inc in [0.0_f64, 45.0, 90.0] {
         for target in [Target::circular(80e3), Target { apoapsis_altitude_m: 250e3, periapsis_altitude_m: 80e3 }] {
             let mut m = closed_loop(&f.mission);
-            m.body = ascent_core::body::Body::preset("kerbin").unwrap();
+            m.body = ascent_core::Body::preset("kerbin").unwrap();
             m.target = target;
             m.targeting.inclination_rad = Some(inc.to_radians());
             let t = tuner::tune(&f.vehicle, &m, &TuneOptions::default()).unwrap();
@@ -621,7 +621,7 @@ fn tune_answers_the_earth_spread_for_every_launcher() {
         let f = load(&name);
         for inc in [28.5_f64, 51.6] {
             let mut m = closed_loop(&f.mission);
-            m.body = ascent_core::body::Body::preset("earth").unwrap();
+            m.body = ascent_core::Body::preset("earth").unwrap();
             m.drag = true;
             m.launch.latitude_rad = 28.5_f64.to_radians();
             m.target = Target::circular(200e3);

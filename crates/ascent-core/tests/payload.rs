@@ -5,14 +5,14 @@
 //! even empty reports a payload of 0 with its shortfall, not an error; bad
 //! options are refused.
 
-use ascent_core::file::{self, VehicleFile};
-use ascent_core::mission::Mission;
-use ascent_core::studies::payload::{self, PayloadError, PayloadOptions, PayloadSearch};
-use ascent_core::studies::tune::{self, TuneOptions};
-use ascent_core::vehicle::Vehicle;
+use ascent_core::Mission;
+use ascent_core::Vehicle;
+use ascent_core::VehicleFile;
+use ascent_core::{payload, payload::PayloadError, payload::PayloadOptions, payload::PayloadSearch};
+use ascent_core::{tune, tune::TuneOptions};
 
 fn zmap() -> VehicleFile {
-    file::load_str(file::ZMAP_TOML).unwrap()
+    ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap()
 }
 
 /// The Z-MAP on `kerbin` (rotating) with drag on.

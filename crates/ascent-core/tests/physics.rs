@@ -2,16 +2,16 @@
 //! sequencer against closed forms.
 
 use approx::assert_relative_eq;
-use ascent_core::atmosphere::Atmosphere;
-use ascent_core::body::Body;
-use ascent_core::dynamics::{Propulsion, Segment, State, IDEAL, STATE_LEN};
-use ascent_core::file;
-use ascent_core::flight::{self, Flight, Outcome};
-use ascent_core::guidance::Steer;
-use ascent_core::integrate::{self, Method, Settings, Stats};
-use ascent_core::mission::{Guidance, KickTrigger, Mission, Options, Target};
-use ascent_core::vehicle::{Aero, Engine, Stage, Vehicle};
+use ascent_core::Atmosphere;
+use ascent_core::Body;
+use ascent_core::{Propulsion, Segment, State, IDEAL, STATE_LEN};
+
+use ascent_core::Steer;
 use ascent_core::Vec3;
+use ascent_core::{Aero, Engine, Stage, Vehicle};
+use ascent_core::{Flight, Outcome};
+use ascent_core::{Guidance, KickTrigger, Mission, Options, Target};
+use ascent_core::{Method, Settings, Stats};
 
 fn segment(mu: f64, propulsion: Propulsion, mass0: f64, steer: Steer<'static>) -> Segment<'static> {
     Segment::point_mass(mu, 6.0e5, propulsion, mass0, steer)
@@ -33,11 +33,11 @@ fn vertical_burn_without_gravity_matches_tsiolkovsky() {
     // 1000 kg, 900 kg of it propellant, ṁ = 10 kg/s, v_e = 3000 m/s: Δv = v_e·ln 10.
     let p = Propulsion { thrust_vac_n: 10.0 * 3000.0, thrust_pressure_n: 0.0, mass_flow_kg_s: 10.0 };
     let mut seg = segment(0.0, p, 1000.0, Steer::Vertical);
-    seg.push_event(ascent_core::dynamics::EventKind::Burnout { stage: 0, propellant_kg: 900.0, mass_flow_kg_s: 10.0 });
+    seg.push_event(ascent_core::EventKind::Burnout { stage: 0, propellant_kg: 900.0, mass_flow_kg_s: 10.0 });
     let mut y: State = [0.0; STATE_LEN];
     y[0] = 6.0e5;
     let mut st = Stats::default();
-    let stop = integrate::solve(&seg, 0.0, &y, 1000.0, &tight(1e-12), &mut st, &mut |_| {}).unwrap();
+    let stop = ascent_core::solve(&seg, 0.0, &y, 1000.0, &tight(1e-12), &mut st, &mut |_| {}).unwrap();
     assert_eq!(stop.event, Some(0));
     assert_relative_eq!(stop.t, 90.0, epsilon = 1e-9);
     let dv = 3000.0 * 10f64.ln();
@@ -65,7 +65,7 @@ fn a_coast_conserves_energy_and_angular_momentum_over_an_orbit() {
     let a = -mu / (2.0 * e0);
     let period = 2.0 * std::f64::consts::PI * (a * a * a / mu).sqrt();
     let mut st = Stats::default();
-    let stop = integrate::solve(&seg, 0.0, &y, period, &tight(1e-11), &mut st, &mut |_| {}).unwrap();
+    let stop = ascent_core::solve(&seg, 0.0, &y, period, &tight(1e-11), &mut st, &mut |_| {}).unwrap();
     assert_relative_eq!(energy(&stop.y), e0, max_relative = 1e-9);
     assert!((hvec(&stop.y) - hvec(&y)).norm() / hvec(&y).norm() < 1e-9);
     // Back where it started after one period.
@@ -73,12 +73,12 @@ fn a_coast_conserves_energy_and_angular_momentum_over_an_orbit() {
 }
 
 fn zmap() -> (Vehicle, Mission) {
-    let f = file::load_str(file::ZMAP_TOML).unwrap();
+    let f = ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap();
     (f.vehicle, f.mission)
 }
 
 fn fly(v: &Vehicle, m: &Mission, o: &Options) -> Flight {
-    flight::simulate(v, m, o).unwrap()
+    ascent_core::simulate(v, m, o).unwrap()
 }
 
 fn budget_relative_residual(f: &Flight) -> f64 {
@@ -145,7 +145,7 @@ fn the_budget_identity_holds_with_and_without_drag_and_rotation() {
         Mission {
             body: Body::kerbin(),
             drag: true,
-            guidance: Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+            guidance: Guidance::GravityTurn(ascent_core::GravityTurn {
                 trigger: KickTrigger::Speed(60.0),
                 kick_angle_rad: 0.12,
             }),
@@ -207,7 +207,7 @@ fn rk4_and_dormand_prince_agree() {
 }
 
 fn single_stage(thrust_n: f64, propellant_kg: f64, dry_kg: f64, isp_s: f64) -> Vehicle {
-    let ve = isp_s * ascent_core::body::G0;
+    let ve = isp_s * ascent_core::G0;
     Vehicle::new(
         "test",
         vec![Stage {
@@ -232,7 +232,7 @@ fn single_stage(thrust_n: f64, propellant_kg: f64, dry_kg: f64, isp_s: f64) -> V
 fn vacuum_mission(body: Body) -> Mission {
     Mission {
         body: Body { atmosphere: Atmosphere::Vacuum, ..body },
-        guidance: Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+        guidance: Guidance::GravityTurn(ascent_core::GravityTurn {
             trigger: KickTrigger::Speed(20.0),
             kick_angle_rad: 0.2,
         }),
@@ -257,7 +257,7 @@ fn a_vehicle_that_burns_down_to_lift_off_waits_on_the_pad() {
     let f = fly(&v, &m, &Options::default());
     let lift = f.events.iter().find(|e| e.name == "lift-off").expect("it lifts off");
     let g = Body::kerbin().surface_gravity();
-    let mdot = 9000.0 / (300.0 * ascent_core::body::G0);
+    let mdot = 9000.0 / (300.0 * ascent_core::G0);
     let t_expected = (1000.0 - 9000.0 / g) / mdot;
     assert_relative_eq!(lift.t_s, t_expected, epsilon = 1e-6);
     assert_relative_eq!(lift.altitude_m, 0.0, epsilon = 1e-6);
@@ -270,7 +270,7 @@ fn an_eastward_launch_from_a_latitude_keeps_that_inclination() {
     m.body = Body::kerbin();
     m.drag = false;
     m.launch.latitude_rad = 20f64.to_radians();
-    m.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 170.0 });
+    m.guidance = Guidance::Exponential(ascent_core::Exponential { tau_s: 170.0 });
     let f = fly(&v, &m, &Options::default());
     let o = f.final_orbit.unwrap();
     // Due east from 20°: the orbit's inclination is 20° (the plane only drifts
@@ -285,7 +285,7 @@ fn too_much_delta_v_escapes_and_a_short_clock_stops() {
     // The flat-field estimate of a 10⁹ m apoapsis needs ~140 km/s: the
     // vehicle passes escape speed (3.4 km/s) long before it would cut off.
     m.target = Target::circular(1e9);
-    m.cutoff = ascent_core::mission::Cutoff::FlatField;
+    m.cutoff = ascent_core::Cutoff::FlatField;
     let f = fly(&v, &m, &Options::default());
     assert_eq!(f.outcome, Outcome::Escape, "{:?}", f.final_orbit);
     let f = fly(&v, &m, &Options { max_time_s: 5.0, ..Options::default() });
@@ -296,7 +296,7 @@ fn too_much_delta_v_escapes_and_a_short_clock_stops() {
 #[test]
 fn the_flat_field_cutoff_stops_at_the_seeds_estimate() {
     let (v, mut m) = zmap();
-    m.cutoff = ascent_core::mission::Cutoff::FlatField;
+    m.cutoff = ascent_core::Cutoff::FlatField;
     let f = fly(&v, &m, &Options::default());
     let c = f.cutoff.unwrap();
     assert_relative_eq!(c.flat_field_apoapsis_altitude_m, 80_000.0, epsilon = 1e-3);

@@ -31,16 +31,16 @@
 //! the residual converges as integration error does. With a throttle limit
 //! the mass may rise by the integration error of u = ∫throttle dt.
 
-use ascent_core::atmosphere::Atmosphere;
-use ascent_core::body::{Body, G0};
-use ascent_core::file;
-use ascent_core::flight::{self, Flight, FlightError, Outcome};
-use ascent_core::integrate::{IntegrateError, Method};
-use ascent_core::mission::{
+use ascent_core::Atmosphere;
+use ascent_core::{Body, G0};
+
+use ascent_core::{Aero, Engine, Stage, Vehicle};
+use ascent_core::{
     ClosedLoop, Cutoff, Guidance, KickTrigger, LaunchDirection, LaunchSite, Mission, Options, TableAxis, Target,
     Targeting, ThrottleLimits, Upper,
 };
-use ascent_core::vehicle::{Aero, Engine, Stage, Vehicle};
+use ascent_core::{Flight, FlightError, Outcome};
+use ascent_core::{IntegrateError, Method};
 use proptest::prelude::*;
 use proptest::test_runner::{RngAlgorithm, TestCaseError, TestRng, TestRunner};
 use std::cell::RefCell;
@@ -315,11 +315,11 @@ fn guidance() -> impl Strategy<Value = Guidance> {
                     }
                     points.push((x, pitch));
                 }
-                Guidance::PitchTable(ascent_core::guidance::PitchTable { axis, points })
+                Guidance::PitchTable(ascent_core::PitchTable { axis, points })
             });
     prop_oneof![
-        log_range(10.0, 1000.0).prop_map(|tau_s| Guidance::Exponential(ascent_core::guidance::Exponential { tau_s })),
-        (trigger, 0.5f64..=60.0).prop_map(|(trigger, deg)| Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+        log_range(10.0, 1000.0).prop_map(|tau_s| Guidance::Exponential(ascent_core::Exponential { tau_s })),
+        (trigger, 0.5f64..=60.0).prop_map(|(trigger, deg)| Guidance::GravityTurn(ascent_core::GravityTurn {
             trigger,
             kick_angle_rad: deg.to_radians()
         })),
@@ -387,16 +387,14 @@ fn targeting() -> impl Strategy<Value = (Upper, Option<f64>, bool)> {
 fn pitched_at_lift_off(guidance: &Guidance, altitude_m: f64) -> bool {
     match guidance {
         Guidance::Exponential(..) => false,
-        Guidance::GravityTurn(ascent_core::guidance::GravityTurn { trigger: KickTrigger::Speed(v), .. }) => *v <= 0.0,
-        Guidance::GravityTurn(ascent_core::guidance::GravityTurn { trigger: KickTrigger::Altitude(h), .. }) => {
-            *h <= altitude_m
-        }
-        Guidance::PitchTable(ascent_core::guidance::PitchTable { axis, points }) => {
+        Guidance::GravityTurn(ascent_core::GravityTurn { trigger: KickTrigger::Speed(v), .. }) => *v <= 0.0,
+        Guidance::GravityTurn(ascent_core::GravityTurn { trigger: KickTrigger::Altitude(h), .. }) => *h <= altitude_m,
+        Guidance::PitchTable(ascent_core::PitchTable { axis, points }) => {
             let x = match axis {
                 TableAxis::Time => 0.0,
                 TableAxis::Altitude => altitude_m,
             };
-            ascent_core::guidance::interpolate(points, x) < FRAC_PI_2
+            ascent_core::interpolate(points, x) < FRAC_PI_2
         }
     }
 }
@@ -504,7 +502,7 @@ fn fly(c: &Case, tally: &mut Tally) -> Result<Flight, TestCaseError> {
     if closed {
         tally.note("case:closed loop");
     }
-    match flight::simulate(&c.vehicle, &c.mission, &c.options) {
+    match ascent_core::simulate(&c.vehicle, &c.mission, &c.options) {
         Ok(f) => {
             tally.note(outcome_label(f.outcome));
             if closed && f.guidance.is_some() {
@@ -1139,12 +1137,12 @@ const REFERENCE_TOML: &str = include_str!("data/reference-flight.toml");
 /// Load `text`; if it loads, fly it with a bounded time limit. Neither may
 /// panic (the runner turns a panic into a failure with the shrunk input).
 fn load_and_fly(text: &str, tally: &mut Tally) {
-    match file::load_str(text) {
+    match ascent_core::load_str(text) {
         Err(_) => tally.note("load:error"),
         Ok(f) => {
             tally.note("load:ok");
             let o = Options { max_time_s: 2e4, ..Options::default() };
-            match flight::simulate(&f.vehicle, &f.mission, &o) {
+            match ascent_core::simulate(&f.vehicle, &f.mission, &o) {
                 Ok(fl) => tally.note(format!("fly:{}", outcome_label(fl.outcome))),
                 Err(e) => tally.note(format!("fly:{}", error_label(&e))),
             }
@@ -1323,7 +1321,7 @@ fn apply(text: &str, e: &Edit) -> String {
 fn prop_load_str_mutated_vehicle_files_never_panic() {
     let mutated = (prop::bool::weighted(0.75), prop::collection::vec(edit(), 1..=4));
     run_property("load-mutated", 256, mutated, |(zmap, edits), tally| {
-        let mut text = if zmap { file::ZMAP_TOML } else { REFERENCE_TOML }.to_string();
+        let mut text = if zmap { ascent_core::ZMAP_TOML } else { REFERENCE_TOML }.to_string();
         for e in &edits {
             text = apply(&text, e);
         }
@@ -1338,8 +1336,8 @@ fn mutation_helpers_find_numbers_and_edit() {
     assert_eq!(spans.len(), 6, "{spans:?}");
     let t = apply("x = 1.0\n", &Edit::SetNumber(0, f64::NAN));
     assert_eq!(t, "x = nan\n");
-    assert!(file::load_str(file::ZMAP_TOML).is_ok());
-    assert!(file::load_str(REFERENCE_TOML).is_ok());
+    assert!(ascent_core::load_str(ascent_core::ZMAP_TOML).is_ok());
+    assert!(ascent_core::load_str(REFERENCE_TOML).is_ok());
 }
 
 /// Fixed (was: with this seed the Tsiolkovsky-bound property drew a valid

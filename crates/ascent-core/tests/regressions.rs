@@ -5,14 +5,14 @@
 //! while it is open (`cargo test -p ascent-core --test regressions -- --ignored`);
 //! none is open now.
 
-use ascent_core::atmosphere::Atmosphere;
-use ascent_core::body::Body;
-use ascent_core::flight::{self, Flight, Outcome};
-use ascent_core::integrate::Method;
-use ascent_core::mission::{Cutoff, Guidance, LaunchSite, Mission, Options, TableAxis, Target, ThrottleLimits};
-use ascent_core::orbit::{ConicKind, Elements};
-use ascent_core::vehicle::{Aero, Engine, Stage, Vehicle};
+use ascent_core::Atmosphere;
+use ascent_core::Body;
+use ascent_core::Method;
 use ascent_core::Vec3;
+use ascent_core::{Aero, Engine, Stage, Vehicle};
+use ascent_core::{ConicKind, Elements};
+use ascent_core::{Cutoff, Guidance, LaunchSite, Mission, Options, TableAxis, Target, ThrottleLimits};
+use ascent_core::{Flight, Outcome};
 
 /// One stage, one engine with equal sea-level and vacuum exhaust velocity, no payload.
 fn single_stage(dry_kg: f64, propellant_kg: f64, mass_flow_kg_s: f64, exhaust_velocity_m_s: f64) -> Vehicle {
@@ -64,10 +64,7 @@ fn liftable() -> Vehicle {
 /// 45° above the horizon from the start: the vertical part of the thrust
 /// (42 kN) is below the weight (49 kN), the thrust (60 kN) is above it.
 fn pitch_45() -> Guidance {
-    Guidance::PitchTable(ascent_core::guidance::PitchTable {
-        axis: TableAxis::Time,
-        points: vec![(0.0, 45f64.to_radians())],
-    })
+    Guidance::PitchTable(ascent_core::PitchTable { axis: TableAxis::Time, points: vec![(0.0, 45f64.to_radians())] })
 }
 
 #[test]
@@ -79,9 +76,12 @@ fn regress_pitched_guidance_at_lift_off_never_lifts_off() {
     // positive, and the LiftOff event (line 652) only fires on a rising crossing
     // (integrate.rs crossed(), line 266: needs g < 0 first). The vehicle sits on the pad until
     // burnout and the outcome is NoLiftOff, "thrust never exceeds weight", though it did.
-    let f =
-        flight::simulate(&liftable(), &mission(pitch_45(), 10.0), &Options { max_time_s: 300.0, ..Options::default() })
-            .unwrap();
+    let f = ascent_core::simulate(
+        &liftable(),
+        &mission(pitch_45(), 10.0),
+        &Options { max_time_s: 300.0, ..Options::default() },
+    )
+    .unwrap();
     assert!(
         f.events.iter().any(|e| e.name == "lift-off" && e.t_s == 0.0),
         "thrust 60 kN > weight 49 kN at t = 0, but no lift-off at t = 0: outcome {:?}, events {:?}",
@@ -107,8 +107,8 @@ fn regress_lift_off_from_zero_altitude_flies_underground() {
     // Thrust 48.6 kN against 49.05 kN at ignition: lift-off at 2.83 s, straight up, then the
     // fast exponential program (tau = 5 s) tips it over.
     let v = single_stage(1000.0, 4000.0, 16.2, 3000.0);
-    let m = mission(Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 5.0 }), 0.0);
-    let f = flight::simulate(&v, &m, &Options { rtol: 1e-6, max_time_s: 100.0, ..Options::default() }).unwrap();
+    let m = mission(Guidance::Exponential(ascent_core::Exponential { tau_s: 5.0 }), 0.0);
+    let f = ascent_core::simulate(&v, &m, &Options { rtol: 1e-6, max_time_s: 100.0, ..Options::default() }).unwrap();
     assert_eq!(f.outcome, Outcome::Impact, "lowest altitude {} m", lowest_altitude(&f));
     assert!(lowest_altitude(&f) >= -1.0, "{} m below the ground", -lowest_altitude(&f));
 }
@@ -121,21 +121,21 @@ fn regress_pitched_lift_off_from_zero_altitude_flies_underground() {
     // when its vertical thrust passes its weight (2.83 s), then the 45° program points it
     // down-range, where the vertical thrust is 0.71 of the weight, so it sinks at once.
     let v = single_stage(1000.0, 4000.0, 16.2, 3000.0);
-    let f =
-        flight::simulate(&v, &mission(pitch_45(), 0.0), &Options { max_time_s: 100.0, ..Options::default() }).unwrap();
+    let f = ascent_core::simulate(&v, &mission(pitch_45(), 0.0), &Options { max_time_s: 100.0, ..Options::default() })
+        .unwrap();
     assert_eq!(f.outcome, Outcome::Impact, "lowest altitude {} m", lowest_altitude(&f));
     assert!(lowest_altitude(&f) >= -1.0, "{} m below the ground", -lowest_altitude(&f));
 }
 
 /// 10 kg dry + 200 t of propellant at 40 t/s (5 s burn, thrust-to-weight 10)
 /// at 500 m/s, the exponential program, a 1000 km target (no cut-off before burnout).
-fn rk4_case(step_s: f64) -> Result<Flight, flight::FlightError> {
+fn rk4_case(step_s: f64) -> Result<Flight, ascent_core::FlightError> {
     let v = single_stage(10.0, 2e5, 4e4, 500.0);
     let m = Mission {
         target: Target::circular(1e6),
-        ..mission(Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 100.0 }), 0.0)
+        ..mission(Guidance::Exponential(ascent_core::Exponential { tau_s: 100.0 }), 0.0)
     };
-    flight::simulate(&v, &m, &Options { method: Method::Rk4 { step_s }, max_time_s: 20.0, ..Options::default() })
+    ascent_core::simulate(&v, &m, &Options { method: Method::Rk4 { step_s }, max_time_s: 20.0, ..Options::default() })
 }
 
 #[test]
@@ -168,13 +168,10 @@ fn regress_rk4_fixed_step_is_unstable_on_a_drag_dominated_vehicle() {
     // step too large for the dynamics) or at least not report a physically impossible flight.
     let mut v = single_stage(100.0, 50.0, 3.0 * 150.0 * 9.81 / 3000.0, 3000.0);
     v.aero = Aero::constant(1.0, 20.0);
-    let m = Mission {
-        drag: true,
-        ..mission(Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 100.0 }), 1.0)
-    };
+    let m = Mission { drag: true, ..mission(Guidance::Exponential(ascent_core::Exponential { tau_s: 100.0 }), 1.0) };
     let o = Options { method: Method::Rk4 { step_s: 1.5 }, max_time_s: 100.0, ..Options::default() };
     let dv_max = 3000.0 * (150.0f64 / 100.0).ln();
-    if let Ok(f) = flight::simulate(&v, &m, &o) {
+    if let Ok(f) = ascent_core::simulate(&v, &m, &o) {
         let fastest = f.samples.iter().map(|s| s.speed_m_s).fold(0.0, f64::max);
         assert!(fastest <= dv_max, "speed {fastest} m/s from a vehicle with {dv_max} m/s of vacuum dv");
     }
@@ -200,12 +197,12 @@ fn regress_radial_bound_orbit_is_classified_parabolic() {
     assert!(el.period_s.is_finite(), "period = {}", el.period_s);
 
     // The flight: straight up on non-rotating Kerbin to a 10 km apoapsis, then the coast.
-    let up = Guidance::PitchTable(ascent_core::guidance::PitchTable {
+    let up = Guidance::PitchTable(ascent_core::PitchTable {
         axis: TableAxis::Time,
         points: vec![(0.0, 90f64.to_radians())],
     });
     let m = Mission { target: Target::circular(10_000.0), ..mission(up, 0.0) };
-    let f = flight::simulate(&liftable(), &m, &Options { max_time_s: 1000.0, ..Options::default() }).unwrap();
+    let f = ascent_core::simulate(&liftable(), &m, &Options { max_time_s: 1000.0, ..Options::default() }).unwrap();
     let circ = f.circularisation.expect("a circularisation is planned at the cut-off");
     assert!(circ.planned_start_t_s.is_finite(), "planned start {}", circ.planned_start_t_s);
 }
@@ -217,11 +214,11 @@ fn regress_last_stage_separation_without_payload_leaves_zero_mass() {
     // format's default) nothing is left, the mass is 0 and make_sample() (line 1297) writes
     // acceleration_g = |thrust + drag|/0 = NaN (or inf with drag) in the 'separation' and
     // 'propellant-exhausted' rows; the events and the end mass read 0 kg.
-    let f = flight::simulate(
+    let f = ascent_core::simulate(
         &single_stage(1000.0, 1000.0, 20.0, 3000.0),
         &Mission {
             target: Target::circular(1e8),
-            ..mission(Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 170.0 }), 0.0)
+            ..mission(Guidance::Exponential(ascent_core::Exponential { tau_s: 170.0 }), 0.0)
         },
         &Options { max_time_s: 300.0, ..Options::default() },
     )
@@ -255,9 +252,9 @@ fn regress_dv_residual_exceeds_1e6_relative_on_a_short_burn() {
     let v = single_stage(100.0, 10.0, 3.0 * 110.0 * 9.81 / 3000.0, 3000.0);
     let m = Mission {
         body: Body::earth().without_rotation(),
-        ..mission(Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 100.0 }), 0.0)
+        ..mission(Guidance::Exponential(ascent_core::Exponential { tau_s: 100.0 }), 0.0)
     };
-    let f = flight::simulate(&v, &m, &Options { rtol: 1e-8, max_time_s: 100.0, ..Options::default() }).unwrap();
+    let f = ascent_core::simulate(&v, &m, &Options { rtol: 1e-8, max_time_s: 100.0, ..Options::default() }).unwrap();
     let dv = f.delta_v;
     assert!(
         dv.residual_m_s.abs() <= 1e-6 * dv.ideal_m_s.max(1.0),
@@ -310,7 +307,7 @@ fn regress_segment_starting_below_ground_never_impacts() {
         body: Body::kerbin(),
         launch: LaunchSite { latitude_rad: 0.0, altitude_m: 0.0, azimuth_rad: 0.0 },
         target: Target::circular(1.0),
-        guidance: Guidance::PitchTable(ascent_core::guidance::PitchTable {
+        guidance: Guidance::PitchTable(ascent_core::PitchTable {
             axis: TableAxis::Altitude,
             points: vec![(0.0, 1.487449187381073)],
         }),
@@ -319,7 +316,7 @@ fn regress_segment_starting_below_ground_never_impacts() {
         cutoff: Cutoff::Keplerian,
         targeting: Default::default(),
     };
-    let f = flight::simulate(&v, &m, &Options { rtol: 1e-6, max_time_s: 1000.0, ..Options::default() }).unwrap();
+    let f = ascent_core::simulate(&v, &m, &Options { rtol: 1e-6, max_time_s: 1000.0, ..Options::default() }).unwrap();
     assert_eq!(f.outcome, Outcome::Impact, "lowest altitude {} m", lowest_altitude(&f));
     assert!(lowest_altitude(&f) >= -1.0, "{} m below the ground", -lowest_altitude(&f));
 }
@@ -373,7 +370,7 @@ fn regress_a_dip_below_the_ground_inside_one_step_is_an_impact_there() {
             azimuth_rad: 0.0,
         },
         target: Target::circular(71_171_434.525_932_13),
-        guidance: Guidance::PitchTable(ascent_core::guidance::PitchTable {
+        guidance: Guidance::PitchTable(ascent_core::PitchTable {
             axis: TableAxis::Altitude,
             points: vec![(14_356.039_356_060_54, 0.574_031_172_947_847)],
         }),
@@ -384,12 +381,12 @@ fn regress_a_dip_below_the_ground_inside_one_step_is_an_impact_there() {
     };
     let options =
         Options { rtol: 1e-4, max_time_s: 315.565_951_925_901_2, sample_interval_s: None, ..Options::default() };
-    let f = flight::simulate(&v, &m, &options).unwrap();
+    let f = ascent_core::simulate(&v, &m, &options).unwrap();
     assert_eq!(f.outcome, Outcome::Impact);
     assert!(f.end_altitude_m.abs() < 1.0, "impact at {} m", f.end_altitude_m);
     assert!(f.end_t_s < 64.0, "impact at t = {} s (the burnout is at 67.7 s)", f.end_t_s);
     // The same flight at a tolerance tight enough to step through the dip.
-    let tight = flight::simulate(&v, &m, &Options { rtol: 1e-9, ..options }).unwrap();
+    let tight = ascent_core::simulate(&v, &m, &Options { rtol: 1e-9, ..options }).unwrap();
     assert_eq!(tight.outcome, Outcome::Impact);
     assert!((tight.end_t_s - f.end_t_s).abs() < 0.5, "{} s against {} s at rtol 1e-9", f.end_t_s, tight.end_t_s);
 }
@@ -427,12 +424,12 @@ fn regress_dv_residual_jumps_where_a_radial_flight_stops() {
         Aero::constant(0.0, 0.0),
     )
     .unwrap();
-    let up = Guidance::PitchTable(ascent_core::guidance::PitchTable {
+    let up = Guidance::PitchTable(ascent_core::PitchTable {
         axis: TableAxis::Time,
         points: vec![(0.0, 90f64.to_radians())],
     });
     let m = Mission { target: Target::circular(1e6), ..mission(up, 10.0) };
-    let f = flight::simulate(&v, &m, &Options { rtol: 1e-8, max_time_s: 1000.0, ..Options::default() }).unwrap();
+    let f = ascent_core::simulate(&v, &m, &Options { rtol: 1e-8, max_time_s: 1000.0, ..Options::default() }).unwrap();
     assert_eq!(f.outcome, Outcome::Impact);
     let dv = f.delta_v;
     assert!(
@@ -478,8 +475,8 @@ fn regress_q_limiter_kink_is_stepped_over_at_loose_tolerance() {
         body: Body::earth(),
         launch: LaunchSite { latitude_rad: 0.0, altitude_m: 580.0, azimuth_rad: 0.0 },
         target: Target::circular(22_000.0),
-        guidance: Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
-            trigger: ascent_core::mission::KickTrigger::Altitude(0.0),
+        guidance: Guidance::GravityTurn(ascent_core::GravityTurn {
+            trigger: ascent_core::KickTrigger::Altitude(0.0),
             kick_angle_rad: 0.6403175527386537,
         }),
         throttle: ThrottleLimits { max_acceleration_g: None, max_dynamic_pressure_pa: Some(7500.0) },
@@ -488,7 +485,7 @@ fn regress_q_limiter_kink_is_stepped_over_at_loose_tolerance() {
         targeting: Default::default(),
     };
     let fly = |rtol: f64| {
-        flight::simulate(
+        ascent_core::simulate(
             &v,
             &m,
             &Options { rtol, max_time_s: 10.0, sample_interval_s: Some(0.25), ..Options::default() },
@@ -525,12 +522,12 @@ fn regress_dv_identity_bound_on_a_hop_that_uses_little_of_the_vehicles_dv() {
     // plus what the step-size control allows, derived in `dv_tolerance`; and
     // the residual still falls as the tolerance does.
     let v = single_stage(10.0, 2087.783442933724, 41.144456001292006, 500.0);
-    let kick = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
-        trigger: ascent_core::mission::KickTrigger::Altitude(0.0),
+    let kick = Guidance::GravityTurn(ascent_core::GravityTurn {
+        trigger: ascent_core::KickTrigger::Altitude(0.0),
         kick_angle_rad: 0.5f64.to_radians(),
     });
     let m = Mission { target: Target::circular(1.0), ..mission(kick, 0.0) };
-    let fly = |rtol| flight::simulate(&v, &m, &Options { rtol, max_time_s: 10.0, ..Options::default() }).unwrap();
+    let fly = |rtol| ascent_core::simulate(&v, &m, &Options { rtol, max_time_s: 10.0, ..Options::default() }).unwrap();
     let f = fly(1e-8);
     assert_eq!(f.outcome, Outcome::Impact);
     let dv = &f.delta_v;
@@ -604,10 +601,10 @@ fn regress_rk4_unstable_step_hidden_by_a_spurious_event() {
         body: Body::kerbin_seed(),
         target: Target::circular(42721.440770076144),
         drag: true,
-        ..mission(Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 10.0 }), 0.0)
+        ..mission(Guidance::Exponential(ascent_core::Exponential { tau_s: 10.0 }), 0.0)
     };
     let o = Options { method: Method::Rk4 { step_s: 1.2976757796787333 }, max_time_s: 4209.0, ..Options::default() };
-    if let Ok(f) = flight::simulate(&v, &m, &o) {
+    if let Ok(f) = ascent_core::simulate(&v, &m, &o) {
         let fastest = f.samples.iter().map(|s| s.speed_m_s).fold(0.0, f64::max);
         assert!(f.cutoff.is_none(), "a cut-off at {:?} s that DP45 never finds", f.cutoff.map(|c| c.t_s));
         assert!(f.end_altitude_m >= -1.0, "outcome {:?} at {} m", f.outcome, f.end_altitude_m);
@@ -618,7 +615,7 @@ fn regress_rk4_unstable_step_hidden_by_a_spurious_event() {
 #[test]
 fn regression_helpers_build_valid_inputs() {
     // The reproducers above are only meaningful if their inputs are valid.
-    for g in [pitch_45(), Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 5.0 })] {
+    for g in [pitch_45(), Guidance::Exponential(ascent_core::Exponential { tau_s: 5.0 })] {
         assert!(mission(g, 0.0).validate().is_ok());
     }
     assert!(liftable().validate().is_ok());
@@ -636,7 +633,7 @@ fn regression_helpers_build_valid_inputs() {
 /// hundred steps and 0.01 s in the dev profile.
 #[test]
 fn regress_throttle_limiter_chatter_at_both_limits() {
-    use ascent_core::mission::{KickTrigger, LaunchSite as Site};
+    use ascent_core::{KickTrigger, LaunchSite as Site};
     let e = |count, mass_flow_kg_s, exhaust_velocity_sl_m_s, exhaust_velocity_vac_m_s| Engine {
         count,
         mass_flow_kg_s,
@@ -698,7 +695,7 @@ fn regress_throttle_limiter_chatter_at_both_limits() {
             azimuth_rad: 3.7629338393320384,
         },
         target: Target { apoapsis_altitude_m: 3462.436056769687, periapsis_altitude_m: 383.98582155830866 },
-        guidance: Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+        guidance: Guidance::GravityTurn(ascent_core::GravityTurn {
             trigger: KickTrigger::Altitude(8510.770248876875),
             kick_angle_rad: 0.49616410179564957,
         }),
@@ -717,7 +714,7 @@ fn regress_throttle_limiter_chatter_at_both_limits() {
         max_time_s: 405.47089111180253,
         sample_interval_s: Some(5.342052430326866),
     };
-    let f = flight::simulate(&vehicle, &mission, &options);
+    let f = ascent_core::simulate(&vehicle, &mission, &options);
     let f = f.unwrap();
     // 119 accepted and 43 rejected steps when it passed first; chattering
     // pinned the step near 1e-5 s for 405 s of flight (millions of steps).
@@ -776,7 +773,7 @@ fn regress_a_sample_below_the_ground_before_a_late_impact() {
             azimuth_rad: 10.372_220_113_384_055,
         },
         target: Target::circular(1.0),
-        guidance: Guidance::PitchTable(ascent_core::guidance::PitchTable {
+        guidance: Guidance::PitchTable(ascent_core::PitchTable {
             axis: TableAxis::Altitude,
             points: vec![(0.0, 1.343_120_862_354_418_9)],
         }),
@@ -791,10 +788,10 @@ fn regress_a_sample_below_the_ground_before_a_late_impact() {
         sample_interval_s: Some(0.5),
         ..Options::default()
     };
-    let f = flight::simulate(&v, &m, &options).unwrap();
+    let f = ascent_core::simulate(&v, &m, &options).unwrap();
     // Every sample at or above the ground (the impact event a millimetre
     // under it), and the flight ends in the impact it sank into.
-    assert!(lowest_altitude(&f) >= 2.0 * flight::GROUND_M, "{} m below the ground", -lowest_altitude(&f));
+    assert!(lowest_altitude(&f) >= 2.0 * ascent_core::GROUND_M, "{} m below the ground", -lowest_altitude(&f));
     assert_eq!(f.outcome, Outcome::Impact);
     let lift_off = f.events.iter().find(|e| e.name == "lift-off").map(|e| e.t_s).unwrap();
     assert!(f.end_t_s - lift_off < 1.0, "impact {} s after lift-off", f.end_t_s - lift_off);
@@ -854,8 +851,8 @@ fn regress_a_kink_a_few_ulps_past_the_step_start_is_not_redone_into_an_underflow
             azimuth_rad: 109.809_14f64.to_radians(),
         },
         target: Target::circular(7_490.838_784_544_507),
-        guidance: Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
-            trigger: ascent_core::mission::KickTrigger::Speed(269.695_460_317_257_1),
+        guidance: Guidance::GravityTurn(ascent_core::GravityTurn {
+            trigger: ascent_core::KickTrigger::Speed(269.695_460_317_257_1),
             kick_angle_rad: 0.5f64.to_radians(),
         }),
         throttle: ThrottleLimits { max_acceleration_g: None, max_dynamic_pressure_pa: Some(10_110.201_805_545_004) },
@@ -864,7 +861,7 @@ fn regress_a_kink_a_few_ulps_past_the_step_start_is_not_redone_into_an_underflow
         targeting: Default::default(),
     };
     for rtol in [1e-11, 1e-12, 1e-13] {
-        let f = flight::simulate(&v, &m, &Options { rtol, ..Options::default() })
+        let f = ascent_core::simulate(&v, &m, &Options { rtol, ..Options::default() })
             .unwrap_or_else(|e| panic!("rtol {rtol:e}: {e}"));
         assert_eq!(f.outcome, Outcome::Impact, "rtol {rtol:e}");
     }
@@ -895,7 +892,7 @@ fn regress_a_kink_a_few_ulps_past_the_step_start_is_not_redone_into_an_underflow
 /// steps (0.5 s crossed the burnout the same way: cut-off 89 m under).)
 #[test]
 fn regress_rk4_step_longer_than_the_burn_puts_an_event_under_the_ground() {
-    use ascent_core::mission::{ClosedLoop, Targeting, Upper};
+    use ascent_core::{ClosedLoop, Targeting, Upper};
     let engine = |mass_flow_kg_s, exhaust_velocity_sl_m_s, exhaust_velocity_vac_m_s| Engine {
         count: 1,
         mass_flow_kg_s,
@@ -930,7 +927,7 @@ fn regress_rk4_step_longer_than_the_burn_puts_an_event_under_the_ground() {
         body: Body::kerbin(),
         launch: LaunchSite { latitude_rad: 0.0, altitude_m: 0.0, azimuth_rad: 0.0 },
         target: Target::circular(70.056_374_991_141_04),
-        guidance: Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 10.000_000_000_000_002 }),
+        guidance: Guidance::Exponential(ascent_core::Exponential { tau_s: 10.000_000_000_000_002 }),
         throttle: ThrottleLimits::default(),
         drag: true,
         cutoff: Cutoff::Keplerian,
@@ -949,11 +946,11 @@ fn regress_rk4_step_longer_than_the_burn_puts_an_event_under_the_ground() {
     // The impact event is g = altitude + 1 mm falling through zero,
     // located strictly past the crossing to 1e-10 s (EVENT_TIME_TOLERANCE_S)
     // at 1.6 km/s: a state at most 1 mm + 1 µm under the ground, no lower.
-    let floor = flight::GROUND_M - 1e-6;
+    let floor = ascent_core::GROUND_M - 1e-6;
     for step_s in [1.871_849_612_427_058_5, 0.5] {
         for sample_interval_s in [None, Some(0.01)] {
             let o = Options { method: Method::Rk4 { step_s }, sample_interval_s, ..o };
-            let f = flight::simulate(&v, &m, &o).unwrap();
+            let f = ascent_core::simulate(&v, &m, &o).unwrap();
             let at = format!("step {step_s} s, samples {sample_interval_s:?}");
             assert!(
                 lowest_altitude(&f) >= floor,

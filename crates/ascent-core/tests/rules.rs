@@ -3,11 +3,11 @@
 //! error (same field, same words) as the equivalent vehicle file, which adds
 //! only the line and column of the key the user wrote.
 
-use ascent_core::atmosphere::Atmosphere;
-use ascent_core::body::Body;
-use ascent_core::file::{fmt_num, load_str, LoadError};
-use ascent_core::mission::{Guidance, Mission, MissionError, TableAxis, MAX_PITCH_TABLE_POINTS};
-use ascent_core::vehicle::{Aero, Engine, Place, Stage, Vehicle, VehicleError, MAX_STAGES};
+use ascent_core::Atmosphere;
+use ascent_core::Body;
+use ascent_core::{fmt_num, load_str, LoadError};
+use ascent_core::{Aero, Engine, Place, Stage, Vehicle, VehicleError, MAX_STAGES};
+use ascent_core::{Guidance, Mission, MissionError, TableAxis, MAX_PITCH_TABLE_POINTS};
 
 const ENGINE: &str = "{ mass_flow_kg_s = 50.0, exhaust_velocity_sl_m_s = 2700.0, exhaust_velocity_vac_m_s = 3000.0 }";
 
@@ -216,7 +216,7 @@ fn mission_rules_are_the_validators() {
     let pts: Vec<String> = (0..n).map(|i| format!("[{i}.0, 45.0]")).collect();
     let text = format!("{base}[mission]\nguidance = {{ program = \"pitch-table\", points = [{}] }}\n", pts.join(", "));
     let mut hand = m.clone();
-    hand.guidance = Guidance::PitchTable(ascent_core::guidance::PitchTable {
+    hand.guidance = Guidance::PitchTable(ascent_core::PitchTable {
         axis: TableAxis::Time,
         points: (0..n).map(|i| (i as f64, 0.5)).collect(),
     });
@@ -259,7 +259,7 @@ fn custom_bodies_are_bounded_physically() {
     assert_eq!(e.field().as_deref(), Some("body.rotation_rate_rad_s"));
     assert!(e.reason().starts_with("must be within ±0.00404"), "{e}");
     // Every preset passes.
-    for name in ascent_core::body::PRESETS {
+    for name in ascent_core::PRESETS {
         assert!(Body::preset(name).unwrap().validate().is_ok());
     }
     // A custom body named like a preset still loads (files that loaded

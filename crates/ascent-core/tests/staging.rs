@@ -6,10 +6,10 @@
 //! fly strap-ons written one stage each against the same boosters written as
 //! one stage with `count = N`: the flights must agree.
 
-use ascent_core::body::Body;
-use ascent_core::flight::{self, EventName, Flight, Outcome, Sample};
-use ascent_core::mission::{Guidance, LaunchSite, Mission, Options, Target, ThrottleLimits};
-use ascent_core::vehicle::{Aero, Engine, Stage, Vehicle};
+use ascent_core::Body;
+use ascent_core::{Aero, Engine, Stage, Vehicle};
+use ascent_core::{EventName, Flight, Outcome, Sample};
+use ascent_core::{Guidance, LaunchSite, Mission, Options, Target, ThrottleLimits};
 use std::ops::ControlFlow;
 
 const BOOSTER_DRY_KG: f64 = 900.0;
@@ -76,7 +76,7 @@ fn earth_mission(drag: bool, throttle: ThrottleLimits) -> Mission {
         body: Body::earth(),
         launch: LaunchSite { latitude_rad: 0.0, altitude_m: 0.0, azimuth_rad: 90f64.to_radians() },
         target: Target { apoapsis_altitude_m: 200e3, periapsis_altitude_m: 200e3 },
-        guidance: Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 120.0 }),
+        guidance: Guidance::Exponential(ascent_core::Exponential { tau_s: 120.0 }),
         throttle,
         drag,
         cutoff: Default::default(),
@@ -104,8 +104,8 @@ fn folded(f: &Flight, boosters: usize) -> Vec<(EventName, f64)> {
 
 fn compare(n: usize, mission: &Mission) {
     let opts = Options { sample_interval_s: None, ..Options::default() };
-    let a = flight::simulate(&separate(n), mission, &opts).unwrap();
-    let b = flight::simulate(&grouped(n), mission, &opts).unwrap();
+    let a = ascent_core::simulate(&separate(n), mission, &opts).unwrap();
+    let b = ascent_core::simulate(&grouped(n), mission, &opts).unwrap();
     assert_eq!(a.outcome, b.outcome, "{n} strap-ons: outcome");
     let (ea, eb) = (folded(&a, n), folded(&b, 1));
     assert_eq!(ea.len(), eb.len(), "{n} strap-ons: events\n{ea:?}\n{eb:?}");
@@ -136,7 +136,7 @@ fn compare(n: usize, mission: &Mission) {
 #[test]
 fn twenty_separate_strap_ons_fly_as_one_stage_of_twenty() {
     let m = earth_mission(true, ThrottleLimits::default());
-    let f = flight::simulate(&grouped(20), &m, &Options::default()).unwrap();
+    let f = ascent_core::simulate(&grouped(20), &m, &Options::default()).unwrap();
     assert_eq!(f.outcome, Outcome::Orbit, "the reference vehicle reaches orbit: {:?}", f.events);
     assert!(f.max_q.unwrap().q_pa > 10e3, "max-q {:?}", f.max_q);
     compare(20, &m);
@@ -156,9 +156,9 @@ fn streamed_samples_are_the_collected_samples() {
     let m = earth_mission(true, ThrottleLimits::default());
     let v = separate(12);
     let opts = Options::default();
-    let collected = flight::simulate(&v, &m, &opts).unwrap();
+    let collected = ascent_core::simulate(&v, &m, &opts).unwrap();
     let mut streamed: Vec<Sample> = Vec::new();
-    let f = flight::simulate_with(&v, &m, &opts, &mut streamed).unwrap();
+    let f = ascent_core::simulate_with(&v, &m, &opts, &mut streamed).unwrap();
     assert!(f.samples.is_empty());
     // (Debug text, so that NaN pitches with the engines off compare equal.)
     assert_eq!(format!("{streamed:?}"), format!("{:?}", collected.samples));
@@ -182,8 +182,8 @@ fn a_sink_can_stop_the_flight() {
             ControlFlow::Continue(())
         }
     };
-    let e = flight::simulate_with(&grouped(3), &m, &Options::default(), &mut sink).unwrap_err();
-    assert!(matches!(e, flight::FlightError::TelemetryStopped { .. }), "{e}");
+    let e = ascent_core::simulate_with(&grouped(3), &m, &Options::default(), &mut sink).unwrap_err();
+    assert!(matches!(e, ascent_core::FlightError::TelemetryStopped { .. }), "{e}");
     assert_eq!(n, 5, "no sample after the sink said stop");
 }
 
@@ -206,7 +206,7 @@ fn never_lifting_off_does_not_depend_on_the_time_limit() {
     .unwrap();
     let m = earth_mission(false, ThrottleLimits::default());
     for max_time_s in [10.0, 50.0, 1000.0, 86400.0] {
-        let f = flight::simulate(&heavy, &m, &Options { max_time_s, ..Options::default() }).unwrap();
+        let f = ascent_core::simulate(&heavy, &m, &Options { max_time_s, ..Options::default() }).unwrap();
         assert_eq!(f.outcome, Outcome::NoLiftOff, "max time {max_time_s} s: {:?}", f.events);
         assert!(f.end_t_s <= max_time_s);
     }

@@ -24,13 +24,13 @@
 //! Units: the books work in km, km/s and km³/s²; the library takes SI, so
 //! every input is converted at the boundary with [`KM`].
 
-use ascent_core::estimate::impulsive::hohmann;
-use ascent_core::estimate::multistage::{optimal_split, StageDesign};
-use ascent_core::orbit::{
+use ascent_core::impulsive::hohmann;
+use ascent_core::Vec3;
+use ascent_core::{
     eccentric_anomaly, eccentric_to_true_anomaly, hyperbolic_anomaly, hyperbolic_to_true_anomaly,
     mean_anomaly_elliptic, mean_anomaly_hyperbolic, Conic, ConicKind, Elements,
 };
-use ascent_core::Vec3;
+use ascent_core::{multistage::optimal_split, multistage::StageDesign};
 
 /// Metres per kilometre.
 const KM: f64 = 1.0e3;

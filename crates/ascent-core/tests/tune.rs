@@ -5,14 +5,14 @@
 //! same flight with telemetry on; the unreachable target's shortfall; the
 //! rejection bounds; bad options.
 
-use ascent_core::file::{self, VehicleFile};
-use ascent_core::flight::{self, Outcome};
-use ascent_core::mission::{Guidance, KickTrigger, Mission, Options, TableAxis, Target};
-use ascent_core::studies::tune::{self, ShortfallBasis, TuneError, TuneOptions, Tuning};
-use ascent_core::vehicle::Vehicle;
+use ascent_core::Outcome;
+use ascent_core::Vehicle;
+use ascent_core::VehicleFile;
+use ascent_core::{tune, tune::ShortfallBasis, tune::TuneError, tune::TuneOptions, tune::Tuning};
+use ascent_core::{Guidance, KickTrigger, Mission, Options, TableAxis, Target};
 
 fn zmap() -> VehicleFile {
-    file::load_str(file::ZMAP_TOML).unwrap()
+    ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap()
 }
 
 /// The Z-MAP on `kerbin` (rotating) with drag on, of diameter `d_m`.
@@ -45,7 +45,7 @@ fn assert_reached(t: &Tuning, m: &Mission) {
 }
 
 fn propellant_after(v: &Vehicle, m: &Mission) -> (Outcome, f64) {
-    let f = flight::simulate(v, m, &Options { sample_interval_s: None, ..Options::default() }).unwrap();
+    let f = ascent_core::simulate(v, m, &Options { sample_interval_s: None, ..Options::default() }).unwrap();
     (f.outcome, tune::propellant_left_kg(&f))
 }
 
@@ -56,7 +56,7 @@ fn the_zmap_on_kerbin_seed_converges_with_more_propellant_than_the_seeds_tau() {
     assert_reached(&t, &z.mission);
     assert_eq!(t.parameters.len(), 1);
     assert_eq!(t.parameters[0].name, "tau_s");
-    let Guidance::Exponential(ascent_core::guidance::Exponential { tau_s }) = t.mission.guidance else {
+    let Guidance::Exponential(ascent_core::Exponential { tau_s }) = t.mission.guidance else {
         panic!("{:?}", t.mission.guidance)
     };
     assert_eq!(tau_s, t.parameters[0].value);
@@ -65,7 +65,7 @@ fn the_zmap_on_kerbin_seed_converges_with_more_propellant_than_the_seeds_tau() {
     // reaches 80.7 × 79.4 km with 597.7 kg. The tune must beat both.
     let (_, seed) = propellant_after(&z.vehicle, &z.mission);
     let mut hand = z.mission.clone();
-    hand.guidance = Guidance::Exponential(ascent_core::guidance::Exponential { tau_s: 40.0 });
+    hand.guidance = Guidance::Exponential(ascent_core::Exponential { tau_s: 40.0 });
     let (_, by_hand) = propellant_after(&z.vehicle, &hand);
     assert!(t.propellant_left_kg > by_hand && by_hand > seed, "{} {by_hand} {seed}", t.propellant_left_kg);
     // Everything else flies as given.
@@ -78,7 +78,7 @@ fn the_zmap_on_kerbin_seed_converges_with_more_propellant_than_the_seeds_tau() {
 fn the_zmap_on_kerbin_seed_converges_with_a_gravity_turn_and_a_pitch_table() {
     let z = zmap();
     let mut m = z.mission.clone();
-    m.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+    m.guidance = Guidance::GravityTurn(ascent_core::GravityTurn {
         trigger: KickTrigger::Speed(50.0),
         kick_angle_rad: 5f64.to_radians(),
     });
@@ -86,7 +86,7 @@ fn the_zmap_on_kerbin_seed_converges_with_a_gravity_turn_and_a_pitch_table() {
     assert_reached(&t, &m);
     let names: Vec<&str> = t.parameters.iter().map(|p| p.name.as_str()).collect();
     assert_eq!(names, ["kick_speed_m_s", "kick_angle_deg"]);
-    m.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+    m.guidance = Guidance::GravityTurn(ascent_core::GravityTurn {
         trigger: KickTrigger::Altitude(1000.0),
         kick_angle_rad: 5f64.to_radians(),
     });
@@ -94,14 +94,14 @@ fn the_zmap_on_kerbin_seed_converges_with_a_gravity_turn_and_a_pitch_table() {
     assert_reached(&t, &m);
     assert_eq!(t.parameters[0].name, "kick_altitude_m");
     let xs = [0.0, 5000.0, 15000.0, 30000.0, 60000.0];
-    m.guidance = Guidance::PitchTable(ascent_core::guidance::PitchTable {
+    m.guidance = Guidance::PitchTable(ascent_core::PitchTable {
         axis: TableAxis::Altitude,
         points: xs.iter().map(|&x| (x, 1.0)).collect(),
     });
     let t = run(&z.vehicle, &m);
     assert_reached(&t, &m);
     assert_eq!(t.parameters.len(), 5);
-    let Guidance::PitchTable(ascent_core::guidance::PitchTable { points, .. }) = &t.mission.guidance else { panic!() };
+    let Guidance::PitchTable(ascent_core::PitchTable { points, .. }) = &t.mission.guidance else { panic!() };
     // The abscissae are kept; the pitches are the tuned values.
     for ((p, &x), par) in points.iter().zip(&xs).zip(&t.parameters) {
         assert_eq!(p.0, x);
@@ -116,7 +116,7 @@ fn the_slim_zmap_on_kerbin_with_drag_converges() {
     let t = run(&v, &m);
     assert_reached(&t, &m);
     let mut turn = m.clone();
-    turn.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+    turn.guidance = Guidance::GravityTurn(ascent_core::GravityTurn {
         trigger: KickTrigger::Speed(50.0),
         kick_angle_rad: 5f64.to_radians(),
     });
@@ -201,10 +201,10 @@ guidance = { program = "gravity-turn", kick_speed_m_s = 50.0, kick_angle_deg = 5
 
 #[test]
 fn the_knife_edge_gravity_turn_is_found() {
-    let f = file::load_str(F9_LIKE).unwrap();
+    let f = ascent_core::load_str(F9_LIKE).unwrap();
     let at = |deg: f64| {
         let mut m = f.mission.clone();
-        m.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+        m.guidance = Guidance::GravityTurn(ascent_core::GravityTurn {
             trigger: KickTrigger::Speed(50.0),
             kick_angle_rad: deg.to_radians(),
         });
@@ -233,7 +233,7 @@ fn a_tune_is_deterministic_and_its_mission_flies_the_same_flight_with_telemetry(
     let json = |t: &Tuning| serde_json::to_string(&(t, &t.flight, &t.mission)).unwrap();
     assert_eq!(json(&a), json(&b));
     // Telemetry sampled (as `ascent simulate` flies it): the same end state, bit for bit.
-    let f = flight::simulate(&v, &a.mission, &Options::default()).unwrap();
+    let f = ascent_core::simulate(&v, &a.mission, &Options::default()).unwrap();
     assert!(!f.samples.is_empty());
     assert_eq!(f.end_position_m, a.flight.end_position_m);
     assert_eq!(f.end_velocity_m_s, a.flight.end_velocity_m_s);
@@ -246,7 +246,7 @@ fn a_rejection_bound_is_respected_or_reported() {
     // With the closed loop flying the vacuum phase, a steeper ascent still
     // ends on the target (the seed's cut-off → coast → circularise sequence
     // overshoots it).
-    m.targeting.upper = ascent_core::mission::Upper::ClosedLoop(Default::default());
+    m.targeting.upper = ascent_core::Upper::ClosedLoop(Default::default());
     let free = run(&v, &m);
     let q = free.flight.max_q.unwrap().q_pa;
     let bound = 0.97 * q;
@@ -294,9 +294,12 @@ fn bad_options_and_missions_are_refused_before_any_flight() {
 /// the tuner judges it (samples every 1 s and at events, carried forward to
 /// each event).
 fn peak_g(v: &Vehicle, m: &Mission) -> (f64, f64) {
-    let dense =
-        flight::simulate(v, m, &Options { sample_interval_s: Some(0.01), max_time_s: 20_000.0, ..Options::default() })
-            .unwrap();
+    let dense = ascent_core::simulate(
+        v,
+        m,
+        &Options { sample_interval_s: Some(0.01), max_time_s: 20_000.0, ..Options::default() },
+    )
+    .unwrap();
     let all = dense.samples.iter().map(|s| s.acceleration_g).fold(0.0, f64::max);
     (all, tune::peak_acceleration_g(v, m, &Options::default()).unwrap())
 }

@@ -2,11 +2,11 @@
 //! (VALIDATION.md lists every case; `cargo run --release -p ascent-core
 //! --example validation` regenerates it).
 
-use ascent_core::estimate::gravity_turn::TABLE_4_1;
-use ascent_core::estimate::{EARTH_MU_BOOK_M3_S2, EARTH_RADIUS_BOOK_M};
-use ascent_core::file;
-use ascent_core::integrate::Method;
-use ascent_core::studies::{gravity_turn, work_precision, WorkPrecisionPoint};
+use ascent_core::gravity_turn::TABLE_4_1;
+use ascent_core::{EARTH_MU_BOOK_M3_S2, EARTH_RADIUS_BOOK_M};
+
+use ascent_core::Method;
+use ascent_core::{gravity_turn, work_precision, WorkPrecisionPoint};
 
 /// Seed 002 (Nesterenko, KhAI 2009), table 4.1: a pure gravity turn at
 /// constant thrust acceleration on the book's Earth (K = 3.986·10¹⁴ m³/s²,
@@ -47,7 +47,7 @@ fn val_seed002_table_4_1_from_the_simulator() {
 }
 
 fn zmap_work_precision(drag: bool) -> (Vec<WorkPrecisionPoint>, Vec<WorkPrecisionPoint>) {
-    let z = file::load_str(file::ZMAP_TOML).unwrap();
+    let z = ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap();
     let mut m = z.mission.clone();
     m.drag = drag;
     let dp: Vec<(Method, f64)> =

@@ -8,8 +8,8 @@
 
 use super::style::{self, anchored, text, BLUE, GREEN, GREY, INK, ORANGE, PURPLE, RED, SKY};
 use super::PlotError;
-use ascent_core::body::Body;
-use ascent_core::flight::{Flight, Sample, TelemetrySink};
+use ascent_core::Body;
+use ascent_core::{Flight, Sample, TelemetrySink};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
@@ -629,7 +629,7 @@ fn event_list(area: &DrawingArea<SVGBackend, Shift>, clusters: &[Cluster]) -> Re
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ascent_core::flight::EventRecord;
+    use ascent_core::EventRecord;
 
     #[test]
     fn a_million_samples_keep_flat_memory_and_their_peaks() {
@@ -664,12 +664,11 @@ mod tests {
 
     #[test]
     fn many_events_stay_listed_or_counted() {
-        let loaded = ascent_core::file::load_str(ascent_core::file::ZMAP_TOML).unwrap();
+        let loaded = ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap();
         let names: Vec<String> = loaded.vehicle.stages.iter().map(|s| s.name.clone()).collect();
         let mut plot = FlightPlot::new("many events", &loaded.mission.body, names);
-        let options = ascent_core::mission::Options::default();
-        let mut flight =
-            ascent_core::flight::simulate_with(&loaded.vehicle, &loaded.mission, &options, &mut plot).unwrap();
+        let options = ascent_core::Options::default();
+        let mut flight = ascent_core::simulate_with(&loaded.vehicle, &loaded.mission, &options, &mut plot).unwrap();
         // 80 more events, 2 s apart: more than the list's two columns hold.
         let e = flight.events[0].clone();
         flight.events = (0..80).map(|i| EventRecord { t_s: 2.0 * i as f64, ..e.clone() }).collect();

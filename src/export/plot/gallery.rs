@@ -6,14 +6,14 @@
 //! campaign picture is a real `ascent sweep --plot`; see its Plots section.)
 
 use super::campaign::{CampaignPlot, CampaignPoint, CampaignSetup};
-use ascent_core::file;
-use ascent_core::flight::{self, Flight};
-use ascent_core::mission::{Guidance, KickTrigger, Options};
+
+use ascent_core::Flight;
+use ascent_core::{Guidance, KickTrigger, Options};
 
 /// Propellant left in the stages still attached at the end, kg (NaN when
 /// the flight did not reach orbit: there is no margin to speak of).
 pub fn margin_kg(f: &Flight) -> f64 {
-    if f.outcome != flight::Outcome::Orbit {
+    if f.outcome != ascent_core::Outcome::Orbit {
         return f64::NAN;
     }
     f.stages.iter().filter(|s| s.separation_t_s.is_none()).map(|s| s.propellant_left_kg).sum()
@@ -34,7 +34,7 @@ pub fn point<'a>(f: &Flight, params: &'a [f64]) -> CampaignPoint<'a> {
 
 #[test]
 fn a_kick_sweep_of_the_zmap_draws_its_campaign_page() {
-    let loaded = file::load_str(file::ZMAP_TOML).unwrap();
+    let loaded = ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap();
     let options = Options { sample_interval_s: None, ..Options::default() };
     let setup = CampaignSetup {
         title: "Z-MAP with 2200 kg, gravity turn: kick speed × kick angle (121 flights)".into(),
@@ -53,11 +53,11 @@ fn a_kick_sweep_of_the_zmap_draws_its_campaign_page() {
             // circularisation was fixed).
             let mut vehicle = loaded.vehicle.clone();
             vehicle.payload_kg = 2200.0;
-            m.guidance = Guidance::GravityTurn(ascent_core::guidance::GravityTurn {
+            m.guidance = Guidance::GravityTurn(ascent_core::GravityTurn {
                 trigger: KickTrigger::Speed(speed),
                 kick_angle_rad: angle.to_radians(),
             });
-            let f = flight::simulate_with(&vehicle, &m, &options, &mut flight::Discard).unwrap();
+            let f = ascent_core::simulate_with(&vehicle, &m, &options, &mut ascent_core::Discard).unwrap();
             outcomes.insert(format!("{:?}", f.outcome));
             plot.push(&point(&f, &[speed, angle]));
         }

@@ -2,10 +2,11 @@
 //! only formatting what the core's [`Budget`] and [`DvSplit`] hold.
 
 use super::{esc, km, user_name};
-use ascent_core::estimate::budget::{
-    Budget, DragNote, DvSplit, FiniteThrustBurn, MarginNote, Required, RotationNote, StagingNote,
+use ascent_core::Mission;
+use ascent_core::{
+    budget::Budget, budget::DragNote, budget::DvSplit, budget::FiniteThrustBurn, budget::MarginNote, budget::Required,
+    budget::RotationNote, budget::StagingNote,
 };
-use ascent_core::mission::Mission;
 use std::borrow::Cow;
 use std::fmt::Write as _;
 
@@ -51,7 +52,7 @@ pub fn rotation_note_text(n: RotationNote) -> &'static str {
 
 /// A budget phase as printed: its stages' names, each cut by [`user_name`],
 /// joined by " + " (the core's `name`, whole, when it lists no stages).
-fn phase_name(p: &ascent_core::estimate::budget::BurnPhase) -> Cow<'_, str> {
+fn phase_name(p: &ascent_core::budget::BurnPhase) -> Cow<'_, str> {
     if p.stages.is_empty() {
         return esc(&p.name);
     }
@@ -579,7 +580,7 @@ pub fn dv_split(source: &str, vehicle: &str, d: &DvSplit) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ascent_core::estimate::EstimateError;
+    use ascent_core::EstimateError;
 
     /// The words of every note are the strings the core wrote before its
     /// notes were typed: `ascent budget`'s text and JSON keep them byte for byte.

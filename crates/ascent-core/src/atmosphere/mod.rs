@@ -151,7 +151,7 @@ impl Atmosphere {
     /// all zero above the top and for vacuum.
     ///
     /// ```
-    /// use ascent_core::atmosphere::Atmosphere;
+    /// use ascent_core::Atmosphere;
     /// let sea = Atmosphere::US1976.air(0.0);
     /// assert!((sea.pressure_pa - 101_325.0).abs() < 1.0);
     /// assert!((sea.temperature_k - 288.15).abs() < 1e-6);

@@ -75,7 +75,7 @@ pub fn scale_height_molecular(temperature_k: f64, molecule_mass_kg: f64, gravity
 /// area, ρ0, g or H; non-finite inputs or result.
 ///
 /// ```
-/// use ascent_core::estimate::drag::drag_loss;
+/// use ascent_core::drag::drag_loss;
 /// let q = drag_loss(1.5, 0.3, 10_000.0, 1.0, 1.225, 9.81, 8500.0)?;
 /// let expected = (1.5 - 1.0) * (0.3 / 10_000.0) * 1.0 * 1.225 * 9.81 * 8500.0f64.powi(2);
 /// assert!((q - expected).abs() < 1e-12 * expected);

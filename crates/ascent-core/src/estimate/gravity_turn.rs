@@ -137,7 +137,7 @@ pub struct GravityTurnEstimate {
 /// negative Q_a.
 ///
 /// ```
-/// use ascent_core::estimate::gravity_turn::{ballistic_efficiency_bounds, gravity_turn_circular, start_overload};
+/// use ascent_core::{gravity_turn::ballistic_efficiency_bounds, gravity_turn::gravity_turn_circular, gravity_turn::start_overload};
 /// let (mu, r0) = (3.5316e12, 600_000.0); // Kerbin
 /// let w_s = start_overload(15.0, mu, r0)?; // 15 m/s² of thrust at lift-off
 /// assert!((w_s - 15.0 / (mu / (r0 * r0))).abs() < 1e-12);

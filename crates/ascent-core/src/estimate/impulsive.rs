@@ -91,7 +91,7 @@ pub struct Hohmann {
 /// Errors: non-positive or non-finite inputs.
 ///
 /// ```
-/// use ascent_core::estimate::impulsive::hohmann;
+/// use ascent_core::impulsive::hohmann;
 /// let (mu, r1, r2) = (3.986_004_418e14, 6.678e6, 4.2164e7); // LEO to GEO
 /// let h = hohmann(mu, r1, r2)?;
 /// let a: f64 = (r1 + r2) / 2.0;

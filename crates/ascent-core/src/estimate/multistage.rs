@@ -278,7 +278,7 @@ pub fn masses_for_split(stages: &[StageDesign], dv_split_m_s: &[f64], payload_ma
 /// if the masses overflow extremely close to the limit.
 ///
 /// ```
-/// use ascent_core::estimate::multistage::{optimal_split, StageDesign};
+/// use ascent_core::{multistage::optimal_split, multistage::StageDesign};
 /// let stages = [StageDesign { specific_impulse_m_s: 3000.0, structural_parameter: 10.0 }; 2];
 /// let s = optimal_split(&stages, 6000.0, 1000.0)?;
 /// // Two equal stages share the Δv equally.

@@ -126,7 +126,7 @@ pub fn launch_azimuth(inclination_rad: f64, latitude_rad: f64) -> Result<f64> {
 /// [0, π], |φ| ≥ π/2, `InclinationUnreachable` when i < |φ| or i > π − |φ|.
 ///
 /// ```
-/// use ascent_core::estimate::rotation::{launch_azimuth, rotation_correction, surface_rotation_speed};
+/// use ascent_core::{rotation::launch_azimuth, rotation::rotation_correction, rotation::surface_rotation_speed};
 /// let v_r = surface_rotation_speed(7.292_115e-5, 6.378_137e6, 0.0)?; // Earth's equator
 /// assert!((v_r - 465.1).abs() < 0.1);
 /// // Due east from the equator the surface's speed is saved in full.

@@ -20,7 +20,7 @@ const MAX_EXP_ARG: f64 = 709.782_712_893_384;
 /// Errors: non-positive or non-finite inputs, or `m_start_kg < m_final_kg`.
 ///
 /// ```
-/// use ascent_core::estimate::tsiolkovsky::delta_v;
+/// use ascent_core::tsiolkovsky::delta_v;
 /// // A mass ratio of e gives one exhaust velocity.
 /// let dv = delta_v(3000.0, std::f64::consts::E * 1000.0, 1000.0)?;
 /// assert!((dv - 3000.0).abs() < 1e-9);

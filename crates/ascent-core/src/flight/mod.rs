@@ -65,10 +65,10 @@ use sequencer::Sequencer;
 /// (none when the interval is `None`).
 ///
 /// ```
-/// use ascent_core::{file, flight};
-/// let z = file::load_str(file::ZMAP_TOML)?;
-/// let f = flight::simulate(&z.vehicle, &z.mission, &Default::default())?;
-/// assert_eq!(f.outcome, flight::Outcome::Orbit);
+///
+/// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
+/// let f = ascent_core::simulate(&z.vehicle, &z.mission, &Default::default())?;
+/// assert_eq!(f.outcome, ascent_core::Outcome::Orbit);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn simulate(vehicle: &Vehicle, mission: &Mission, options: &Options) -> Result<Flight, FlightError> {
@@ -83,15 +83,15 @@ pub fn simulate(vehicle: &Vehicle, mission: &Mission, options: &Options) -> Resu
 /// and sample count. [`Flight::samples`] comes back empty.
 ///
 /// ```
-/// use ascent_core::{file, flight};
+///
 /// use std::ops::ControlFlow;
-/// let z = file::load_str(file::ZMAP_TOML)?;
+/// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
 /// let mut highest = 0.0f64;
-/// let mut sink = |s: &flight::Sample| {
+/// let mut sink = |s: &ascent_core::Sample| {
 ///     highest = highest.max(s.altitude_m);
 ///     ControlFlow::Continue(())
 /// };
-/// let f = flight::simulate_with(&z.vehicle, &z.mission, &Default::default(), &mut sink)?;
+/// let f = ascent_core::simulate_with(&z.vehicle, &z.mission, &Default::default(), &mut sink)?;
 /// assert!(f.samples.is_empty() && highest > 80e3);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```

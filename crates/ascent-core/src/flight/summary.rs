@@ -132,10 +132,10 @@ impl Summary {
     /// The summary of `f`, with the telemetry's highlights `h`.
     ///
     /// ```
-    /// use ascent_core::file;
-    /// use ascent_core::flight::{self, Highlights, Summary};
-    /// let z = file::load_str(file::ZMAP_TOML)?;
-    /// let f = flight::simulate(&z.vehicle, &z.mission, &Default::default())?;
+    ///
+    /// use ascent_core::{Highlights, Summary};
+    /// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
+    /// let f = ascent_core::simulate(&z.vehicle, &z.mission, &Default::default())?;
     /// let s = Summary::new(&f, &Highlights::of(&f.samples));
     /// assert!(s.reasons.is_empty()); // it reached orbit: nothing to explain
     /// assert!(s.against_target.is_some() && s.propellant_left_kg >= 0.0);

@@ -164,6 +164,7 @@ impl Timeline {
     }
 
     /// Δv of the whole history, m/s.
+    #[cfg(test)]
     pub fn delta_v(&self) -> f64 {
         let mut nodes = Vec::new();
         self.nodes(self.total_s, &mut nodes);

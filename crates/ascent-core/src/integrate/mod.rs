@@ -84,7 +84,7 @@ fn all_finite<const N: usize>(y: &[f64; N]) -> bool {
 /// [`solve_observed`] for an observer that needs only some steps.
 ///
 /// ```
-/// use ascent_core::integrate::{self, Dense, Method, Settings, Stats, System};
+/// use ascent_core::{Dense, Method, Settings, Stats, System};
 /// struct Decay; // y' = −y
 /// impl System<1> for Decay {
 ///     fn rhs(&self, _t: f64, y: &[f64; 1], dy: &mut [f64; 1]) {
@@ -100,7 +100,7 @@ fn all_finite<const N: usize>(y: &[f64; N]) -> bool {
 ///     max_steps: 10_000,
 /// };
 /// let (mut stats, mut steps) = (Stats::default(), 0);
-/// let stop = integrate::solve(&Decay, 0.0, &[1.0], 1.0, &settings, &mut stats, &mut |_: &Dense<1>| steps += 1)?;
+/// let stop = ascent_core::solve(&Decay, 0.0, &[1.0], 1.0, &settings, &mut stats, &mut |_: &Dense<1>| steps += 1)?;
 /// assert_eq!((stop.t, stop.event), (1.0, None));
 /// assert!((stop.y[0] - (-1.0f64).exp()).abs() < 1e-9);
 /// assert!(steps > 0 && stats.accepted_steps == steps);
@@ -123,7 +123,7 @@ pub fn solve<const N: usize, P: System<N>>(
 /// ([`Unobserved`] declines all).
 ///
 /// ```
-/// use ascent_core::integrate::{self, Direction, Method, Settings, Stats, System, Unobserved};
+/// use ascent_core::{Direction, Method, Settings, Stats, System, Unobserved};
 /// struct Fall; // height and speed of a stone dropped from 100 m; stops at the ground
 /// impl System<2> for Fall {
 ///     fn rhs(&self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
@@ -147,7 +147,7 @@ pub fn solve<const N: usize, P: System<N>>(
 ///     initial_step_s: 0.0,
 ///     max_steps: 10_000,
 /// };
-/// let stop = integrate::solve_observed(&Fall, 0.0, &[100.0, 0.0], 60.0, &settings, &mut Stats::default(), &mut Unobserved)?;
+/// let stop = ascent_core::solve_observed(&Fall, 0.0, &[100.0, 0.0], 60.0, &settings, &mut Stats::default(), &mut Unobserved)?;
 /// assert_eq!(stop.event, Some(0));
 /// assert!((stop.t - (2.0 * 100.0 / 9.81f64).sqrt()).abs() < 1e-8);
 /// # Ok::<(), Box<dyn std::error::Error>>(())

@@ -112,7 +112,7 @@ pub(super) fn radius_on_conic(p: f64, e: f64, cos_true_anomaly: f64) -> f64 {
 /// ε > 1. Always valid once constructed.
 ///
 /// ```
-/// use ascent_core::orbit::Conic;
+/// use ascent_core::Conic;
 /// let gto = Conic::from_apsides(6.678e6, 4.2164e7)?; // pericentre and apocentre radii, m
 /// assert!((gto.semi_major_axis_m() - 2.4421e7).abs() < 1e-3);
 /// assert!((gto.eccentricity() - 35.486 / 48.842).abs() < 1e-9);

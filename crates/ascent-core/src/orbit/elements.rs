@@ -84,7 +84,7 @@ impl Elements {
     /// Elements of position `r` and velocity `v` about a body of parameter `mu`.
     ///
     /// ```
-    /// use ascent_core::{orbit::Elements, Vec3};
+    /// use ascent_core::{Elements, Vec3};
     /// let mu = 3.986_004_418e14;
     /// let r = Vec3::new(7.0e6, 0.0, 0.0);
     /// let v = Vec3::new(0.0, (mu / 7.0e6_f64).sqrt(), 0.0); // the circular speed

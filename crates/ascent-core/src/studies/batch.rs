@@ -309,9 +309,9 @@ impl MonteCarlo {
     /// `n` flights of `dispersions` under `seed`.
     ///
     /// ```
-    /// use ascent_core::{file, studies::batch};
+    /// use ascent_core::batch;
     /// use std::ops::ControlFlow;
-    /// let z = file::load_str(file::ZMAP_TOML)?;
+    /// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
     /// let text = "[[dispersion]]\nfield = \"mission.guidance.tau_s\"\nkind = \"uniform\"\nmin = -2.0\nmax = 2.0\n";
     /// let dispersions = batch::load_dispersions(text, &z.vehicle, &z.mission)?;
     /// let mc = batch::MonteCarlo::new(dispersions, 7, 2)?;
@@ -463,9 +463,9 @@ struct Job<'a> {
 /// rest of the batch. The number of rows handed is returned.
 ///
 /// ```
-/// use ascent_core::{file, studies::batch};
+/// use ascent_core::batch;
 /// use std::ops::ControlFlow;
-/// let z = file::load_str(file::ZMAP_TOML)?;
+/// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
 /// let tau = batch::FieldPath::resolve("mission.guidance.tau_s", &z.vehicle, &z.mission)?;
 /// let grid = batch::Grid::new(vec![tau], vec![batch::Axis { start: 150.0, stop: 190.0, n: 3 }])?;
 /// let mut orbits = 0;

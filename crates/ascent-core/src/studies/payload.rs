@@ -340,8 +340,8 @@ const EDGE: f64 = 0.05;
 /// the budget has no estimate.
 ///
 /// ```no_run
-/// use ascent_core::{file, studies::payload};
-/// let z = file::load_str(file::ZMAP_TOML)?;
+/// use ascent_core::payload;
+/// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
 /// let p = payload::payload(&z.vehicle, &z.mission, &payload::PayloadOptions::default())?;
 /// assert!(p.reached && p.payload_kg > 0.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())

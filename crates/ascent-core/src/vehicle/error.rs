@@ -1,7 +1,6 @@
 //! Where in a vehicle a rule was broken, what is wrong there, and the
 //! limits the rules hold every vehicle to.
 
-pub use crate::check::MAX_THRUST_N;
 use crate::check::{echo, fmt_num, Problem};
 use std::fmt;
 use thiserror::Error;

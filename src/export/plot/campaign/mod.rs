@@ -15,7 +15,7 @@ mod bins;
 
 use super::style::{self, anchored, text, BLUE, GREEN, GREY, INK, ORANGE, PURPLE, RED, SKY};
 use super::PlotError;
-use ascent_core::flight::Outcome;
+use ascent_core::Outcome;
 use bins::{at_least, Axis, Cell, Histogram, Scatter, Sweep};
 use plotters::coord::Shift;
 use plotters::prelude::*;

@@ -236,8 +236,8 @@ pub struct Budget {
 /// maximum payload are `None` with notes.
 ///
 /// ```
-/// use ascent_core::{estimate::budget, file};
-/// let z = file::load_str(file::ZMAP_TOML)?;
+/// use ascent_core::budget;
+/// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
 /// let b = budget::budget(&z.vehicle, &z.mission, &Default::default())?;
 /// // The seed's vehicle lifts off and has Δv to spare for its orbit.
 /// let margin = b.margin_m_s.expect("it lifts off");

@@ -73,7 +73,7 @@ impl Statistics {
     /// An empty summary.
     ///
     /// ```
-    /// use ascent_core::studies::batch::Statistics;
+    /// use ascent_core::batch::Statistics;
     /// let mut s = Statistics::new();
     /// for x in [1.0, 2.0, 3.0, 4.0, f64::NAN] {
     ///     s.push(x);

@@ -166,8 +166,8 @@ impl Search<'_> {
 /// off; at most `options.max_flights` flights.
 ///
 /// ```
-/// use ascent_core::{file, studies::tune};
-/// let z = file::load_str(file::ZMAP_TOML)?;
+/// use ascent_core::tune;
+/// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
 /// let t = tune::tune(&z.vehicle, &z.mission, &tune::TuneOptions::default())?;
 /// assert!(t.reached && t.miss.apoapsis_m.abs() <= 1000.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
