@@ -63,9 +63,29 @@ struct BudgetWords<'a> {
     margin_m_s: Option<f64>,
     margin_all_vacuum_m_s: Option<f64>,
     margin_note: String,
-    max_payload: &'a MaxPayload,
+    max_payload: MaxPayloadWords,
     staging: &'a Option<Staging>,
     staging_note: Option<String>,
+}
+
+/// The core's [`MaxPayload`], field for field, its note worded.
+#[derive(Serialize)]
+struct MaxPayloadWords {
+    payload_kg: Option<f64>,
+    margin_m_s: Option<f64>,
+    lift_off_mass_kg: Option<f64>,
+    note: String,
+}
+
+impl MaxPayloadWords {
+    fn of(m: &MaxPayload) -> Self {
+        MaxPayloadWords {
+            payload_kg: m.payload_kg,
+            margin_m_s: m.margin_m_s,
+            lift_off_mass_kg: m.lift_off_mass_kg,
+            note: super::text::payload_note_text(m.note).into_owned(),
+        }
+    }
 }
 
 /// The core's [`Required`] with its burns worded.
@@ -178,7 +198,7 @@ impl<'a> BudgetWords<'a> {
             margin_m_s: b.margin_m_s,
             margin_all_vacuum_m_s: b.margin_all_vacuum_m_s,
             margin_note: super::text::margin_note_text(b.margin_note),
-            max_payload: &b.max_payload,
+            max_payload: MaxPayloadWords::of(&b.max_payload),
             staging: &b.staging,
             staging_note: b.staging_note.as_ref().map(super::text::staging_note_text),
         }

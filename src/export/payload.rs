@@ -2,9 +2,11 @@
 //! margin it leaves, the tuned flight's Δv and losses, and the budget's
 //! estimate beside it with what the budget counts differently.
 
-use super::text::{esc, user_name};
+use super::text::{esc, estimate_note_text, user_name};
 use super::tuning;
-use ascent_core::payload::PayloadSearch;
+use ascent_core::payload::{Margin, PayloadSearch, Probe};
+use ascent_core::tune::{Shortfall, Tuning};
+use ascent_core::DeltaVBudget;
 use ascent_core::Mission;
 use serde::Serialize;
 use std::fmt::Write;
@@ -28,9 +30,88 @@ struct JsonPayload<'a> {
     target_periapsis_altitude_m: f64,
     target_apoapsis_altitude_m: f64,
     #[serde(flatten)]
-    search: &'a PayloadSearch,
+    search: SearchWords<'a>,
     /// The tuned mission of the answer.
     mission: &'a Mission,
+}
+
+/// The core's [`PayloadSearch`], field for field in its order, with the
+/// estimate's note worded by the binary (the core holds no prose;
+/// `the_payload_json_is_the_cores_with_the_note_worded` checks that no field
+/// is missing or extra).
+#[derive(Serialize)]
+struct SearchWords<'a> {
+    reached: bool,
+    payload_kg: f64,
+    failed_kg: Option<f64>,
+    resolution_kg: f64,
+    converged: bool,
+    monotone: bool,
+    margin: &'a Margin,
+    delta_v: &'a DeltaVBudget,
+    shortfall: &'a Option<Shortfall>,
+    tunes: usize,
+    flights_flown: usize,
+    estimate: EstimateWords<'a>,
+    probes: &'a [Probe],
+    tuning: &'a Tuning,
+}
+
+/// The core's `Estimate`, field for field, its note worded.
+#[derive(Serialize)]
+struct EstimateWords<'a> {
+    #[serde(flatten)]
+    numbers: EstimateNumbers<'a>,
+    note: String,
+}
+
+/// The numbers of an [`Estimate`], in its order.
+#[derive(Serialize)]
+struct EstimateNumbers<'a> {
+    payload_kg: Option<f64>,
+    difference_kg: Option<f64>,
+    difference_pct: Option<f64>,
+    required_v_ch_m_s: Option<f64>,
+    available_dv_m_s: Option<f64>,
+    margin_m_s: Option<f64>,
+    drag_included: bool,
+    drag_loss_m_s: f64,
+    eta_b: &'a Option<f64>,
+}
+
+impl<'a> SearchWords<'a> {
+    fn of(p: &'a PayloadSearch) -> Self {
+        let e = &p.estimate;
+        SearchWords {
+            reached: p.reached,
+            payload_kg: p.payload_kg,
+            failed_kg: p.failed_kg,
+            resolution_kg: p.resolution_kg,
+            converged: p.converged,
+            monotone: p.monotone,
+            margin: &p.margin,
+            delta_v: &p.delta_v,
+            shortfall: &p.shortfall,
+            tunes: p.tunes,
+            flights_flown: p.flights_flown,
+            estimate: EstimateWords {
+                numbers: EstimateNumbers {
+                    payload_kg: e.payload_kg,
+                    difference_kg: e.difference_kg,
+                    difference_pct: e.difference_pct,
+                    required_v_ch_m_s: e.required_v_ch_m_s,
+                    available_dv_m_s: e.available_dv_m_s,
+                    margin_m_s: e.margin_m_s,
+                    drag_included: e.drag_included,
+                    drag_loss_m_s: e.drag_loss_m_s,
+                    eta_b: &e.eta_b,
+                },
+                note: estimate_note_text(e.note.as_ref()).into_owned(),
+            },
+            probes: &p.probes,
+            tuning: &p.tuning,
+        }
+    }
 }
 
 /// The JSON of a payload search (`payload_kg` at the top level).
@@ -43,7 +124,7 @@ pub fn json(source: &str, vehicle: &str, mission: &Mission, search: &PayloadSear
         drag: mission.drag,
         target_periapsis_altitude_m: mission.target.periapsis_altitude_m,
         target_apoapsis_altitude_m: mission.target.apoapsis_altitude_m,
-        search,
+        search: SearchWords::of(search),
         mission: &search.tuning.mission,
     })?;
     t.push('\n');
@@ -136,7 +217,7 @@ fn estimate_text(p: &PayloadSearch) -> String {
             );
         }
         None => {
-            let _ = writeln!(s, "  no largest payload: {}", e.note);
+            let _ = writeln!(s, "  no largest payload: {}", estimate_note_text(e.note.as_ref()));
         }
     }
     if let Some(m) = e.margin_m_s {
@@ -191,4 +272,54 @@ fn estimate_text(p: &PayloadSearch) -> String {
          the flight flies its program and its circularisation burn, judged within the tune's tolerance"
     );
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ascent_core::payload::{payload, PayloadOptions};
+
+    /// Every key of `v` and below, as dotted paths (array items by index).
+    fn keys(v: &serde_json::Value, at: &str, out: &mut Vec<String>) {
+        match v {
+            serde_json::Value::Object(m) => {
+                for (k, x) in m {
+                    let p = format!("{at}.{k}");
+                    out.push(p.clone());
+                    keys(x, &p, out);
+                }
+            }
+            serde_json::Value::Array(a) => a.iter().enumerate().for_each(|(i, x)| keys(x, &format!("{at}[{i}]"), out)),
+            _ => {}
+        }
+    }
+
+    #[test]
+    fn the_payload_json_is_the_cores_with_the_note_worded() {
+        let f = ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap();
+        let options = PayloadOptions { max_tunes: 3, ..PayloadOptions::default() };
+        let p = payload(&f.vehicle, &f.mission, &options).unwrap();
+        let core = serde_json::to_value(&p).unwrap();
+        let ours: serde_json::Value =
+            serde_json::from_value(serde_json::to_value(SearchWords::of(&p)).unwrap()).unwrap();
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        keys(&core, "", &mut a);
+        keys(&ours, "", &mut b);
+        // The core's typed note is an object or null; ours is its words.
+        a.retain(|k| !k.starts_with(".estimate.note."));
+        assert_eq!(a, b);
+        assert_eq!(ours["estimate"]["note"], estimate_note_text(p.estimate.note.as_ref()).as_ref());
+        assert_eq!(core["payload_kg"], ours["payload_kg"]);
+    }
+
+    #[test]
+    fn the_notes_are_worded_as_before_they_were_typed() {
+        use ascent_core::budget::PayloadNote;
+        use ascent_core::payload::EstimateNote;
+        assert_eq!(estimate_note_text(None), "");
+        let n = EstimateNote::Budget(PayloadNote::NegativeMargin(-12.345));
+        assert_eq!(estimate_note_text(Some(&n)), "even without payload the margin is negative (-12.3 m/s)");
+        let n = EstimateNote::Budget(PayloadNote::NoLiftOff);
+        assert_eq!(estimate_note_text(Some(&n)), "cannot lift off even without payload (W_s <= 1)");
+    }
 }

@@ -14,6 +14,7 @@ use std::fmt::Write as _;
 
 mod budget;
 pub use budget::{budget, drag_note_text, dv_split, margin_note_text, rotation_note_text, staging_note_text};
+pub use budget::{estimate_note_text, payload_note_text};
 
 /// A user string made safe for a terminal: control characters (newline,
 /// escape, ...) and the bidirectional overrides are written as Rust escapes

@@ -2,11 +2,11 @@
 //! only formatting what the core's [`Budget`] and [`DvSplit`] hold.
 
 use super::{esc, km, user_name};
-use ascent_core::Mission;
-use ascent_core::{
-    budget::Budget, budget::DragNote, budget::DvSplit, budget::FiniteThrustBurn, budget::MarginNote, budget::Required,
-    budget::RotationNote, budget::StagingNote,
+use ascent_core::budget::{
+    Budget, DragNote, DvSplit, FiniteThrustBurn, MarginNote, PayloadNote, Required, RotationNote, StagingNote,
 };
+use ascent_core::payload::EstimateNote;
+use ascent_core::Mission;
 use std::borrow::Cow;
 use std::fmt::Write as _;
 
@@ -37,6 +37,27 @@ pub fn drag_note_text(n: DragNote) -> &'static str {
         DragNote::NoAtmosphere => "no atmosphere at the pad",
         DragNote::NoDragArea => "the vehicle has no drag area",
         DragNote::VerticalClimb => "vertical climb through the dense layers, lift-off mass",
+    }
+}
+
+/// The words of the largest payload's note (JSON `max_payload.note`).
+pub fn payload_note_text(n: PayloadNote) -> Cow<'static, str> {
+    match n {
+        PayloadNote::Bisection => {
+            "bisection on the payload mass, recomputing the vehicle's dv and the target's V_ch".into()
+        }
+        PayloadNote::NoLiftOff => "cannot lift off even without payload (W_s <= 1)".into(),
+        PayloadNote::NegativeMargin(m) => format!("even without payload the margin is negative ({m:.1} m/s)").into(),
+    }
+}
+
+/// The words of why a payload search has no budget estimate
+/// (JSON `estimate.note`; empty when there is an estimate).
+pub fn estimate_note_text(n: Option<&EstimateNote>) -> Cow<'static, str> {
+    match n {
+        None => "".into(),
+        Some(EstimateNote::Budget(n)) => payload_note_text(*n),
+        Some(EstimateNote::Failed(e)) => e.to_string().into(),
     }
 }
 
@@ -279,7 +300,7 @@ fn budget_margin(s: &mut String, b: &Budget) {
             );
         }
         _ => {
-            let _ = writeln!(s, "  largest payload for a zero margin: none ({})", esc(&mp.note));
+            let _ = writeln!(s, "  largest payload for a zero margin: none ({})", esc(&payload_note_text(mp.note)));
         }
     }
 }

@@ -149,8 +149,24 @@ pub struct Estimate {
     pub drag_loss_m_s: f64,
     /// The budget's ballistic efficiency η_b with the flown payload (S2-4.15).
     pub eta_b: Option<f64>,
-    /// Why there is no estimate (the budget's note or error), empty otherwise.
-    pub note: String,
+    /// Why there is no estimate (the budget's note or error); `None` when
+    /// there is one. The binary words it.
+    pub note: Option<EstimateNote>,
+}
+
+/// Why the budget gives no largest payload.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EstimateNote {
+    /// The budget ran and found none (its own note).
+    Budget(budget::PayloadNote),
+    /// The budget could not be computed (its error, worded by its `Display`).
+    Failed(#[serde(serialize_with = "display")] crate::estimate::EstimateError),
+}
+
+/// An error serialised as its message.
+fn display<S: serde::Serializer>(e: &crate::estimate::EstimateError, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_str(e)
 }
 
 /// One tune of the search.
@@ -570,9 +586,9 @@ fn compare(
     payload_kg: f64,
 ) -> Estimate {
     let note = match estimated {
-        Ok(b) if estimate_kg.is_none() => b.max_payload.note.clone(),
-        Ok(_) => String::new(),
-        Err(e) => e.to_string(),
+        Ok(b) if estimate_kg.is_none() => Some(EstimateNote::Budget(b.max_payload.note)),
+        Ok(_) => None,
+        Err(e) => Some(EstimateNote::Failed(e.clone())),
     };
     let difference_kg = estimate_kg.map(|e| payload_kg - e);
     let difference_pct = estimate_kg.filter(|e| *e > 0.0).map(|e| 100.0 * (payload_kg - e) / e);

@@ -131,7 +131,7 @@ mod test_support;
 
 pub use available::{Available, BurnPhase};
 pub use notes::{DragNote, MarginNote, RotationNote, StagingNote};
-pub use payload::MaxPayload;
+pub use payload::{MaxPayload, PayloadNote};
 pub use required::{DragEstimate, FiniteThrustBurn, ImpulsiveBurn, LiftOff, Required, RotationEstimate, Transfer};
 pub use split::{split_for_dv, DvSplit, SplitRow, Staging, StagingRow};
 

@@ -18,8 +18,21 @@ pub struct MaxPayload {
     pub margin_m_s: Option<f64>,
     /// Lift-off mass with that payload, kg.
     pub lift_off_mass_kg: Option<f64>,
-    /// Why there is none, or how it was found.
-    pub note: String,
+    /// How it was found, or why there is none (the binary words it).
+    pub note: PayloadNote,
+}
+
+/// How the largest payload was found, or why there is none.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PayloadNote {
+    /// Bisection on the payload mass, recomputing the vehicle's Δv and the
+    /// target's V_ch at every step.
+    Bisection,
+    /// The vehicle cannot lift off even without payload (W_s ≤ 1).
+    NoLiftOff,
+    /// Even without payload the margin is negative: this margin, m/s.
+    NegativeMargin(f64),
 }
 
 /// Margin with payload `payload_kg`; `None` when the vehicle cannot lift off.
@@ -36,13 +49,11 @@ fn margin_with_payload(
 
 /// The largest payload with a margin ≥ 0 (see the budget's module docs).
 pub(super) fn max_payload(vehicle: &Vehicle, mission: &Mission, options: &BudgetOptions) -> Result<MaxPayload> {
-    let none = |note: String| MaxPayload { payload_kg: None, margin_m_s: None, lift_off_mass_kg: None, note };
+    let none = |note: PayloadNote| MaxPayload { payload_kg: None, margin_m_s: None, lift_off_mass_kg: None, note };
     let empty = vehicle.lift_off_mass() - vehicle.payload_kg;
     match margin_with_payload(vehicle, mission, options, 0.0)? {
-        None => return Ok(none("cannot lift off even without payload (W_s <= 1)".into())),
-        Some(m) if m < 0.0 => {
-            return Ok(none(format!("even without payload the margin is negative ({m:.1} m/s)")));
-        }
+        None => return Ok(none(PayloadNote::NoLiftOff)),
+        Some(m) if m < 0.0 => return Ok(none(PayloadNote::NegativeMargin(m))),
         Some(_) => {}
     }
     // Upper end of the bracket: the payload at which W_s = 1 (no lift-off).
@@ -69,7 +80,7 @@ pub(super) fn max_payload(vehicle: &Vehicle, mission: &Mission, options: &Budget
         payload_kg: Some(lo),
         margin_m_s: margin,
         lift_off_mass_kg: Some(empty + lo),
-        note: "bisection on the payload mass, recomputing the vehicle's dv and the target's V_ch".into(),
+        note: PayloadNote::Bisection,
     })
 }
 
@@ -110,6 +121,6 @@ mod tests {
         let b = budget(&single, &far, &BudgetOptions::default()).unwrap();
         assert!(b.margin_m_s.unwrap() < 0.0);
         assert!(b.max_payload.payload_kg.is_none());
-        assert!(b.max_payload.note.contains("without payload"));
+        assert!(matches!(b.max_payload.note, super::PayloadNote::NoLiftOff | super::PayloadNote::NegativeMargin(_)));
     }
 }

@@ -589,7 +589,7 @@ mod tests {
         assert!(b.margin_m_s.is_none() && b.margin_all_vacuum_m_s.is_none());
         assert!(matches!(b.margin_note, MarginNote::CannotLiftOff { .. }));
         assert!(b.max_payload.payload_kg.is_none());
-        assert!(b.max_payload.note.contains("cannot lift off"));
+        assert_eq!(b.max_payload.note, crate::estimate::budget::PayloadNote::NoLiftOff);
         // The vehicle's own Δv is still reported, finite.
         assert!(b.available.dv_vacuum_m_s.is_finite() && b.available.dv_vacuum_m_s > 0.0);
         assert!(b.staging.is_some());
