@@ -44,6 +44,16 @@ pub fn run(r: &Flying) -> Result<()> {
     if let Some(e) = write_error {
         return Err(cannot_write(e));
     }
+    if let Err(ascent_core::FlightError::TooManySamples { t_s, limit }) = result {
+        let dt = r.solver.sampled.sample_interval_s.unwrap_or(f64::NAN);
+        return crate::message::bad_flag(
+            "--sample-interval",
+            format!("{dt}s"),
+            format!(
+                "--sample-interval {dt}s: more than {limit} samples by t = {t_s:.3} s of the flight; give a longer interval"
+            ),
+        );
+    }
     let flight = result.context("simulation failed")?;
 
     // Telemetry first: if it cannot be written, no summary claims success.

@@ -49,6 +49,7 @@ fn bad_flags_exit_2_with_a_message() {
             "--body mars: unknown body (known: kerbin, kerbin-seed, earth, kerbin-exponential, earth-exponential)",
         ),
         (&["simulate", "--sample-interval", "0s"], "sample_interval_s = 0: must be positive"),
+        (&["simulate", "--sample-interval", "1e-7s"], "sample_interval_s = 1e-7: must be at least 1e-6 s"),
         (&["simulate", "--tau", "-3s"], "tau_s = -3: must be positive"),
         (&["simulate", "--kick-angle", "5"], "--kick-speed/--kick-angle apply to the gravity turn"),
         (&["simulate", "--latitude", "-95"], "launch.latitude_deg = -95: must be within ±90°"),
@@ -65,6 +66,26 @@ fn bad_flags_exit_2_with_a_message() {
             .stdout(predicate::str::is_empty())
             .stderr(predicate::str::contains(*want));
     }
+}
+
+/// A fine sample interval is judged by the flight's own samples (issue 22,
+/// item 6): 5 ms over the 86 400 s time limit would be 17 million samples,
+/// but the default flight ends after about 47 000. (That the CSV of a
+/// flight stopped by the limit is not left behind is the rule of every
+/// failed flight, tested with the unwritable outputs below.)
+#[test]
+fn the_sample_limit_is_the_flights_not_the_time_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("fine.csv");
+    ascent().args(["simulate", "--sample-interval", "0.005s", "-o"]).arg(&csv).assert().success();
+    let rows = std::fs::read_to_string(&csv).unwrap().lines().count();
+    assert!((40_000..60_000).contains(&rows), "{rows}");
+    // 1 µs: the limit about 10 s in; exit 2, naming the flag.
+    ascent()
+        .args(["simulate", "--sample-interval", "0.000001s"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--sample-interval 0.000001s: more than 10000000 samples by t = "));
 }
 
 #[test]

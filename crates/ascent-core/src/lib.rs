@@ -77,11 +77,14 @@ pub use gravity::{Gravity, InverseSquare};
 pub use guidance::law::{self, Law};
 pub use guidance::{exponential_pitch, interpolate, null_radial_pitch, CIRCULARISATION_MAX_PITCH_RAD, Q_LIMITER_GAIN};
 pub use guidance::{Exponential, GravityTurn, PitchTable, Steer, MAX_PITCH_TABLE_POINTS};
+pub use mission::MIN_SAMPLE_INTERVAL_S;
 pub use mission::{ClosedLoop, Cutoff, LaunchDirection, LaunchSite, Mission, MissionError, Options, Target};
 pub use mission::{Guidance, KickTrigger, TableAxis, Targeting, ThrottleLimits, Upper};
 
 // A flight: simulate, its report, its telemetry.
-pub use flight::{method_by_name, segment_limit, simulate, simulate_with, BASE_SEGMENTS, GROUND_M, MAX_SEGMENTS};
+pub use flight::{
+    method_by_name, segment_limit, simulate, simulate_with, BASE_SEGMENTS, GROUND_M, MAX_SAMPLES, MAX_SEGMENTS,
+};
 pub use flight::{
     Cell, Discard, Sample, SampleEvent, StageSet, TelemetrySink, COLUMNS, COLUMN_COUNT, LEADING_COLUMNS,
     STAGE_SET_CAPACITY,

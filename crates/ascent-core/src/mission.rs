@@ -471,6 +471,9 @@ impl Mission {
     }
 }
 
+/// The finest telemetry sample interval accepted, s.
+pub const MIN_SAMPLE_INTERVAL_S: f64 = 1e-6;
+
 impl Options {
     /// Check the numerical options.
     pub fn validate(&self) -> Result<(), MissionError> {
@@ -489,7 +492,12 @@ impl Options {
         )?;
         if let Some(dt) = self.sample_interval_s {
             check(dt > 0.0, "sample_interval_s", dt, "must be positive")?;
-            check(self.max_time_s / dt <= 1e7, "sample_interval_s", dt, "gives more than 10 million samples")?;
+            // The number of samples is counted as the flight goes (a short
+            // flight may sample finely whatever its time limit): see
+            // `flight::MAX_SAMPLES`. Here only an interval finer than any
+            // telemetry needs is refused (the integrator's event location is
+            // itself 1e-10 s at best).
+            check(dt >= MIN_SAMPLE_INTERVAL_S, "sample_interval_s", dt, "must be at least 1e-6 s")?;
         }
         if let Method::Rk4 { step_s } = self.method {
             check(step_s > 0.0, "step_s", step_s, "must be positive")?;

@@ -24,6 +24,7 @@ use ascent_core::{Conic, Elements};
 use ascent_core::{Guidance, KickTrigger, Mission, Options, TableAxis};
 
 use ascent_core::batch;
+use ascent_core::FlightError;
 use ascent_core::Vec3;
 use ascent_core::{
     batch as dispersion, batch::Axis, batch::FieldPath, batch::Grid, batch::MonteCarlo, batch::Variants,
@@ -693,4 +694,36 @@ fn hostile_combinations_panic_nowhere() {
     }
     // (86 of the 2000 pass every rule and fly.)
     assert!(valid.get() >= 50, "only {} valid combinations", valid.get());
+}
+
+/// The sample count is the flight's own (issue 22, item 6): a fine interval
+/// is flown when the flight is short, whatever its time limit, and a flight
+/// that would hand on more than `MAX_SAMPLES` stops with a typed error when
+/// it gets there, not before take-off.
+#[test]
+fn the_sample_limit_counts_the_flights_own_samples() {
+    let z = zmap();
+    // 86 400 s / 5 ms is 17 million: refused before, yet the flight ends at
+    // about 237 s with 47 000 samples.
+    let fine = Options { sample_interval_s: Some(0.005), ..Options::default() };
+    let f = ascent_core::simulate(&z.vehicle, &z.mission, &fine).unwrap();
+    assert!(f.samples.len() > 40_000 && f.samples.len() < 60_000, "{}", f.samples.len());
+    // 1 µs over a flight of minutes: stopped at the limit, about 10 s in.
+    let finest = Options { sample_interval_s: Some(1e-6), ..Options::default() };
+    let mut seen = 0usize;
+    let mut sink = |_: &ascent_core::Sample| {
+        seen += 1;
+        std::ops::ControlFlow::Continue(())
+    };
+    match ascent_core::simulate_with(&z.vehicle, &z.mission, &finest, &mut sink) {
+        Err(FlightError::TooManySamples { t_s, limit }) => {
+            assert_eq!(limit, ascent_core::MAX_SAMPLES);
+            assert!((9.0..11.0).contains(&t_s), "{t_s}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(seen, ascent_core::MAX_SAMPLES);
+    // Finer than any telemetry needs: refused up front, as a rule of the options.
+    let absurd = Options { sample_interval_s: Some(1e-7), ..Options::default() };
+    assert!(absurd.validate().is_err());
 }

@@ -9,6 +9,13 @@ use crate::vehicle::Vehicle;
 /// it at the start and a vehicle that sinks from the pad is caught.
 pub const GROUND_M: f64 = -1e-3;
 
+/// Largest number of telemetry samples one flight hands its sink (events'
+/// rows included): the flight stops with
+/// [`super::FlightError::TooManySamples`] when a sample interval asks for
+/// more. Counted as the flight goes, so a short flight may sample finely
+/// whatever its time limit.
+pub const MAX_SAMPLES: usize = 10_000_000;
+
 /// Segments any flight may use before the allowance for its stages and
 /// pitch-table breakpoints (see [`segment_limit`]).
 pub const BASE_SEGMENTS: usize = 20_000;

@@ -40,7 +40,7 @@ mod sequencer;
 mod summary;
 mod telemetry;
 
-pub use limits::{segment_limit, BASE_SEGMENTS, GROUND_M, MAX_SEGMENTS};
+pub use limits::{segment_limit, BASE_SEGMENTS, GROUND_M, MAX_SAMPLES, MAX_SEGMENTS};
 pub use names::{EventName, Phase};
 pub use report::{
     CircularisationEnd, CircularisationReport, CutoffReport, DeltaVBudget, EventRecord, FinalOrbit, Flight,

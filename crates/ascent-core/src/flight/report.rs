@@ -251,6 +251,15 @@ pub enum FlightError {
         /// The limit.
         limit: usize,
     },
+    /// The sample interval asked for more samples than a flight hands on
+    /// ([`super::MAX_SAMPLES`]).
+    #[error("more than {limit} telemetry samples by t = {t_s} s: the sample interval is too small for this flight")]
+    TooManySamples {
+        /// Time of the last sample handed on, s.
+        t_s: f64,
+        /// The limit.
+        limit: usize,
+    },
     /// The telemetry sink asked to stop (it could not take a sample, e.g. a
     /// write failed; the sink keeps its own reason).
     #[error("telemetry stopped the flight at t = {t_s} s")]

@@ -21,7 +21,6 @@ use crate::orbit::Elements;
 use crate::staging::{next_group, pad_state, separating, StageFuel};
 use crate::vehicle::Vehicle;
 use crate::Vec3;
-use std::ops::ControlFlow;
 
 /// When a stage ignited, burnt out and separated (its propellant and flags
 /// are the staging model's [`StageFuel`]).
@@ -55,6 +54,8 @@ pub(super) struct Sequencer<'a> {
     pub record_samples: bool,
     pub telemetry_stopped: bool,
     pub last_sample_t: Option<f64>,
+    /// Samples handed to the sink so far (at most [`super::limits::MAX_SAMPLES`]).
+    pub samples: usize,
     pub next_sample_t: f64,
     pub stats: Stats,
     pub h_next: f64,
@@ -127,6 +128,7 @@ impl<'a> Sequencer<'a> {
             record_samples: options.sample_interval_s.is_some(),
             telemetry_stopped: false,
             last_sample_t: None,
+            samples: 0,
             next_sample_t: 0.0,
             stats: Stats::default(),
             h_next: 0.0,
@@ -340,13 +342,24 @@ impl<'a> Sequencer<'a> {
         }
     }
 
+    /// Why the telemetry stopped the flight: too many samples, or the sink.
+    fn stopped_why(&self) -> FlightError {
+        let limit = super::limits::MAX_SAMPLES;
+        if self.samples > limit {
+            FlightError::TooManySamples { t_s: self.last_sample_t.unwrap_or(self.t), limit }
+        } else {
+            FlightError::TelemetryStopped { t_s: self.t }
+        }
+    }
+
     /// Hand a sample to the sink, unless it has asked to stop.
     fn emit(&mut self, s: &Sample) {
         if self.telemetry_stopped {
             return;
         }
         self.last_sample_t = Some(s.t_s);
-        if self.sink.sample(s).is_break() {
+        self.samples += 1;
+        if self.samples > super::limits::MAX_SAMPLES || self.sink.sample(s).is_break() {
             self.telemetry_stopped = true;
         }
     }
@@ -474,11 +487,13 @@ impl<'a> Sequencer<'a> {
         let sink = &mut *self.sink;
         let stopped = &mut self.telemetry_stopped;
         let last_sample_t = &mut self.last_sample_t;
+        let samples = &mut self.samples;
         let next_sample = &mut self.next_sample_t;
         let mut observer = Sampler {
             record,
             stopped,
             last_sample_t,
+            samples,
             next_sample,
             sample_dt,
             sink,
@@ -513,7 +528,7 @@ impl<'a> Sequencer<'a> {
         let mut tags = Vec::new();
         for _ in 0..limit {
             if self.telemetry_stopped {
-                return Err(FlightError::TelemetryStopped { t_s: self.t });
+                return Err(self.stopped_why());
             }
             self.burn_out(None);
             self.apply_due();
@@ -675,7 +690,7 @@ impl<'a> Sequencer<'a> {
             self.emit(&s);
         }
         if self.telemetry_stopped {
-            return Err(FlightError::TelemetryStopped { t_s: self.t });
+            return Err(self.stopped_why());
         }
         Ok(Flight {
             outcome,
@@ -725,6 +740,7 @@ struct Sampler<'s, 'a> {
     record: bool,
     stopped: &'s mut bool,
     last_sample_t: &'s mut Option<f64>,
+    samples: &'s mut usize,
     next_sample: &'s mut f64,
     sample_dt: f64,
     sink: &'s mut dyn TelemetrySink,
@@ -757,7 +773,8 @@ impl integrate::Observer<STATE_LEN> for Sampler<'_, '_> {
                 yy[U] = yy[U].clamp(y_a[U].min(y_b[U]), y_a[U].max(y_b[U]));
                 let s = make_sample(self.seg, ts, &yy, self.phase, self.burning, None, self.frame);
                 *self.last_sample_t = Some(ts);
-                if let ControlFlow::Break(()) = self.sink.sample(&s) {
+                *self.samples += 1;
+                if *self.samples > super::limits::MAX_SAMPLES || self.sink.sample(&s).is_break() {
                     *self.stopped = true;
                     return;
                 }
