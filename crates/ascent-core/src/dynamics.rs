@@ -34,8 +34,8 @@ use crate::environment::{CoRotating, Environment};
 use crate::gravity::{Gravity, InverseSquare};
 use crate::guidance::{self, Context, Steer, MIN_SPEED_M_S};
 use crate::integrate::{Direction, System};
+use crate::vector::Vec3;
 use crate::vehicle::DragTable;
-use crate::Vec3;
 
 /// Number of state components.
 pub const STATE_LEN: usize = 11;

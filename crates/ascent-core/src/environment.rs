@@ -16,7 +16,7 @@
 //! densities in kg/m³, pressures in Pa, temperatures in K, speeds in m/s.
 
 use crate::atmosphere::{Air, Atmosphere};
-use crate::Vec3;
+use crate::vector::Vec3;
 
 /// The air around a flight, as the equations of motion see it.
 ///

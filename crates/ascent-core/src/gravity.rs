@@ -9,7 +9,7 @@
 //!
 //! **Units:** positions in m (body-centred inertial frame), accelerations in m/s².
 
-use crate::Vec3;
+use crate::vector::Vec3;
 
 /// A gravity field.
 ///

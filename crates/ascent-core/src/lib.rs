@@ -41,11 +41,15 @@ mod orbit;
 mod roots;
 mod staging;
 mod studies;
+mod vector;
 mod vehicle;
 
 // The public surface: every module above is private, and what a user of
 // the crate reaches is listed here, by hand. A new public item is a line
 // below (and a doc example); an item not listed is the crate's own.
+
+// The vector type of every state.
+pub use vector::Vec3;
 
 // The vehicle file: load, echo, the schema of its keys.
 pub use file::schema;
@@ -124,6 +128,3 @@ pub use estimate::{EstimateError, EARTH_MU_BOOK_M3_S2, EARTH_RADIUS_BOOK_M, GRAV
 // published experiments.
 pub use studies::{batch, payload, tune};
 pub use studies::{gravity_turn, work_precision, ExperimentError, GravityTurnRun, WorkPrecisionPoint};
-
-/// A 3-vector of f64 (positions in m, velocities in m/s, …).
-pub type Vec3 = nalgebra::Vector3<f64>;

@@ -19,8 +19,8 @@ use crate::integrate::{self, Dense, Settings, Stats};
 use crate::mission::{Mission, Options};
 use crate::orbit::Elements;
 use crate::staging::{next_group, pad_state, separating, StageFuel};
+use crate::vector::Vec3;
 use crate::vehicle::Vehicle;
-use crate::Vec3;
 
 /// When a stage ignited, burnt out and separated (its propellant and flags
 /// are the staging model's [`StageFuel`]).
@@ -149,7 +149,7 @@ impl<'a> Sequencer<'a> {
 
     /// Whether a coast on the conic of (r, v) clears the ground and, when
     /// drag is on, the atmosphere: its periapsis above both.
-    pub(super) fn coast_survives(&self, r: &crate::Vec3, v: &crate::Vec3) -> bool {
+    pub(super) fn coast_survives(&self, r: &crate::vector::Vec3, v: &crate::vector::Vec3) -> bool {
         let floor = if self.mission.drag { self.top().unwrap_or(0.0).max(0.0) } else { 0.0 };
         match Elements::from_state(self.body.mu_m3_s2, r, v) {
             Ok(el) => el.periapsis_radius_m - self.body.radius_m > floor,

@@ -6,7 +6,7 @@
 use super::names::{EventName, Phase};
 use crate::dynamics::{flight_path_angle, Derived, Segment, State, DRAG, GRAVITY, IDEAL, STEERING};
 use crate::orbit::apsides;
-use crate::Vec3;
+use crate::vector::Vec3;
 use serde::Serialize;
 use std::fmt;
 use std::ops::ControlFlow;

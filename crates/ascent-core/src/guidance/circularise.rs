@@ -2,7 +2,7 @@
 //! velocity reaches zero as the speed reaches local circular speed.
 
 use super::{horizontal, Context, MIN_SPEED_M_S};
-use crate::Vec3;
+use crate::vector::Vec3;
 
 /// Largest pitch (up or down) the circularisation law commands, rad (30°).
 pub const MAX_PITCH_RAD: f64 = std::f64::consts::FRAC_PI_6;

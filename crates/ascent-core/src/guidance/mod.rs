@@ -43,7 +43,7 @@ pub use throttle::{compose, Piece, ThrottleCommand, ThrottleProfile};
 pub use throttle::{throttle, Q_LIMITER_GAIN};
 pub use turn::{ascent_steer, TurnMode};
 
-use crate::Vec3;
+use crate::vector::Vec3;
 use std::f64::consts::FRAC_PI_2;
 
 /// Speed below which a velocity has no usable direction, m/s.

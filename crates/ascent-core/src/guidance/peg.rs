@@ -22,7 +22,7 @@
 //! non-finite number) keeps the previous one.
 
 use super::Context;
-use crate::Vec3;
+use crate::vector::Vec3;
 
 /// Largest |f_r| the law commands (the rest goes to the horizontal).
 pub const MAX_RADIAL_FRACTION: f64 = 0.95;

@@ -6,7 +6,7 @@
 
 use super::conic::{period_unchecked, radius_on_conic};
 use super::OrbitError;
-use crate::Vec3;
+use crate::vector::Vec3;
 use serde::Serialize;
 use std::f64::consts::PI;
 

@@ -9,7 +9,7 @@ use crate::dynamics::{position, velocity, EventKind, Propulsion, Segment, State,
 use crate::guidance::Steer;
 use crate::integrate::{self, Direction, Method, Settings, Stats, System};
 use crate::roots::{self, Bracket, RootError};
-use crate::Vec3;
+use crate::vector::Vec3;
 use serde::Serialize;
 use std::f64::consts::FRAC_PI_2;
 

@@ -5,8 +5,8 @@ use super::ExperimentError;
 use crate::flight;
 use crate::integrate::Method;
 use crate::mission::{Mission, Options};
+use crate::vector::Vec3;
 use crate::vehicle::Vehicle;
-use crate::Vec3;
 use serde::Serialize;
 
 /// One point of a work–precision study.

@@ -6,8 +6,8 @@ use crate::mission::{Mission, Options};
 use crate::orbit::apsides;
 use crate::roots::{self, Bracket};
 use crate::staging::{self, StageFuel};
+use crate::vector::Vec3;
 use crate::vehicle::Vehicle;
-use crate::Vec3;
 use std::ops::ControlFlow;
 
 /// The target inclination of `mission`, deg (`target.inclination_deg`),
