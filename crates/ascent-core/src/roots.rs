@@ -150,6 +150,15 @@ pub enum RootError<E> {
 ///
 /// Errors: a bad interval or no sign change (before any evaluation), a NaN
 /// value, or `f`'s own error. Never panics.
+///
+/// ```
+/// use ascent_core::{illinois, Bracket, IllinoisSettings};
+/// // √2 as the root of x² − 2 on [1, 2]: "near" is the side where f < 0.
+/// let f = |x: f64| Ok::<f64, ()>(x * x - 2.0);
+/// let root = illinois(f, |v| v < 0.0, Bracket { a: 1.0, fa: -1.0, b: 2.0, fb: 2.0 }, &IllinoisSettings::default())
+///     .unwrap();
+/// assert!((root.bracket.a - 2f64.sqrt()).abs() < 1e-12);
+/// ```
 pub fn illinois<E>(
     mut f: impl FnMut(f64) -> Result<f64, E>,
     near: impl Fn(f64) -> bool,
@@ -220,6 +229,15 @@ pub fn illinois<E>(
 /// (or ½ when m ≤ 0) before the next secant.
 ///
 /// Errors: as [`illinois`]. Never panics.
+///
+/// ```
+/// use ascent_core::{anderson_bjorck, Bracket};
+/// // The time at which cos t falls through 0: π/2.
+/// let f = |t: f64| Ok::<f64, ()>(t.cos());
+/// let root = anderson_bjorck(f, |v| v > 0.0, Bracket { a: 1.0, fa: 1f64.cos(), b: 2.0, fb: 2f64.cos() }, 1e-13, 100)
+///     .unwrap();
+/// assert!((root.bracket.a - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+/// ```
 pub fn anderson_bjorck<E>(
     mut f: impl FnMut(f64) -> Result<f64, E>,
     near: impl Fn(f64) -> bool,

@@ -182,6 +182,16 @@ pub struct Burns<'a> {
 /// module docs). A stage that is burning in `from` but has no propellant left
 /// counts as burnt out; stages beyond the shorter of the vehicle and `from`
 /// are ignored.
+///
+/// ```
+/// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
+/// // From the pad: the boosters with the core, the core alone, the upper stage.
+/// let walk: Vec<_> = ascent_core::burns(&z.vehicle, &ascent_core::pad_state(&z.vehicle)).collect();
+/// assert!(walk.len() >= 3);
+/// let dv: f64 = walk.iter().map(|b| b.dv_vac_m_s).sum();
+/// assert!(dv > 3000.0 && walk.iter().all(|b| b.mass_end_kg < b.mass_start_kg));
+/// # Ok::<(), ascent_core::LoadError>(())
+/// ```
 pub fn burns<'a>(v: &'a Vehicle, from: &[StageFuel]) -> Burns<'a> {
     let mut state: Vec<StageFuel> = from[..len(v, from)].to_vec();
     for s in &mut state {

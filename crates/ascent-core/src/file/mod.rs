@@ -70,6 +70,16 @@ impl VehicleFile {
 /// at the line and column of the key the user wrote, in the user's unit.
 /// What stays here is the file's own grammar: which keys go together, which
 /// are missing, and the names of programs and bodies.
+///
+/// ```
+/// let f = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
+/// assert_eq!(f.vehicle.stages.len(), 4);
+/// // A mistake is located: line, column, the key's path and the value.
+/// let bad = ascent_core::ZMAP_TOML.replace("mass_kg = 1840.0", "mass_kg = -1.0");
+/// let e = ascent_core::load_str(&bad).unwrap_err();
+/// assert_eq!((e.line, e.field.as_deref()), (Some(31), Some("payload.mass_kg")));
+/// # Ok::<(), ascent_core::LoadError>(())
+/// ```
 pub fn load_str(text: &str) -> Result<VehicleFile, LoadError> {
     let mut ctx = Ctx { text, srcs: HashMap::new() };
     let raw: RawFile = toml::from_str(text).map_err(|e| parse_error(&ctx, text, &e))?;

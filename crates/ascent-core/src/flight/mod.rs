@@ -65,7 +65,6 @@ use sequencer::Sequencer;
 /// (none when the interval is `None`).
 ///
 /// ```
-///
 /// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
 /// let f = ascent_core::simulate(&z.vehicle, &z.mission, &Default::default())?;
 /// assert_eq!(f.outcome, ascent_core::Outcome::Orbit);
@@ -83,7 +82,6 @@ pub fn simulate(vehicle: &Vehicle, mission: &Mission, options: &Options) -> Resu
 /// and sample count. [`Flight::samples`] comes back empty.
 ///
 /// ```
-///
 /// use std::ops::ControlFlow;
 /// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
 /// let mut highest = 0.0f64;

@@ -132,7 +132,6 @@ impl Summary {
     /// The summary of `f`, with the telemetry's highlights `h`.
     ///
     /// ```
-    ///
     /// use ascent_core::{Highlights, Summary};
     /// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
     /// let f = ascent_core::simulate(&z.vehicle, &z.mission, &Default::default())?;

@@ -65,6 +65,15 @@ pub const PARABOLIC_TOLERANCE: f64 = 1e-12;
 /// Well conditioned everywhere: r_p = h²/(μ(1+e)) and, for bound orbits,
 /// r_a = a·(1+e) (no division by 1 − e, which loses all accuracy on the
 /// nearly radial paths of early ascent). Units: J/kg, m²/s, m³/s² → m.
+///
+/// ```
+/// // An 80 km circular orbit of the seed's Kerbin: both apsides at r.
+/// let (mu, r): (f64, f64) = (3.5316e12, 600e3 + 80e3);
+/// let v = (mu / r).sqrt();
+/// let (a, b) = ascent_core::apsides(0.5 * v * v - mu / r, r * v, mu);
+/// // (e from the energy is good to about √ε: well under 0.1 m here)
+/// assert!((a - r).abs() < 0.1 && (b - r).abs() < 0.1);
+/// ```
 #[inline]
 pub fn apsides(energy: f64, h: f64, mu: f64) -> (f64, f64) {
     let e = eccentricity_from_energy(energy, h, mu);

@@ -115,6 +115,13 @@ pub struct DvSplit {
 /// Errors: invalid vehicle values, a payload of zero (S2-5.30 sizes stages
 /// for a payload > 0: `NonPositive`), a negative or non-finite Δv, and
 /// `BeyondLimit` (carrying the limit Σ I_s ln s) when Δv reaches it.
+///
+/// ```
+/// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
+/// let split = ascent_core::budget::split_for_dv(&z.vehicle, 3000.0)?;
+/// assert_eq!(split.stages.len(), z.vehicle.stages.len());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn split_for_dv(vehicle: &Vehicle, dv_m_s: f64) -> Result<DvSplit> {
     vehicle.validate()?;
     non_negative("delta-v", dv_m_s)?;

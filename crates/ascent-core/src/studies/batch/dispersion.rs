@@ -123,6 +123,14 @@ fn error(
 /// Parse a dispersions file and resolve its fields against `vehicle` and
 /// `mission`. Errors carry the line, column, key path
 /// (`dispersion[2].sigma`) and value.
+///
+/// ```
+/// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
+/// let text = "[[dispersion]]\nfield = \"payload.mass_kg\"\nkind = \"normal\"\nsigma = 20.0\n";
+/// let d = ascent_core::batch::load_dispersions(text, &z.vehicle, &z.mission)?;
+/// assert_eq!(d.len(), 1);
+/// # Ok::<(), ascent_core::LoadError>(())
+/// ```
 pub fn load_dispersions(text: &str, vehicle: &Vehicle, mission: &Mission) -> Result<Vec<Dispersion>, LoadError> {
     let raw: RawFile = toml::from_str(text).map_err(|e| {
         error(text, e.span(), None, None, e.message().trim().replace("expected f64", "expected a number"))
