@@ -4,6 +4,7 @@
 use super::ctx::*;
 use super::error::*;
 use super::raw::*;
+use super::schema;
 use crate::atmosphere::Atmosphere;
 use crate::body::Body;
 use crate::check::fmt_num;
@@ -49,9 +50,10 @@ pub(super) fn build_body(ctx: &mut Ctx, sp: &Spanned<RawBody>) -> Result<Body, L
         Some(p) => {
             ctx.note("body.rotation_rate_rad_s".into(), "rotation_period_s", p);
             let x = *p.get_ref();
-            // The file's form of the rate: a period converts only when finite
-            // and non-zero (the rate's own bounds are `Body::validate`'s).
-            if !x.is_finite() || x == 0.0 {
+            // The file's form of the rate: a period converts only within its
+            // declared bound, finite and non-zero (the rate's own bounds are
+            // `Body::validate`'s).
+            if !schema::admits("body.rotation_period_s", x) {
                 let mut e = ctx.at(
                     Some(p.span()),
                     format!(

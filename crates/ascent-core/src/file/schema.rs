@@ -30,6 +30,23 @@ pub enum Bound {
     Range(f64, f64),
     /// Finite and non-zero (a sign carries a meaning).
     NonZero,
+    /// A throttle level: finite, > 0 and ≤ 1.
+    Level,
+}
+
+impl Bound {
+    /// Whether `x` meets the bound.
+    pub fn admits(self, x: f64) -> bool {
+        x.is_finite()
+            && match self {
+                Bound::Positive => x > 0.0,
+                Bound::NonNegative => x >= 0.0,
+                Bound::Finite => true,
+                Bound::Range(lo, hi) => (lo..=hi).contains(&x),
+                Bound::NonZero => x != 0.0,
+                Bound::Level => x > 0.0 && x <= 1.0,
+            }
+    }
 }
 
 /// What a key holds.
@@ -105,8 +122,48 @@ pub enum Access {
     Pressure,
     ScaleHeight,
     AtmosphereTop,
+    Inclination,
+    EngageAltitude,
+    UpperCycle,
+    WetMass,
+    CoastBefore,
+    /// A number of a stage's `throttle_bucket`.
+    Bucket(BucketKey),
+    /// A number of an engine group's `cutoff`.
+    Cutoff(CutoffKey),
+    /// A number of a `[[jettison]]` (at [`Slot::jettison`]).
+    Jettison(JettisonKey),
     /// A parameter of the guidance law under `[mission.guidance]`.
     Law(&'static str),
+}
+
+/// Which number of a stage's throttle bucket.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum BucketKey {
+    Level,
+    FromQ,
+    ToQ,
+    FromTime,
+    ToTime,
+}
+
+/// Which number of an engine group's cut-off.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum CutoffKey {
+    Time,
+    Acceleration,
+}
+
+/// Which number of a jettison.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum JettisonKey {
+    Mass,
+    Time,
+    Altitude,
+    DynamicPressure,
 }
 
 /// One declared key.
@@ -141,12 +198,15 @@ const fn excl(mut k: Key, excludes: &'static [&'static str]) -> Key {
 
 use Access as A;
 use Bound::*;
+use BucketKey as BK;
 use EngineKey as E;
 
 /// The prefix of a stage's keys and of an engine group's.
 pub const STAGE: &str = "stage[].";
 /// The prefix of an engine group's keys.
 pub const ENGINE: &str = "stage[].engines[].";
+/// The prefix of a jettison's keys.
+pub const JETTISON: &str = "jettison[].";
 /// The prefix of the guidance law's keys.
 pub const GUIDANCE: &str = "mission.guidance.";
 
@@ -191,26 +251,44 @@ pub const KEYS: &[Key] = &[
     other("mission.rotation", Kind::Flag, "Whether the body rotates."),
     other("mission.drag", Kind::Flag, "Whether drag is flown."),
     other("mission.cutoff", Kind::Word(&["keplerian", "flat-field"]), "How the cut-off is decided."),
-    num("mission.target.inclination_deg", "deg", Range(0.0, 180.0), A::None, "Target inclination."),
+    num("mission.target.inclination_deg", "deg", Range(0.0, 180.0), A::Inclination, "Target inclination."),
     other("mission.launch.direction", Kind::Word(&["northerly", "southerly"]), "Direction of the launch."),
     other("mission.guidance.program", Kind::Word(&Guidance::ALL), "The guidance law."),
     other("mission.upper.mode", Kind::Word(&["seed", "closed-loop"]), "Upper-stage guidance."),
-    num("mission.upper.engage_altitude_m", "m", NonNegative, A::None, "Altitude where the closed loop engages."),
-    num("mission.upper.cycle_s", "s", Positive, A::None, "Guidance cycle of the closed loop."),
+    num(
+        "mission.upper.engage_altitude_m",
+        "m",
+        NonNegative,
+        A::EngageAltitude,
+        "Altitude where the closed loop engages.",
+    ),
+    num("mission.upper.cycle_s", "s", Range(0.01, 100.0), A::UpperCycle, "Guidance cycle of the closed loop."),
     other("mission.upper.coast", Kind::Flag, "Whether the closed loop may coast."),
     other("stage[].name", Kind::Text, "The stage's name."),
     other("stage[].burns_with_next", Kind::Flag, "Burns in parallel with the next stage."),
     num("stage[].dry_mass_kg", "kg", Positive, A::DryMass, "Dry mass of the stage."),
-    num("stage[].propellant_kg", "kg", Positive, A::Propellant, "Propellant of the stage."),
-    num("stage[].wet_mass_kg", "kg", Positive, A::None, "Dry mass plus propellant."),
-    num("stage[].coast_before_s", "s", NonNegative, A::None, "Coast before the stage ignites."),
+    excl(num("stage[].propellant_kg", "kg", Positive, A::Propellant, "Propellant of the stage."), &["wet_mass_kg"]),
+    excl(num("stage[].wet_mass_kg", "kg", Positive, A::WetMass, "Dry mass plus propellant."), &["propellant_kg"]),
+    num("stage[].coast_before_s", "s", NonNegative, A::CoastBefore, "Coast before the stage ignites."),
     other("stage[].throttle", Kind::Table, "Throttle schedule [t_s, level]."),
     other("stage[].ignitions", Kind::Whole { min: 1, max: crate::file::MAX_IGNITIONS as i64 }, "Ignitions."),
-    num("stage[].throttle_bucket.level", "1", Range(0.0, 1.0), A::None, "Throttle level of the bucket."),
-    num("stage[].throttle_bucket.from_q_pa", "Pa", Positive, A::None, "Bucket starts at this q."),
-    num("stage[].throttle_bucket.to_q_pa", "Pa", Positive, A::None, "Bucket ends at this q."),
-    num("stage[].throttle_bucket.from_s", "s", NonNegative, A::None, "Bucket starts at this time."),
-    num("stage[].throttle_bucket.to_s", "s", NonNegative, A::None, "Bucket ends at this time."),
+    num("stage[].throttle_bucket.level", "1", Level, A::Bucket(BK::Level), "Throttle level of the bucket."),
+    excl(
+        num("stage[].throttle_bucket.from_q_pa", "Pa", Positive, A::Bucket(BK::FromQ), "Bucket starts at this q."),
+        &["from_s", "to_s"],
+    ),
+    excl(
+        num("stage[].throttle_bucket.to_q_pa", "Pa", Positive, A::Bucket(BK::ToQ), "Bucket ends at this q."),
+        &["from_s", "to_s"],
+    ),
+    excl(
+        num("stage[].throttle_bucket.from_s", "s", NonNegative, A::Bucket(BK::FromTime), "Bucket starts at this time."),
+        &["from_q_pa", "to_q_pa"],
+    ),
+    excl(
+        num("stage[].throttle_bucket.to_s", "s", NonNegative, A::Bucket(BK::ToTime), "Bucket ends at this time."),
+        &["from_q_pa", "to_q_pa"],
+    ),
     other("stage[].engines[].count", Kind::Whole { min: 1, max: u32::MAX as i64 }, "Engines in the group."),
     excl(
         num("stage[].engines[].mass_flow_kg_s", "kg/s", Positive, A::Engine(E::MassFlow), "Mass flow of one engine."),
@@ -248,14 +326,53 @@ pub const KEYS: &[Key] = &[
         num("stage[].engines[].thrust_vac_n", "N", Positive, A::Engine(E::ThrustVac), "Vacuum thrust of one engine."),
         &["mass_flow_kg_s"],
     ),
-    num("stage[].engines[].cutoff.time_s", "s", Positive, A::None, "Cut the engines at this burn time."),
-    num("stage[].engines[].cutoff.acceleration_g", "g", Positive, A::None, "Cut the engines at this acceleration."),
+    excl(
+        num(
+            "stage[].engines[].cutoff.time_s",
+            "s",
+            NonNegative,
+            A::Cutoff(CutoffKey::Time),
+            "Cut the engines at this burn time.",
+        ),
+        &["acceleration_g"],
+    ),
+    excl(
+        num(
+            "stage[].engines[].cutoff.acceleration_g",
+            "g",
+            Positive,
+            A::Cutoff(CutoffKey::Acceleration),
+            "Cut the engines at this acceleration.",
+        ),
+        &["time_s"],
+    ),
     other("jettison[].name", Kind::Text, "The jettisoned part's name."),
-    num("jettison[].mass_kg", "kg", Positive, A::None, "Its mass."),
+    num("jettison[].mass_kg", "kg", Positive, A::Jettison(JettisonKey::Mass), "Its mass."),
     other("jettison[].stage", Kind::Text, "The stage it rides on."),
-    num("jettison[].at.time_s", "s", NonNegative, A::None, "Jettisoned at this time."),
-    num("jettison[].at.altitude_m", "m", NonNegative, A::None, "Jettisoned at this altitude."),
-    num("jettison[].at.dynamic_pressure_pa", "Pa", NonNegative, A::None, "Jettisoned below this q."),
+    excl(
+        num("jettison[].at.time_s", "s", NonNegative, A::Jettison(JettisonKey::Time), "Jettisoned at this time."),
+        &["altitude_m", "dynamic_pressure_pa"],
+    ),
+    excl(
+        num(
+            "jettison[].at.altitude_m",
+            "m",
+            NonNegative,
+            A::Jettison(JettisonKey::Altitude),
+            "Jettisoned at this altitude.",
+        ),
+        &["time_s", "dynamic_pressure_pa"],
+    ),
+    excl(
+        num(
+            "jettison[].at.dynamic_pressure_pa",
+            "Pa",
+            Positive,
+            A::Jettison(JettisonKey::DynamicPressure),
+            "Jettisoned below this q.",
+        ),
+        &["time_s", "altitude_m"],
+    ),
 ];
 
 /// One value of every registered law (the schema asks them their keys).
@@ -300,6 +417,28 @@ pub fn key(path: &str) -> Option<&'static Key> {
     KEYS.iter().find(|k| k.path == path)
 }
 
+/// The bound of the declared number at `path` (`None`: not a declared number).
+pub fn bound(path: &str) -> Option<Bound> {
+    match key(path)?.kind {
+        Kind::Number { bound, .. } => Some(bound),
+        _ => None,
+    }
+}
+
+/// Whether `x` meets the bound declared at `path`; a path that declares no
+/// number admits nothing (so a misspelt path fails every file, and a test).
+pub fn admits(path: &str, x: f64) -> bool {
+    bound(path).is_some_and(|b| b.admits(x))
+}
+
+/// The (smallest, largest) of the declared whole number at `path`.
+pub fn whole(path: &str) -> Option<(i64, i64)> {
+    match key(path)?.kind {
+        Kind::Whole { min, max } => Some((min, max)),
+        _ => None,
+    }
+}
+
 /// The keys of a stage (relative, `dry_mass_kg`) that are field paths.
 pub fn stage_numbers() -> impl Iterator<Item = (&'static str, Access)> {
     relative(STAGE)
@@ -310,17 +449,22 @@ pub fn engine_numbers() -> impl Iterator<Item = (&'static str, Access)> {
     relative(ENGINE)
 }
 
+/// The keys of a jettison (relative, `at.time_s`) that are field paths.
+pub fn jettison_numbers() -> impl Iterator<Item = (&'static str, Access)> {
+    relative(JETTISON)
+}
+
 fn relative(prefix: &'static str) -> impl Iterator<Item = (&'static str, Access)> {
     KEYS.iter()
         .filter(|k| k.access != Access::None)
-        .filter_map(move |k| k.path.strip_prefix(prefix).filter(|r| !r.contains('.')).map(|r| (r, k.access)))
+        .filter_map(move |k| k.path.strip_prefix(prefix).filter(|r| !r.contains("[]")).map(|r| (r, k.access)))
 }
 
 /// The field paths outside the stages, in the order messages list them:
 /// the declared numbers up to `mission.launch.azimuth_deg`, the laws'
 /// numbers, then the rest.
 pub fn fixed_numbers() -> Vec<(String, Access)> {
-    let top = KEYS.iter().filter(|k| k.access != Access::None && !k.path.starts_with("stage["));
+    let top = KEYS.iter().filter(|k| k.access != Access::None && !k.path.contains("[]"));
     let mut out = Vec::new();
     for k in top {
         out.push((k.path.to_string(), k.access));

@@ -4,6 +4,7 @@
 use super::ctx::*;
 use super::error::*;
 use super::raw::*;
+use super::schema;
 use crate::body::G0;
 use crate::check::truncate;
 use crate::guidance::ThrottleProfile;
@@ -92,9 +93,9 @@ fn aero_area(ctx: &mut Ctx, aero: &RawAero) -> Result<f64, LoadError> {
             );
             let d = *d.get_ref();
             // A file's vehicle has a size (a zero area is the library's way
-            // to fly without drag; a file says `drag = false`): the same
-            // error as the validator's, for a value it would accept.
-            if !(d.is_finite() && d > 0.0) {
+            // to fly without drag; a file says `drag = false`): the declared
+            // bound, with the validator's error for a value it would accept.
+            if !schema::admits("aero.diameter_m", d) {
                 return Err(ctx.vehicle_error(&not_positive_area(d)));
             }
             std::f64::consts::PI * d * d / 4.0 // S0-7
@@ -102,7 +103,7 @@ fn aero_area(ctx: &mut Ctx, aero: &RawAero) -> Result<f64, LoadError> {
         (None, Some(a)) => {
             ctx.note("aero.reference_area_m2".into(), "reference_area_m2", a);
             let a = *a.get_ref();
-            if !(a.is_finite() && a > 0.0) {
+            if !schema::admits("aero.reference_area_m2", a) {
                 return Err(ctx.vehicle_error(&not_positive_area(a)));
             }
             a
@@ -162,7 +163,10 @@ fn build_stage(ctx: &mut Ctx, i: usize, sp: &Spanned<RawStage>) -> Result<(Stage
     Ok((stage, events))
 }
 
-/// A stage's `ignitions`, checked against [`MAX_IGNITIONS`].
+/// The declared key of a stage's `ignitions` (its bounds: 1 to [`MAX_IGNITIONS`]).
+pub(super) const IGNITIONS: &str = "stage[].ignitions";
+
+/// A stage's `ignitions`, checked against its declared bounds.
 fn stage_ignitions(ctx: &mut Ctx, place: &str, path: &str, s: &RawStage) -> Result<Option<u32>, LoadError> {
     let ignitions = match &s.ignitions {
         None => None,
@@ -179,10 +183,11 @@ fn stage_ignitions(ctx: &mut Ctx, place: &str, path: &str, s: &RawStage) -> Resu
                     wet_over_dry: None,
                 },
             );
-            if !(1..=i64::from(MAX_IGNITIONS)).contains(&value) {
+            let (min, max) = schema::whole(IGNITIONS).unwrap_or_default();
+            if !(min..=max).contains(&value) {
                 let mut e = ctx.at_field(
                     &key,
-                    format!("{place}: ignitions = {value}: must be a whole number from 1 to {MAX_IGNITIONS}"),
+                    format!("{place}: ignitions = {value}: must be a whole number from {min} to {max}"),
                 );
                 e.field = Some(key);
                 return Err(e);

@@ -4,20 +4,23 @@
 //! A setter only writes the number: the variant is then checked by the one
 //! home of the rules (`Vehicle::validate`, `Mission::validate`).
 
-use super::{exponential_numbers, Access, EngineKey};
+use super::{exponential_numbers, Access, BucketKey, CutoffKey, EngineKey, JettisonKey};
 use crate::atmosphere::Atmosphere;
 use crate::body::G0;
-use crate::mission::Mission;
+use crate::mission::{Mission, Upper};
+use crate::vehicle::sequence::{BucketWindow, CutoffAt, JettisonAt, StageEvents};
 use crate::vehicle::Vehicle;
 
-/// Where a stage or engine key is: 0-based stage and engine-group indices
-/// (ignored by the other keys).
+/// Where a stage, engine or jettison key is: 0-based stage, engine-group
+/// and jettison indices (ignored by the other keys).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Slot {
     /// Stage index.
     pub stage: usize,
     /// Engine-group index within the stage.
     pub engine: usize,
+    /// Index of the `[[jettison]]`.
+    pub jettison: usize,
 }
 
 impl Access {
@@ -45,7 +48,94 @@ impl Access {
                     EngineKey::ThrustVac => e.mass_flow_kg_s * e.exhaust_velocity_vac_m_s,
                 }
             }
+            Access::WetMass => vehicle.stages.get(at.stage).map_or(f64::NAN, |s| s.dry_mass_kg + s.propellant_kg),
+            Access::CoastBefore | Access::Bucket(_) | Access::Cutoff(_) | Access::Jettison(_) => {
+                self.sequence_number(at, vehicle)
+            }
             _ => self.mission_number(mission),
+        }
+    }
+
+    /// A number of the vehicle's event plan (a stage's coast, bucket and
+    /// cut-offs, a jettison), in the key's unit; NaN where it has none.
+    fn sequence_number(self, at: Slot, vehicle: &Vehicle) -> f64 {
+        let events = vehicle.sequence.stage(at.stage);
+        let bucket = events.and_then(|e| e.bucket);
+        let cutoff = events.and_then(|e| e.cutoffs.iter().find(|c| c.engine == at.engine)).map(|c| c.at);
+        let jettison = vehicle.sequence.jettisons.get(at.jettison);
+        let nan = f64::NAN;
+        match self {
+            // A stage without events (the parser keeps none when all are default) coasts 0 s.
+            Access::CoastBefore if at.stage < vehicle.stages.len() => events.map_or(0.0, |e| e.coast_before_s),
+            Access::Bucket(k) => match (k, bucket.map(|b| (b.level, b.window))) {
+                (BucketKey::Level, Some((level, _))) => level,
+                (BucketKey::FromQ, Some((_, BucketWindow::DynamicPressure { from_pa, .. }))) => from_pa,
+                (BucketKey::ToQ, Some((_, BucketWindow::DynamicPressure { to_pa, .. }))) => to_pa,
+                (BucketKey::FromTime, Some((_, BucketWindow::Time { from_s, .. }))) => from_s,
+                (BucketKey::ToTime, Some((_, BucketWindow::Time { to_s, .. }))) => to_s,
+                _ => nan,
+            },
+            Access::Cutoff(k) => match (k, cutoff) {
+                (CutoffKey::Time, Some(CutoffAt::Time(t))) => t,
+                (CutoffKey::Acceleration, Some(CutoffAt::AccelerationG(a))) => a,
+                _ => nan,
+            },
+            Access::Jettison(k) => match (k, jettison.map(|j| (j.mass_kg, j.at))) {
+                (JettisonKey::Mass, Some((m, _))) => m,
+                (JettisonKey::Time, Some((_, JettisonAt::Time(t)))) => t,
+                (JettisonKey::Altitude, Some((_, JettisonAt::Altitude(h)))) => h,
+                (JettisonKey::DynamicPressure, Some((_, JettisonAt::DynamicPressureBelow(q)))) => q,
+                _ => nan,
+            },
+            _ => nan,
+        }
+    }
+
+    /// Write a number of the vehicle's event plan (see [`Access::sequence_number`]);
+    /// nothing where the plan has no such number.
+    fn set_sequence(self, at: Slot, vehicle: &mut Vehicle, value: f64) {
+        if let Access::Jettison(k) = self {
+            let Some(j) = vehicle.sequence.jettisons.get_mut(at.jettison) else { return };
+            match (k, &mut j.at) {
+                (JettisonKey::Mass, _) => j.mass_kg = value,
+                (JettisonKey::Time, JettisonAt::Time(t))
+                | (JettisonKey::Altitude, JettisonAt::Altitude(t))
+                | (JettisonKey::DynamicPressure, JettisonAt::DynamicPressureBelow(t)) => *t = value,
+                _ => {}
+            }
+            return;
+        }
+        if at.stage >= vehicle.stages.len() {
+            return;
+        }
+        let stages = &mut vehicle.sequence.stages;
+        if self == Access::CoastBefore && stages.len() <= at.stage {
+            stages.resize(at.stage + 1, StageEvents::default());
+        }
+        let Some(events) = stages.get_mut(at.stage) else { return };
+        match self {
+            Access::CoastBefore => events.coast_before_s = value,
+            Access::Bucket(k) => {
+                let Some(b) = &mut events.bucket else { return };
+                match (k, &mut b.window) {
+                    (BucketKey::Level, _) => b.level = value,
+                    (BucketKey::FromQ, BucketWindow::DynamicPressure { from_pa: x, .. })
+                    | (BucketKey::ToQ, BucketWindow::DynamicPressure { to_pa: x, .. })
+                    | (BucketKey::FromTime, BucketWindow::Time { from_s: x, .. })
+                    | (BucketKey::ToTime, BucketWindow::Time { to_s: x, .. }) => *x = value,
+                    _ => {}
+                }
+            }
+            Access::Cutoff(k) => {
+                let Some(c) = events.cutoffs.iter_mut().find(|c| c.engine == at.engine) else { return };
+                match (k, &mut c.at) {
+                    (CutoffKey::Time, CutoffAt::Time(x)) | (CutoffKey::Acceleration, CutoffAt::AccelerationG(x)) => {
+                        *x = value
+                    }
+                    _ => {}
+                }
+            }
+            _ => {}
         }
     }
 
@@ -56,6 +146,7 @@ impl Access {
         match self {
             Access::Latitude => mission.launch.latitude_rad,
             Access::Azimuth => mission.launch.azimuth_rad,
+            Access::Inclination => mission.targeting.inclination_rad.unwrap_or(f64::NAN),
             _ => self.get(at, vehicle, mission),
         }
     }
@@ -67,6 +158,7 @@ impl Access {
         let x = match self {
             Access::Latitude => mission.launch.latitude_rad,
             Access::Azimuth => mission.launch.azimuth_rad,
+            Access::Inclination => mission.targeting.inclination_rad.unwrap_or(f64::NAN),
             _ => self.mission_number(mission),
         };
         (!x.is_nan()).then_some(x)
@@ -75,7 +167,14 @@ impl Access {
     /// A number of the mission, in the key's unit; NaN for the vehicle's.
     fn mission_number(self, mission: &Mission) -> f64 {
         let atm = exponential_numbers(&mission.body.atmosphere);
+        let closed_loop = match mission.targeting.upper {
+            Upper::ClosedLoop(c) => Some(c),
+            Upper::Seed => None,
+        };
         match self {
+            Access::Inclination => mission.targeting.inclination_rad.map_or(f64::NAN, f64::to_degrees),
+            Access::EngageAltitude => closed_loop.and_then(|c| c.engage_altitude_m).unwrap_or(f64::NAN),
+            Access::UpperCycle => closed_loop.map_or(f64::NAN, |c| c.cycle_s),
             Access::TargetApoapsis | Access::TargetAltitude => mission.target.apoapsis_altitude_m,
             Access::TargetPeriapsis => mission.target.periapsis_altitude_m,
             Access::Latitude => mission.launch.latitude_rad.to_degrees(),
@@ -99,6 +198,11 @@ impl Access {
             | Access::Diameter
             | Access::DryMass
             | Access::Propellant
+            | Access::WetMass
+            | Access::CoastBefore
+            | Access::Bucket(_)
+            | Access::Cutoff(_)
+            | Access::Jettison(_)
             | Access::Engine(_) => f64::NAN,
         }
     }
@@ -133,6 +237,24 @@ impl Access {
                     EngineKey::IspSl => e.exhaust_velocity_sl_m_s = value * G0,
                     EngineKey::IspVac => e.exhaust_velocity_vac_m_s = value * G0,
                     EngineKey::ThrustVac => e.mass_flow_kg_s = value / e.exhaust_velocity_vac_m_s,
+                }
+            }
+            Access::WetMass => {
+                if let Some(s) = vehicle.stages.get_mut(at.stage) {
+                    s.propellant_kg = value - s.dry_mass_kg;
+                }
+            }
+            Access::CoastBefore | Access::Bucket(_) | Access::Cutoff(_) | Access::Jettison(_) => {
+                self.set_sequence(at, vehicle, value)
+            }
+            Access::Inclination => mission.targeting.inclination_rad = Some(value.to_radians()),
+            Access::EngageAltitude | Access::UpperCycle => {
+                if let Upper::ClosedLoop(c) = &mut mission.targeting.upper {
+                    if self == Access::UpperCycle {
+                        c.cycle_s = value;
+                    } else {
+                        c.engage_altitude_m = Some(value);
+                    }
                 }
             }
             Access::TargetApoapsis => mission.target.apoapsis_altitude_m = value,

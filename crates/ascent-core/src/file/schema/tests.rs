@@ -85,9 +85,12 @@ fn each_key_is_declared_once_and_its_numbers_have_units() {
     }
 }
 
-/// A key path with its `[]` at index `i` (stage and engine group).
-fn concrete(path: &str, i: usize) -> Vec<String> {
-    path.split('.').map(|s| s.replace("[]", &format!("[{i}]"))).collect()
+/// A key path with its `[]`s at `at`: a stage's (or a jettison's) index,
+/// then an engine group's.
+fn concrete(path: &str, at: Slot) -> Vec<String> {
+    let first = if path.starts_with("jettison") { at.jettison } else { at.stage };
+    let path = path.replacen("[]", &format!("[{first}]"), 1).replacen("[]", &format!("[{}]", at.engine), 1);
+    path.split('.').map(str::to_string).collect()
 }
 
 /// The table that holds `path`'s last part, made on the way.
@@ -108,27 +111,36 @@ fn parent<'a>(doc: &'a mut Table, parts: &[String]) -> &'a mut Table {
     t
 }
 
-fn put(doc: &mut Table, path: &str, excludes: &[&str], value: f64) {
-    let parts = concrete(path, stage_index(path));
+fn put_value(doc: &mut Table, path: &str, excludes: &[&str], value: Value) {
+    let parts = concrete(path, slot(path));
     let t = parent(doc, &parts);
     for x in excludes {
         t.remove(*x);
     }
-    t.insert(parts.last().unwrap().clone(), Value::Float(value));
+    t.insert(parts.last().unwrap().clone(), value);
 }
 
-/// Stage keys are written to stage[1], engine keys to stage[0]'s group 0.
-fn stage_index(path: &str) -> usize {
-    usize::from(!path.contains("engines"))
+fn put(doc: &mut Table, path: &str, excludes: &[&str], value: f64) {
+    put_value(doc, path, excludes, Value::Float(value));
 }
 
+/// Where the test writes a key: a stage's at stage[2] (the first of its
+/// burn group, so it may coast), an engine group's at stage[0]'s group 0
+/// (the stage has a second group, so group 0 may have a cut-off), a
+/// jettison's at jettison[0].
 fn slot(path: &str) -> Slot {
-    Slot { stage: if path.starts_with("stage[") { stage_index(path) } else { 0 }, engine: 0 }
+    match path {
+        p if p.starts_with(ENGINE) => Slot::default(),
+        p if p.starts_with(STAGE) => Slot { stage: 2, ..Slot::default() },
+        _ => Slot::default(),
+    }
 }
 
 /// The Z-MAP with a body of its own (exponential atmosphere), throttle
-/// limits and the guidance law that has `law_key`.
-fn base(law_key: Option<&str>) -> Table {
+/// limits, a target inclination, the closed-loop upper stage, a coast, a
+/// throttle bucket, a cut-off, a jettison, and the guidance law, bucket
+/// window, cut-off and jettison trigger that have the key at `path`.
+fn base(path: &str) -> Table {
     let mut doc: Table = toml::from_str(ZMAP_TOML).unwrap();
     let body: Table = toml::from_str(
         "name = \"duna-like\"\ngm_m3_s2 = 3.0136e11\nradius_m = 320000.0\nrotation_period_s = 65517.859\n\
@@ -138,16 +150,38 @@ fn base(law_key: Option<&str>) -> Table {
     doc.insert("body".into(), Value::Table(body));
     let m = doc["mission"].as_table_mut().unwrap();
     m.insert("body".into(), "duna-like".into());
-    m.insert(
-        "throttle".into(),
-        toml::from_str::<Table>("max_acceleration_g = 4.0\nmax_dynamic_pressure_pa = 20000.0").unwrap().into(),
-    );
-    let guidance = match law_key {
+    let table = |text: &str| Value::Table(toml::from_str::<Table>(text).unwrap());
+    m.insert("throttle".into(), table("max_acceleration_g = 4.0\nmax_dynamic_pressure_pa = 20000.0"));
+    m.insert("upper".into(), table("mode = \"closed-loop\"\nengage_altitude_m = 40000.0\ncycle_s = 2.0"));
+    m["target"].as_table_mut().unwrap().insert("inclination_deg".into(), Value::Float(10.0));
+    let guidance = match path.strip_prefix(GUIDANCE) {
         Some("kick_altitude_m") => "program = \"gravity-turn\"\nkick_altitude_m = 1000.0\nkick_angle_deg = 5.0",
         Some(k) if k.starts_with("kick_") => "program = \"gravity-turn\"\nkick_speed_m_s = 50.0\nkick_angle_deg = 5.0",
         _ => "program = \"exponential\"\ntau_s = 170.0",
     };
-    m.insert("guidance".into(), toml::from_str::<Table>(guidance).unwrap().into());
+    m.insert("guidance".into(), table(guidance));
+    let stages = doc["stage"].as_array_mut().unwrap();
+    let engines = stages[0].as_table_mut().unwrap()["engines"].as_array_mut().unwrap();
+    let mut second = engines[0].clone();
+    second.as_table_mut().unwrap().insert("count".into(), Value::Integer(1));
+    let cutoff = if path.ends_with("cutoff.acceleration_g") { "acceleration_g = 5.0" } else { "time_s = 30.0" };
+    engines[0].as_table_mut().unwrap().insert("cutoff".into(), table(cutoff));
+    engines.push(second);
+    let upper = stages[2].as_table_mut().unwrap();
+    upper.insert("coast_before_s".into(), Value::Float(5.0));
+    let window = if path.ends_with("_s") && path.contains("throttle_bucket") {
+        "from_s = 10.0\nto_s = 30.0"
+    } else {
+        "from_q_pa = 20000.0\nto_q_pa = 15000.0"
+    };
+    upper.insert("throttle_bucket".into(), table(&format!("level = 0.7\n{window}")));
+    let at = match path {
+        "jettison[].at.time_s" => "time_s = 100.0",
+        "jettison[].at.dynamic_pressure_pa" => "dynamic_pressure_pa = 500.0",
+        _ => "altitude_m = 60000.0",
+    };
+    let jettison = table(&format!("name = \"fairing\"\nmass_kg = 100.0\nstage = \"upper\"\nat = {{ {at} }}"));
+    doc.insert("jettison".into(), Value::Array(vec![jettison]));
     doc
 }
 
@@ -160,13 +194,28 @@ fn load(doc: &Table) -> VehicleFile {
 fn numbers() -> Vec<(String, Access, &'static [&'static str])> {
     let mut out: Vec<_> = KEYS
         .iter()
-        .filter(|k| k.in_file && k.access != Access::None)
+        .filter(|k| k.in_file && matches!(k.kind, Kind::Number { .. }))
         .map(|k| (k.path.to_string(), k.access, k.excludes))
         .collect();
     for l in law_keys().into_iter().filter(|l| l.numeric) {
         out.push((format!("{GUIDANCE}{}", l.key), Access::Law(l.key), &[][..]));
     }
     out
+}
+
+#[test]
+fn every_declared_number_of_the_file_is_a_field_path() {
+    let none: Vec<_> = numbers().into_iter().filter(|(_, a, _)| *a == Access::None).map(|(p, ..)| p).collect();
+    assert!(none.is_empty(), "declared numbers without an Access (no field path, no round trip): {none:?}");
+}
+
+#[test]
+fn the_parsers_own_checks_read_declared_bounds() {
+    assert_eq!(whole(crate::file::vehicle::IGNITIONS), Some((1, crate::file::MAX_IGNITIONS.into())));
+    for path in ["aero.diameter_m", "aero.reference_area_m2", "body.rotation_period_s"] {
+        assert!(bound(path).is_some(), "{path}");
+    }
+    assert!(!admits("aero.no_such_key_m", 1.0), "an undeclared path admits nothing");
 }
 
 /// For an Isp key: the engine group given by its Isps (the file takes
@@ -193,8 +242,7 @@ fn every_declared_number_round_trips_parse_write_parse() {
     let all = numbers();
     assert!(all.len() > 25, "{} numbers", all.len());
     for (path, access, excludes) in all {
-        let law_key = path.strip_prefix(GUIDANCE);
-        let nominal = load(&base(law_key));
+        let nominal = load(&base(&path));
         let at = slot(&path);
         let x = access.get(at, &nominal.vehicle, &nominal.mission);
         assert!(x.is_finite(), "{path}: the base has no value");
@@ -205,14 +253,14 @@ fn every_declared_number_round_trips_parse_write_parse() {
             Access::TargetPeriapsis => x * 0.97,
             _ => x * 1.03,
         };
-        let mut doc = isp_form(base(law_key), &path, &nominal);
+        let mut doc = isp_form(base(&path), &path, &nominal);
         put(&mut doc, &path, excludes, v);
         let first = load(&doc);
         let got = access.get(at, &first.vehicle, &first.mission);
         assert!(close(got, v), "{path}: wrote {v}, read {got}");
         assert_ne!(first, nominal, "{path}: the value changed nothing");
         // Written back through the schema's getter onto the base, and read again.
-        let mut doc = isp_form(base(law_key), &path, &nominal);
+        let mut doc = isp_form(base(&path), &path, &nominal);
         put(&mut doc, &path, excludes, got);
         let second = load(&doc);
         let again = access.get(at, &second.vehicle, &second.mission);
@@ -223,15 +271,9 @@ fn every_declared_number_round_trips_parse_write_parse() {
 
 #[test]
 fn every_field_path_has_a_value_on_a_vehicle_that_has_it() {
-    let z = load(&base(None));
-    for (path, access) in fixed_numbers() {
-        if matches!(access, Access::Law(k) if z.mission.guidance.law().get(k).is_none()) {
-            continue;
-        }
-        assert!(access.get(Slot::default(), &z.vehicle, &z.mission).is_finite(), "{path}");
-    }
-    for (k, a) in stage_numbers().chain(engine_numbers()) {
-        assert!(a.get(Slot { stage: 1, engine: 0 }, &z.vehicle, &z.mission).is_finite(), "{k}");
+    for (path, access, _) in numbers() {
+        let z = load(&base(&path));
+        assert!(access.get(slot(&path), &z.vehicle, &z.mission).is_finite(), "{path}");
     }
 }
 
@@ -243,24 +285,47 @@ fn breaking(bound: Bound) -> Vec<f64> {
         Bound::Finite => vec![f64::INFINITY, f64::NAN],
         Bound::Range(lo, hi) => vec![lo - 1.0, hi + 1.0],
         Bound::NonZero => vec![0.0],
+        Bound::Level => vec![0.0, 1.5],
+    }
+}
+
+#[test]
+fn bounds_admit_what_they_say() {
+    for (b, yes, no) in [
+        (Bound::Positive, 1e-300, 0.0),
+        (Bound::NonNegative, 0.0, -1e-300),
+        (Bound::Finite, -1e300, f64::NAN),
+        (Bound::Range(-90.0, 90.0), -90.0, 90.5),
+        (Bound::NonZero, -1.0, 0.0),
+        (Bound::Level, 1.0, 0.0),
+    ] {
+        assert!(b.admits(yes) && !b.admits(no), "{b:?}");
+        assert!(breaking(b).iter().all(|&x| !b.admits(x)), "{b:?}");
     }
 }
 
 #[test]
 fn every_declared_bound_is_a_rule_of_the_parser() {
     let (mut checked, mut wrong) = (0, Vec::new());
-    for k in KEYS.iter().filter(|k| k.in_file && k.access != Access::None) {
-        let Kind::Number { bound, .. } = k.kind else { continue };
-        for bad in breaking(bound) {
-            let mut doc = isp_form(base(None), k.path, &load(&base(None)));
-            put(&mut doc, k.path, k.excludes, bad);
+    for k in KEYS.iter().filter(|k| k.in_file) {
+        let bad: Vec<Value> = match k.kind {
+            Kind::Number { bound, .. } => breaking(bound).into_iter().map(Value::Float).collect(),
+            Kind::Whole { min, max } => {
+                [min.checked_sub(1), max.checked_add(1)].into_iter().flatten().map(Value::Integer).collect()
+            }
+            _ => continue,
+        };
+        for bad in bad {
+            let nominal = load(&base(k.path));
+            let mut doc = isp_form(base(k.path), k.path, &nominal);
+            put_value(&mut doc, k.path, k.excludes, bad.clone());
             let text = toml::to_string(&doc).unwrap();
             if load_str(&text).is_ok() {
-                wrong.push(format!("{} = {bad} breaks {bound:?} but loads", k.path));
+                wrong.push(format!("{} = {bad} breaks {:?} but loads", k.path, k.kind));
             }
             checked += 1;
         }
     }
     assert!(wrong.is_empty(), "{wrong:#?}");
-    assert!(checked > 30, "{checked}");
+    assert!(checked > 50, "{checked}");
 }

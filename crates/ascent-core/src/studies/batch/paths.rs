@@ -18,7 +18,8 @@
 use crate::atmosphere::Atmosphere;
 use crate::check::echo;
 use crate::file::schema::{self, Access, Slot};
-use crate::mission::Mission;
+use crate::mission::{Mission, Upper};
+use crate::vehicle::sequence::{BucketWindow, CutoffAt, JettisonAt};
 use crate::vehicle::Vehicle;
 use std::fmt;
 use thiserror::Error;
@@ -61,13 +62,15 @@ impl FieldPath {
         let fail = |reason: String| PathError { path: path.to_string(), reason, known: known(vehicle) };
         let (access, at) = if let Some(rest) = path.strip_prefix("stage") {
             stage_setter(rest, vehicle).map_err(fail)?
+        } else if let Some(rest) = path.strip_prefix("jettison") {
+            jettison_setter(rest, vehicle).map_err(fail)?
         } else {
             match schema::fixed_numbers().into_iter().find(|(k, _)| k == path) {
                 Some((_, a)) => (a, Slot::default()),
                 None => return Err(fail("unknown field".into())),
             }
         };
-        if let Some(reason) = inapplicable(access, mission) {
+        if let Some(reason) = inapplicable(access, mission).or_else(|| absent(access, at, vehicle, mission)) {
             return Err(fail(reason));
         }
         Ok(FieldPath { text: path.to_string(), access, at })
@@ -111,6 +114,15 @@ fn inapplicable(a: Access, m: &Mission) -> Option<String> {
         Access::MaxDynamicPressure if m.throttle.max_dynamic_pressure_pa.is_none() => {
             Some("the mission sets no throttle.max_dynamic_pressure_pa".into())
         }
+        Access::Inclination if m.targeting.inclination_rad.is_none() => {
+            Some("the mission sets no target.inclination_deg (it flies launch.azimuth_deg)".into())
+        }
+        Access::EngageAltitude | Access::UpperCycle if !matches!(m.targeting.upper, Upper::ClosedLoop(_)) => {
+            Some("the mission's upper-stage mode is seed, not closed-loop".into())
+        }
+        Access::EngageAltitude if matches!(m.targeting.upper, Upper::ClosedLoop(c) if c.engage_altitude_m.is_none()) => {
+            Some("the mission sets no upper.engage_altitude_m (the closed loop engages at the atmosphere's top)".into())
+        }
         Access::DensityFactor if matches!(m.body.atmosphere, Atmosphere::Vacuum) => {
             Some(format!("the body {} has no atmosphere", m.body.name))
         }
@@ -121,6 +133,75 @@ fn inapplicable(a: Access, m: &Mission) -> Option<String> {
             ))
         }
         _ => None,
+    }
+}
+
+/// Why a number of a stage's events, an engine group's cut-off or a
+/// jettison that the vehicle does not have cannot be varied.
+fn absent(a: Access, at: Slot, v: &Vehicle, m: &Mission) -> Option<String> {
+    let (i, j, k) = (at.stage, at.engine, at.jettison);
+    let events = v.sequence.stage(i);
+    match a {
+        Access::Bucket(_) if !a.get(at, v, m).is_nan() => None,
+        Access::Bucket(_) => Some(match events.and_then(|e| e.bucket) {
+            None => format!("stage[{i}] has no throttle_bucket"),
+            Some(b) => match b.window {
+                BucketWindow::DynamicPressure { .. } => {
+                    format!("the throttle_bucket of stage[{i}] is by dynamic pressure (from_q_pa, to_q_pa)")
+                }
+                BucketWindow::Time { .. } => format!("the throttle_bucket of stage[{i}] is by time (from_s, to_s)"),
+            },
+        }),
+        Access::Cutoff(_) if !a.get(at, v, m).is_nan() => None,
+        Access::Cutoff(_) => Some(match events.and_then(|e| e.cutoffs.iter().find(|c| c.engine == j)) {
+            None => format!("stage[{i}].engines[{j}] has no cutoff"),
+            Some(c) => match c.at {
+                CutoffAt::Time(_) => format!("the cutoff of stage[{i}].engines[{j}] is by time_s"),
+                CutoffAt::AccelerationG(_) => format!("the cutoff of stage[{i}].engines[{j}] is by acceleration_g"),
+            },
+        }),
+        Access::Jettison(_) if !a.get(at, v, m).is_nan() => None,
+        Access::Jettison(_) => Some(match v.sequence.jettisons.get(k).map(|j| j.at) {
+            None => format!("no jettison[{k}]"),
+            Some(JettisonAt::Time(_)) => format!("jettison[{k}] is at time_s"),
+            Some(JettisonAt::Altitude(_)) => format!("jettison[{k}] is at altitude_m"),
+            Some(JettisonAt::DynamicPressureBelow(_)) => format!("jettison[{k}] is at dynamic_pressure_pa"),
+        }),
+        _ => None,
+    }
+}
+
+/// `[0].mass_kg`, `.fairing.at.altitude_m` → setter.
+fn jettison_setter(rest: &str, v: &Vehicle) -> Result<(Access, Slot), String> {
+    let js = &v.sequence.jettisons;
+    let n = js.len();
+    let (index, rest) = if let Some(r) = rest.strip_prefix('[') {
+        let (num, r) = r.split_once(']').ok_or("expected jettison[INDEX]")?;
+        let k: usize = num.parse().map_err(|_| format!("jettison index `{}` is not a whole number", echo(num)))?;
+        if k >= n {
+            return Err(match n.checked_sub(1) {
+                None => format!("no jettison[{k}]: the vehicle has no jettisons"),
+                Some(last) => format!("no jettison[{k}]: the vehicle has {n} jettisons (0 to {last})"),
+            });
+        }
+        (k, r)
+    } else if let Some(r) = rest.strip_prefix('.') {
+        let found = js
+            .iter()
+            .enumerate()
+            .filter(|(_, j)| r.strip_prefix(j.name.as_str()).is_some_and(|t| t.starts_with('.')))
+            .max_by_key(|(_, j)| j.name.len());
+        match found {
+            Some((k, j)) => (k, &r[j.name.len()..]),
+            None => return Err("no jettison of that name".into()),
+        }
+    } else {
+        return Err("unknown field".into());
+    };
+    let key = rest.strip_prefix('.').ok_or("expected a key after the jettison")?;
+    match schema::jettison_numbers().find(|(k, _)| *k == key) {
+        Some((_, a)) => Ok((a, Slot { jettison: index, ..Slot::default() })),
+        None => Err(format!("jettison[{index}] has no numeric field `{}`", echo(key))),
     }
 }
 
@@ -154,7 +235,7 @@ fn stage_setter(rest: &str, v: &Vehicle) -> Result<(Access, Slot), String> {
     };
     let key = rest.strip_prefix('.').ok_or("expected a key after the stage")?;
     if let Some((_, a)) = schema::stage_numbers().find(|(k, _)| *k == key) {
-        return Ok((a, Slot { stage: index, engine: 0 }));
+        return Ok((a, Slot { stage: index, ..Slot::default() }));
     }
     let r =
         key.strip_prefix("engines[").ok_or_else(|| format!("stage[{index}] has no numeric field `{}`", echo(key)))?;
@@ -166,7 +247,7 @@ fn stage_setter(rest: &str, v: &Vehicle) -> Result<(Access, Slot), String> {
     }
     let k = r.strip_prefix('.').ok_or("expected a key after the engine group")?;
     match schema::engine_numbers().find(|(name, _)| *name == k) {
-        Some((_, a)) => Ok((a, Slot { stage: index, engine: j })),
+        Some((_, a)) => Ok((a, Slot { stage: index, engine: j, ..Slot::default() })),
         None => Err(format!("an engine group has no numeric field `{}`", echo(k))),
     }
 }
@@ -190,6 +271,10 @@ fn known(v: &Vehicle) -> String {
     });
     let keys: Vec<&str> = schema::engine_numbers().map(|(k, _)| k).collect();
     out.push(format!("stage[I].engines[J].{{{}}}", keys.join(", ")));
+    if let Some(last) = v.sequence.jettisons.len().checked_sub(1) {
+        let keys: Vec<&str> = schema::jettison_numbers().map(|(k, _)| k).collect();
+        out.push(format!("jettison[K].{{{}}} (K = 0 to {last}, or jettison.NAME)", keys.join(", ")));
+    }
     out.join(", ")
 }
 
@@ -202,10 +287,13 @@ mod tests {
         file::load_str(file::ZMAP_TOML).unwrap()
     }
 
-    /// Every number the schema declares as a field path resolves, by index
-    /// and by stage name, on a mission that has it, and reads back a set value.
-    #[test]
-    fn every_declared_number_is_a_field_path() {
+    /// The Z-MAP with its own body and throttle limits, a target
+    /// inclination and the closed-loop upper stage, and on the core stage
+    /// a coast, a bucket and (on the upper's engines) a cut-off, and a
+    /// jettison: `alt` picks each one's other form (bucket by time, cut-off
+    /// by acceleration, jettison by time; 2: by dynamic pressure).
+    fn everything(alt: usize) -> file::VehicleFile {
+        use crate::vehicle::sequence::*;
         let text = format!(
             "{}\n[body]\nname = \"duna-like\"\ngm_m3_s2 = 3.0136e11\nradius_m = 320000.0\nrotation_period_s = 2e6\n\
              atmosphere = {{ density_kg_m3 = 0.15, pressure_pa = 6755.0, scale_height_m = 5700.0, top_m = 50000.0 }}\n",
@@ -214,7 +302,32 @@ mod tests {
                 "body = \"duna-like\"\nthrottle = { max_acceleration_g = 4.0, max_dynamic_pressure_pa = 2e4 }"
             )
         );
-        let z = file::load_str(&text).unwrap();
+        let mut z = file::load_str(&text).unwrap();
+        z.mission.targeting.inclination_rad = Some(10f64.to_radians());
+        z.mission.targeting.upper =
+            Upper::ClosedLoop(crate::mission::ClosedLoop { engage_altitude_m: Some(4e4), ..Default::default() });
+        let window = match alt {
+            0 => BucketWindow::DynamicPressure { from_pa: 2e4, to_pa: 1.5e4 },
+            _ => BucketWindow::Time { from_s: 10.0, to_s: 30.0 },
+        };
+        let core = StageEvents {
+            coast_before_s: 5.0,
+            bucket: Some(ThrottleBucket { level: 0.7, window }),
+            ..Default::default()
+        };
+        let at = if alt == 0 { CutoffAt::Time(30.0) } else { CutoffAt::AccelerationG(5.0) };
+        let upper = StageEvents { cutoffs: vec![EngineCutoff { engine: 0, at }], ..Default::default() };
+        z.vehicle.sequence.stages = vec![StageEvents::default(), core, upper];
+        let at = [JettisonAt::Altitude(6e4), JettisonAt::Time(100.0), JettisonAt::DynamicPressureBelow(500.0)][alt];
+        z.vehicle.sequence.jettisons = vec![Jettison { name: "fairing".into(), mass_kg: 100.0, stage: 2, at }];
+        z
+    }
+
+    /// Every number the schema declares as a field path resolves, by index
+    /// and by stage or jettison name, on a mission that has it, and reads
+    /// back a set value; on one that has it in another form, it is an error.
+    #[test]
+    fn every_declared_number_is_a_field_path() {
         let mut paths: Vec<String> = schema::fixed_numbers().into_iter().map(|(p, _)| p).collect();
         for (k, _) in schema::stage_numbers() {
             paths.push(format!("stage[1].{k}"));
@@ -224,27 +337,77 @@ mod tests {
             paths.push(format!("stage[2].engines[0].{k}"));
             paths.push(format!("stage.upper.engines[0].{k}"));
         }
-        let mut resolved = 0;
-        for g in crate::mission::Guidance::registered() {
-            let mission = Mission { guidance: g, ..z.mission.clone() };
-            for p in &paths {
-                let law_key = p.strip_prefix(schema::GUIDANCE);
-                if law_key.is_some_and(|k| mission.guidance.law().get(k).is_none()) {
-                    assert!(FieldPath::resolve(p, &z.vehicle, &mission).is_err(), "{p}");
-                    continue;
+        for (k, _) in schema::jettison_numbers() {
+            paths.push(format!("jettison[0].{k}"));
+            paths.push(format!("jettison.fairing.{k}"));
+        }
+        let (mut resolved, mut refused) = (0, 0);
+        let mut reached = std::collections::BTreeSet::new();
+        for alt in 0..3 {
+            let z = everything(alt);
+            let mut laws = crate::mission::Guidance::registered();
+            laws.push(crate::mission::Guidance::GravityTurn(crate::guidance::GravityTurn {
+                trigger: crate::mission::KickTrigger::Altitude(1e3),
+                ..Default::default()
+            }));
+            for g in laws {
+                let mission = Mission { guidance: g, ..z.mission.clone() };
+                for p in &paths {
+                    let f = match FieldPath::resolve(p, &z.vehicle, &mission) {
+                        Ok(f) => f,
+                        Err(e) => {
+                            // Refused only for a form this mission or vehicle does not have.
+                            let form = ["guidance", "throttle_bucket", "cutoff", "jettison"];
+                            assert!(form.iter().any(|w| p.contains(w)), "{e}");
+                            assert!(!e.reason.contains("unknown"), "{e}");
+                            refused += 1;
+                            continue;
+                        }
+                    };
+                    let (mut v, mut m) = (z.vehicle.clone(), mission.clone());
+                    let x = f.get(&v, &m);
+                    assert!(x.is_finite(), "{p}");
+                    f.set(&mut v, &mut m, &mission, x * 1.25 + 1.0);
+                    let back = f.get(&v, &m);
+                    let want = if p.ends_with("density_factor") { 1.0 } else { x * 1.25 + 1.0 };
+                    assert!((back - want).abs() <= 1e-9 * want.abs(), "{p}: {back} != {want}");
+                    assert!(v != z.vehicle || m != mission || p.ends_with("density_factor"), "{p} set nothing");
+                    reached.insert(p.clone());
+                    resolved += 1;
                 }
-                let f = FieldPath::resolve(p, &z.vehicle, &mission).unwrap_or_else(|e| panic!("{e}"));
-                let (mut v, mut m) = (z.vehicle.clone(), mission.clone());
-                let x = f.get(&v, &m);
-                assert!(x.is_finite(), "{p}");
-                f.set(&mut v, &mut m, &mission, x * 1.25 + 1.0);
-                let back = f.get(&v, &m);
-                let want = if p.ends_with("density_factor") { 1.0 } else { x * 1.25 + 1.0 };
-                assert!((back - want).abs() <= 1e-9 * want.abs(), "{p}: {back} != {want}");
-                resolved += 1;
             }
         }
-        assert!(resolved > 60, "{resolved}");
+        let unreached: Vec<_> = paths.iter().filter(|p| !reached.contains(*p)).collect();
+        assert!(unreached.is_empty(), "{unreached:?}");
+        assert!(resolved > 150 && refused > 20, "{resolved} {refused}");
+    }
+
+    #[test]
+    fn a_number_the_vehicle_has_in_another_form_says_which() {
+        let z = everything(0);
+        for (p, why) in [
+            ("stage[1].throttle_bucket.from_s", "the throttle_bucket of stage[1] is by dynamic pressure"),
+            ("stage[0].throttle_bucket.level", "stage[0] has no throttle_bucket"),
+            ("stage[2].engines[0].cutoff.acceleration_g", "the cutoff of stage[2].engines[0] is by time_s"),
+            ("stage[1].engines[0].cutoff.time_s", "stage[1].engines[0] has no cutoff"),
+            ("jettison[0].at.time_s", "jettison[0] is at altitude_m"),
+            ("jettison[1].mass_kg", "no jettison[1]: the vehicle has 1 jettisons (0 to 0)"),
+            ("jettison.nose.mass_kg", "no jettison of that name"),
+        ] {
+            let e = FieldPath::resolve(p, &z.vehicle, &z.mission).unwrap_err();
+            assert!(e.reason.starts_with(why), "{p}: {e}");
+            assert!(e.known.contains("jettison[K].{mass_kg, at.time_s"), "{}", e.known);
+        }
+        let plain = zmap();
+        for (p, why) in [
+            ("mission.target.inclination_deg", "the mission sets no target.inclination_deg"),
+            ("mission.upper.cycle_s", "the mission's upper-stage mode is seed"),
+            ("jettison[0].mass_kg", "no jettison[0]: the vehicle has no jettisons"),
+        ] {
+            let e = FieldPath::resolve(p, &plain.vehicle, &plain.mission).unwrap_err();
+            assert!(e.reason.starts_with(why), "{p}: {e}");
+            assert!(!e.known.contains("jettison[K]"), "{}", e.known);
+        }
     }
 
     #[test]
