@@ -35,16 +35,23 @@ pub fn degrees_for(rad: f64) -> f64 {
     d
 }
 
-/// The mission's number at the declared key `path`, in the key's unit (a
-/// `_deg` key as the degrees that give back the radians flown); NaN for a
-/// path the schema does not declare (a test writes every declared one).
-fn number(mission: &Mission, path: &str) -> Value {
-    let Some(key) = schema::key(path) else { return f64::NAN.into() };
-    let x = key.access.get_si_in(mission).unwrap_or(f64::NAN);
-    match key.kind {
-        Kind::Number { unit: "deg", .. } => degrees_for(x).into(),
-        _ => x.into(),
+/// The declared numbers directly under the table `table` (`mission.target`)
+/// that the mission has, in the schema's order, each in its key's unit (a
+/// `_deg` key as the degrees that give back the radians flown). A key that
+/// excludes one already written is left out: `altitude_m` is the same
+/// number as `apoapsis_m` and `periapsis_m`, which are written.
+fn numbers(mission: &Mission, table: &str) -> Vec<(&'static str, Value)> {
+    let mut out: Vec<(&'static str, Value)> = Vec::new();
+    for k in schema::KEYS.iter().filter(|k| k.in_file) {
+        let Kind::Number { unit, .. } = k.kind else { continue };
+        let Some(name) = k.path.strip_prefix(table).and_then(|r| r.strip_prefix('.')) else { continue };
+        if name.contains('.') || k.excludes.iter().any(|x| out.iter().any(|(w, _)| w == x)) {
+            continue;
+        }
+        let Some(x) = k.access.get_si_in(mission) else { continue };
+        out.push((name, if unit == "deg" { degrees_for(x) } else { x }.into()));
     }
+    out
 }
 
 fn inline(pairs: &[(&str, Value)]) -> Item {
@@ -80,16 +87,20 @@ fn guidance(mission: &Mission) -> Item {
     inline(&guidance)
 }
 
+/// The declared key the payload is written to (`[payload] mass_kg`).
+const PAYLOAD: &str = "payload.mass_kg";
+
 /// `[payload] mass_kg = p`, in the user's table when there is one.
 fn set_payload(doc: &mut DocumentMut, p: f64) {
-    let payload = doc.entry("payload").or_insert_with(toml_edit::table);
+    let (table, key) = PAYLOAD.split_once('.').unwrap_or((PAYLOAD, ""));
+    let payload = doc.entry(table).or_insert_with(toml_edit::table);
     match payload.as_table_like_mut() {
         Some(t) => {
-            t.insert("mass_kg", value(p));
+            t.insert(key, value(p));
         }
         None => {
             let mut t = Table::new();
-            t.insert("mass_kg", value(p));
+            t.insert(key, value(p));
             *payload = Item::Table(t);
         }
     }
@@ -130,19 +141,8 @@ pub fn tuned(
         }),
     );
     let targeting = &mission.targeting;
-    let mut target: Vec<(&str, Value)> = vec![
-        ("apoapsis_m", number(mission, "mission.target.apoapsis_m")),
-        ("periapsis_m", number(mission, "mission.target.periapsis_m")),
-    ];
-    if let Some(i) = targeting.inclination_rad {
-        target.push(("inclination_deg", degrees_for(i).into()));
-    }
-    m.insert("target", inline(&target));
-    let mut launch: Vec<(&str, Value)> = vec![
-        ("latitude_deg", number(mission, "mission.launch.latitude_deg")),
-        ("altitude_m", number(mission, "mission.launch.altitude_m")),
-        ("azimuth_deg", number(mission, "mission.launch.azimuth_deg")),
-    ];
+    m.insert("target", inline(&numbers(mission, "mission.target")));
+    let mut launch = numbers(mission, "mission.launch");
     if targeting.direction == LaunchDirection::Southerly {
         launch.push(("direction", "southerly".into()));
     }
@@ -153,10 +153,7 @@ pub fn tuned(
         }
         Upper::ClosedLoop(c) => {
             let mut upper: Vec<(&str, Value)> = vec![("mode", "closed-loop".into())];
-            if let Some(h) = c.engage_altitude_m {
-                upper.push(("engage_altitude_m", h.into()));
-            }
-            upper.push(("cycle_s", c.cycle_s.into()));
+            upper.extend(numbers(mission, "mission.upper"));
             if c.coast {
                 upper.push(("coast", true.into()));
             }
@@ -164,20 +161,11 @@ pub fn tuned(
         }
     }
     m.insert("guidance", guidance(mission));
-    let t = &mission.throttle;
-    if t.max_acceleration_g.is_none() && t.max_dynamic_pressure_pa.is_none() {
+    let throttle = numbers(mission, "mission.throttle");
+    if throttle.is_empty() {
         m.remove("throttle");
     } else {
-        let mut pairs = Vec::new();
-        for (key, set) in [
-            ("max_acceleration_g", t.max_acceleration_g.is_some()),
-            ("max_dynamic_pressure_pa", t.max_dynamic_pressure_pa.is_some()),
-        ] {
-            if set {
-                pairs.push((key, number(mission, &format!("mission.throttle.{key}"))));
-            }
-        }
-        m.insert("throttle", inline(&pairs));
+        m.insert("throttle", inline(&throttle));
     }
     let mut out = String::new();
     for line in header.lines() {
@@ -268,12 +256,15 @@ mod tests {
                 }
                 _ => "{ program = \"exponential\", tau_s = 170.0 }",
             };
-            let base = ascent_core::file::ZMAP_TOML.replace(
-                "guidance = { program = \"exponential\", tau_s = 170.0 }",
-                &format!(
-                "guidance = {guidance}\nthrottle = {{ max_acceleration_g = 4.0, max_dynamic_pressure_pa = 20000.0 }}"
-            ),
-            );
+            let base = ascent_core::file::ZMAP_TOML
+                .replace(
+                    "guidance = { program = \"exponential\", tau_s = 170.0 }",
+                    &format!(
+                        "guidance = {guidance}\nthrottle = {{ max_acceleration_g = 4.0, max_dynamic_pressure_pa = 20000.0 }}\n\
+                         upper = {{ mode = \"closed-loop\", engage_altitude_m = 40000.0, cycle_s = 2.0 }}"
+                    ),
+                )
+                .replace("periapsis_m = 80000.0 }", "periapsis_m = 80000.0, inclination_deg = 10.0 }");
             let nominal = ascent_core::file::load_str(&base).unwrap();
             let x = access.get_si_in(&nominal.mission).unwrap();
             let x = if matches!(schema::key(&path).map(|k| k.kind), Some(Kind::Number { unit: "deg", .. })) {
@@ -303,7 +294,43 @@ mod tests {
             assert_eq!(second.mission, first.mission, "{path}");
             written += 1;
         }
-        assert!(written >= 12, "{written}");
+        assert!(written >= 15, "{written}");
+    }
+
+    /// Every key the writer writes under `[mission]` (and `[payload]`) is
+    /// a declared key, a law's own, or the table that holds them.
+    #[test]
+    fn every_key_the_writer_writes_is_declared() {
+        let z = ascent_core::file::load_str(ascent_core::file::ZMAP_TOML).unwrap();
+        let mut m = z.mission.clone();
+        m.targeting.inclination_rad = Some(0.3);
+        m.targeting.direction = LaunchDirection::Southerly;
+        m.targeting.upper = Upper::ClosedLoop(ascent_core::mission::ClosedLoop {
+            engage_altitude_m: Some(4e4),
+            coast: true,
+            ..Default::default()
+        });
+        m.throttle.max_acceleration_g = Some(4.0);
+        let text = tuned(ascent_core::file::ZMAP_TOML, &m, "kerbin-seed", Some(10.0), "t").unwrap();
+        assert_eq!(ascent_core::file::load_str(&text).unwrap().mission, m);
+        let doc: toml::Table = toml::from_str(&text).unwrap();
+        let laws: Vec<String> = schema::law_keys().iter().map(|l| format!("{}{}", schema::GUIDANCE, l.key)).collect();
+        fn walk(prefix: &str, t: &toml::Table, out: &mut Vec<String>) {
+            for (k, v) in t {
+                let path = format!("{prefix}{k}");
+                match v.as_table() {
+                    Some(t) => walk(&format!("{path}."), t, out),
+                    None => out.push(path),
+                }
+            }
+        }
+        let mut written = Vec::new();
+        walk("mission.", doc["mission"].as_table().unwrap(), &mut written);
+        walk("payload.", doc["payload"].as_table().unwrap(), &mut written);
+        assert!(written.len() > 15, "{written:?}");
+        for path in written {
+            assert!(schema::key(&path).is_some() || laws.contains(&path), "{path} is written but not declared");
+        }
     }
 
     #[test]
