@@ -113,6 +113,87 @@ fn an_unknown_field_is_bad_input_listing_the_fields() {
         .stderr(predicate::str::contains("varied twice"));
 }
 
+/// The Z-MAP with every optional number of the file: a target
+/// inclination, the closed-loop upper stage, a coast and a throttle bucket
+/// on the upper stage, a cut-off on one of the boosters' two engine
+/// groups, a jettison.
+fn every_number_file(dir: &std::path::Path) -> std::path::PathBuf {
+    let z = std::fs::read_to_string(repo("vehicles/zmap.toml")).unwrap();
+    let booster = "{ count = 1, mass_flow_kg_s = 118.71, exhaust_velocity_sl_m_s = 1667.1, exhaust_velocity_vac_m_s = 1912.3";
+    let edits = [
+        (
+            "engines = [{ count = 2, mass_flow_kg_s = 118.71, exhaust_velocity_sl_m_s = 1667.1, exhaust_velocity_vac_m_s = 1912.3 }]".to_string(),
+            format!("engines = [{booster}, cutoff = {{ time_s = 15.0 }} }}, {booster} }}]"),
+        ),
+        (
+            "propellant_kg = 2300.0".into(),
+            "propellant_kg = 2300.0\ncoast_before_s = 5.0\nthrottle_bucket = { level = 0.7, from_s = 60.0, to_s = 90.0 }".into(),
+        ),
+        (
+            "target = { apoapsis_m = 80000.0, periapsis_m = 80000.0 }".into(),
+            "target = { apoapsis_m = 80000.0, periapsis_m = 80000.0, inclination_deg = 10.0 }\n\
+             upper = { mode = \"closed-loop\", engage_altitude_m = 40000.0, cycle_s = 2.0 }"
+                .into(),
+        ),
+        (
+            "[mission]".into(),
+            "[[jettison]]\nname = \"fairing\"\nmass_kg = 100.0\nstage = \"upper\"\nat = { altitude_m = 60000.0 }\n\n[mission]"
+                .into(),
+        ),
+    ];
+    let mut text = z;
+    for (from, to) in edits {
+        assert!(text.contains(&from), "{from}");
+        text = text.replacen(&from, &to, 1);
+    }
+    let path = dir.join("every-number.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// The numbers of the mission's target and upper stage, a stage's mass,
+/// coast and bucket, an engine group's cut-off and a jettison are field
+/// paths: `--vary PATH=a:b:2` flies a and b, and the flights differ.
+#[test]
+fn every_number_of_the_file_can_be_varied() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = every_number_file(dir.path());
+    for (path, a, b) in [
+        ("mission.target.inclination_deg", "10", "20"),
+        ("mission.upper.engage_altitude_m", "30000", "45000"),
+        ("mission.upper.cycle_s", "1", "4"),
+        ("stage[2].wet_mass_kg", "3000", "3100"),
+        ("stage.upper.coast_before_s", "0", "10"),
+        ("stage[2].throttle_bucket.level", "0.5", "0.9"),
+        ("stage[2].throttle_bucket.from_s", "50", "70"),
+        ("stage[2].throttle_bucket.to_s", "80", "100"),
+        ("stage[0].engines[0].cutoff.time_s", "10", "20"),
+        ("jettison[0].mass_kg", "50", "150"),
+        ("jettison.fairing.at.altitude_m", "40000", "70000"),
+    ] {
+        let csv = sweep(&[file.to_str().unwrap(), "--vary", &format!("{path}={a}:{b}:2")]);
+        let r = rows(&csv);
+        assert_eq!(r.len(), 3, "{path}: {csv}");
+        assert_eq!(r[0][1], path);
+        assert_eq!((r[1][1].as_str(), r[2][1].as_str()), (a, b), "{path}");
+        assert!(r[1][2] != "invalid" && r[2][2] != "invalid", "{path}: {csv}");
+        assert_ne!(r[1][2..], r[2][2..], "{path}: the value changed nothing");
+    }
+    // A form the file does not have is bad input that says which it has.
+    for (vary, message) in [
+        ("stage[2].throttle_bucket.from_q_pa=1:2:2", "the throttle_bucket of stage[2] is by time (from_s, to_s)"),
+        ("stage[0].engines[0].cutoff.acceleration_g=1:2:2", "the cutoff of stage[0].engines[0] is by time_s"),
+        ("jettison[0].at.time_s=1:2:2", "jettison[0] is at altitude_m"),
+        ("jettison[1].mass_kg=1:2:2", "no jettison[1]: the vehicle has 1 jettisons (0 to 0)"),
+    ] {
+        ascent()
+            .args(["sweep", file.to_str().unwrap(), "--vary", vary])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(message));
+    }
+}
+
 #[test]
 fn a_vehicle_file_and_its_mission_flags_are_used() {
     let v = repo("vehicles/zmap.toml");
