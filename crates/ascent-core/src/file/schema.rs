@@ -7,11 +7,13 @@
 //! ([`Law::keys`](crate::guidance::law::Law::keys), `get`, `set`): [`law_keys`] asks the
 //! registered laws instead of listing them again.
 //!
-//! Users: the sweep's field paths and the dispersions (through them) resolve
-//! a path here, the file writer of the binary writes the mission's numbers
-//! with [`Access::get_si`], and the tests check that the set of keys the
-//! parser's raw types accept is the set declared here, and that every
-//! declared number round-trips parse → write → parse.
+//! Users: the parser's own range checks read the declared bounds
+//! ([`admits`], [`whole`]), the sweep's field paths and the dispersions
+//! (through them) resolve a path here, the file writer of the binary writes
+//! each `[mission]` table's declared numbers with [`Access::get_si_in`], and
+//! the tests check that the set of keys the parser's raw types accept is the
+//! set declared here, that every declared number is a field path, has its
+//! bound refused by the parser and round-trips parse → write → parse.
 
 use crate::atmosphere::Atmosphere;
 use crate::mission::Guidance;
@@ -94,7 +96,8 @@ pub enum EngineKey {
 }
 
 /// How a number is read from and written to the built vehicle and mission.
-/// `None`: the key is read by the parser only (not a field path).
+/// `None`: a key that is not a number (a word, flag, name or table); every
+/// declared number has a variant (a test checks it), so it is a field path.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[allow(missing_docs)]
 pub enum Access {
