@@ -314,3 +314,35 @@ fn json_with_another_output_on_stdout_puts_the_summary_on_stderr() {
     let on_stderr: serde_json::Value = serde_json::from_slice(&out.stderr).unwrap();
     assert_eq!(on_stdout, on_stderr);
 }
+
+/// A jettison's, a throttle bucket's and a cut-off's numbers are field
+/// paths of the dispersions too (uniform deviations in the key's unit).
+#[test]
+fn the_event_plans_numbers_can_be_dispersed() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = crate::sweep::every_number_file(dir.path());
+    let dispersions = dir.path().join("d.toml");
+    std::fs::write(
+        &dispersions,
+        "[[dispersion]]\nfield = \"jettison.fairing.mass_kg\"\nkind = \"uniform\"\nmin = -20.0\nmax = 20.0\n\n\
+         [[dispersion]]\nfield = \"stage.upper.throttle_bucket.level\"\nkind = \"uniform\"\nmin = -0.1\nmax = 0.1\n\n\
+         [[dispersion]]\nfield = \"stage[0].engines[0].cutoff.time_s\"\nkind = \"uniform\"\nmin = -2.0\nmax = 2.0\n",
+    )
+    .unwrap();
+    let csv = dir.path().join("mc.csv");
+    let (f, d, o) = (file.to_str().unwrap(), dispersions.to_str().unwrap(), csv.to_str().unwrap());
+    montecarlo(&[f, "--dispersions", d, "-n", "8", "--seed", "3", "-o", o]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(
+        rows[0][1..4],
+        ["jettison.fairing.mass_kg", "stage.upper.throttle_bucket.level", "stage[0].engines[0].cutoff.time_s"]
+    );
+    assert_eq!(rows.len(), 9);
+    for (j, (lo, hi)) in [(80.0, 120.0), (0.6, 0.8), (13.0, 17.0)].into_iter().enumerate() {
+        let xs: Vec<f64> = rows[1..].iter().map(|r| r[j + 1].parse().unwrap()).collect();
+        assert!(xs.iter().all(|x| (lo..=hi).contains(x)), "{}: {xs:?}", rows[0][j + 1]);
+        assert!(xs.iter().any(|x| *x != xs[0]), "{}: {xs:?}", rows[0][j + 1]);
+    }
+    assert!(rows[1..].iter().all(|r| r[4] == "orbit"), "{text}");
+}

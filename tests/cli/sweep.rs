@@ -117,7 +117,7 @@ fn an_unknown_field_is_bad_input_listing_the_fields() {
 /// inclination, the closed-loop upper stage, a coast and a throttle bucket
 /// on the upper stage, a cut-off on one of the boosters' two engine
 /// groups, a jettison.
-fn every_number_file(dir: &std::path::Path) -> std::path::PathBuf {
+pub fn every_number_file(dir: &std::path::Path) -> std::path::PathBuf {
     let z = std::fs::read_to_string(repo("vehicles/zmap.toml")).unwrap();
     let booster =
         "{ count = 1, mass_flow_kg_s = 118.71, exhaust_velocity_sl_m_s = 1667.1, exhaust_velocity_vac_m_s = 1912.3";
