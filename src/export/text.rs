@@ -7,7 +7,8 @@
 
 use ascent_core::estimate::budget::ImpulsiveBurn;
 use ascent_core::flight::{self, Flight, GuidanceEnd, Reason, Summary};
-use ascent_core::mission::{Cutoff, Guidance, KickTrigger, LaunchDirection, Mission, Upper};
+use ascent_core::guidance::law::Caption;
+use ascent_core::mission::{Cutoff, LaunchDirection, Mission};
 use ascent_core::vehicle::Vehicle;
 use std::borrow::Cow;
 use std::fmt::Write as _;
@@ -123,22 +124,23 @@ fn reason_text(r: &Reason) -> String {
     }
 }
 
-fn guidance_text(g: &Guidance) -> String {
-    match g {
-        Guidance::Exponential(ascent_core::guidance::Exponential { tau_s }) => {
-            format!("exponential pitch program, tau = {tau_s} s (S0-10)")
-        }
-        Guidance::GravityTurn(ascent_core::guidance::GravityTurn { trigger, kick_angle_rad }) => {
-            let t = match trigger {
-                KickTrigger::Speed(v) => format!("at {v} m/s"),
-                KickTrigger::Altitude(h) => format!("at {}", km(*h)),
-            };
-            format!("gravity turn, {:.2} deg kick {t}", kick_angle_rad.to_degrees())
-        }
-        Guidance::PitchTable(ascent_core::guidance::PitchTable { points, .. }) => {
-            format!("pitch table ({} points)", points.len())
+/// A law's caption (`Law::caption`, `UpperLaw::caption`): its words, its
+/// numbers in this writer's forms.
+fn caption(pieces: &[Caption]) -> String {
+    let mut s = String::new();
+    for piece in pieces {
+        match *piece {
+            Caption::Text(t) => s.push_str(t),
+            Caption::Number(x) => {
+                let _ = write!(s, "{x}");
+            }
+            Caption::Fixed(x, decimals) => {
+                let _ = write!(s, "{x:.decimals$}");
+            }
+            Caption::Altitude(h) => s.push_str(&km(h)),
         }
     }
+    s
 }
 
 /// The text summary of a flight: what was flown, the outcome and orbit, the
@@ -192,24 +194,15 @@ fn what_was_flown(s: &mut String, source: &str, vehicle: &Vehicle, m: &Mission) 
             i.to_degrees()
         );
     }
-    if let Upper::ClosedLoop(c) = m.targeting.upper {
-        let engage = match c.engage_altitude_m {
-            Some(h) => km(h),
-            None => "the atmosphere's top".to_string(),
-        };
-        let _ = writeln!(
-            s,
-            "  vacuum phase: closed-loop guidance from {engage} (or where the apoapsis reaches the target), cycle {} s{}",
-            c.cycle_s,
-            if c.coast { "; transfer orbit, coast, circularise at apoapsis" } else { "" }
-        );
+    if let Some(upper) = m.targeting.upper.law().caption() {
+        let _ = writeln!(s, "  vacuum phase: {}", caption(&upper));
     }
     let _ = writeln!(
         s,
         "  target apoapsis {} x periapsis {}, {}",
         km(m.target.apoapsis_altitude_m),
         km(m.target.periapsis_altitude_m),
-        guidance_text(&m.guidance)
+        caption(&m.guidance.law().caption())
     );
     let cut = match m.cutoff {
         Cutoff::Keplerian => "Keplerian apoapsis",

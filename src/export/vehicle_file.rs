@@ -10,7 +10,7 @@
 
 use ascent_core::file::schema::{self, Kind};
 use ascent_core::guidance::law::FileValue;
-use ascent_core::mission::{Cutoff, LaunchDirection, Mission, Upper};
+use ascent_core::mission::{Cutoff, LaunchDirection, Mission};
 use toml_edit::{value, Array, DocumentMut, InlineTable, Item, Table, Value};
 
 /// Degrees whose `to_radians()` is exactly `rad` (searched within a few
@@ -55,15 +55,16 @@ fn inline(pairs: &[(&str, Value)]) -> Item {
     value(t)
 }
 
-/// `[mission.guidance]`: the law's `program` and its own file keys.
-fn guidance(mission: &Mission) -> Item {
-    let law = mission.guidance.law();
-    let mut guidance: Vec<(&str, Value)> = vec![("program", law.program().into())];
-    for (key, v) in law.file_keys() {
+/// A law's table: its name at `selector` (`program = "…"`), then its own
+/// file keys.
+fn law_table(selector: &'static str, name: &'static str, keys: Vec<(&'static str, FileValue)>) -> Item {
+    let mut table: Vec<(&str, Value)> = vec![(selector, name.into())];
+    for (key, v) in keys {
         let v = match v {
             FileValue::Number(x) => Value::from(x),
             FileValue::Radians(rad) => Value::from(degrees_for(rad)),
             FileValue::Word(w) => Value::from(w),
+            FileValue::Flag(b) => Value::from(b),
             FileValue::AngleTable(points) => {
                 let mut pts = Array::new();
                 for (x, p) in points {
@@ -75,9 +76,9 @@ fn guidance(mission: &Mission) -> Item {
                 Value::Array(pts)
             }
         };
-        guidance.push((key, v));
+        table.push((key, v));
     }
-    inline(&guidance)
+    inline(&table)
 }
 
 /// `[payload] mass_kg = p`, in the user's table when there is one.
@@ -147,23 +148,17 @@ pub fn tuned(
         launch.push(("direction", "southerly".into()));
     }
     m.insert("launch", inline(&launch));
-    match targeting.upper {
-        Upper::Seed => {
+    let upper = targeting.upper.law();
+    match upper.file_keys() {
+        None => {
             m.remove("upper");
         }
-        Upper::ClosedLoop(c) => {
-            let mut upper: Vec<(&str, Value)> = vec![("mode", "closed-loop".into())];
-            if let Some(h) = c.engage_altitude_m {
-                upper.push(("engage_altitude_m", h.into()));
-            }
-            upper.push(("cycle_s", c.cycle_s.into()));
-            if c.coast {
-                upper.push(("coast", true.into()));
-            }
-            m.insert("upper", inline(&upper));
+        Some(keys) => {
+            m.insert("upper", law_table("mode", upper.mode(), keys));
         }
     }
-    m.insert("guidance", guidance(mission));
+    let law = mission.guidance.law();
+    m.insert("guidance", law_table("program", law.program(), law.file_keys()));
     let t = &mission.throttle;
     if t.max_acceleration_g.is_none() && t.max_dynamic_pressure_pa.is_none() {
         m.remove("throttle");

@@ -4,13 +4,13 @@
 //! program, cut-off, throttle). The result is validated by the caller,
 //! once, as flown.
 
-use crate::args::{CutoffArg, FlightArgs, GuidanceArg, MissionArgs, UpperArgs};
+use crate::args::{CutoffArg, FlightArgs, MissionArgs, UpperArgs};
 use crate::input::Loaded;
 use crate::message::{bad, bad_flag, echo};
 use anyhow::Result;
 use ascent_core::body::PRESETS;
-use ascent_core::guidance::{Exponential, GravityTurn};
-use ascent_core::mission::{ClosedLoop, Cutoff, Guidance, KickTrigger, LaunchDirection, Mission, Target, Upper};
+use ascent_core::mission::{ClosedLoop, Cutoff, Guidance, LaunchDirection, Mission, Target, Upper};
+use clap::ValueEnum;
 
 /// The file's mission with the mission flags applied (not yet validated).
 pub(super) fn mission_flags(a: &MissionArgs, loaded: &Loaded) -> Result<Mission> {
@@ -121,35 +121,31 @@ fn upper_flags(a: &UpperArgs, m: &mut Mission) -> Result<()> {
 
 /// The flight flags (guidance, upper stage, cut-off, throttle) applied to `m`.
 pub(super) fn flight_flags(a: &FlightArgs, m: &mut Mission) -> Result<()> {
-    match a.guidance {
-        Some(GuidanceArg::Exponential) if !matches!(m.guidance, Guidance::Exponential(..)) => {
-            m.guidance = Guidance::default();
+    // A program by its registered name (the flag's value is the law's
+    // `program`), with the law's defaults unless it is already flown.
+    if let Some(program) = a.guidance.and_then(|g| g.to_possible_value()) {
+        let program = program.get_name();
+        if m.guidance.law().program() != program {
+            m.guidance = Guidance::named(program).unwrap_or_default();
         }
-        Some(GuidanceArg::GravityTurn) if !matches!(m.guidance, Guidance::GravityTurn(..)) => {
-            m.guidance = Guidance::GravityTurn(GravityTurn {
-                trigger: KickTrigger::Speed(50.0),
-                kick_angle_rad: 5f64.to_radians(),
-            });
-        }
-        _ => {}
     }
+    // The law's own keys, by name (in the keys' units).
+    let takes = |m: &Mission, key: &str| m.guidance.law().keys().iter().any(|k| k.name == key);
     if let Some(tau) = a.tau {
-        match &mut m.guidance {
-            Guidance::Exponential(Exponential { tau_s }) => *tau_s = tau,
-            _ => return bad("--tau applies to the exponential program (add --guidance exponential)"),
+        if !takes(m, "tau_s") {
+            return bad("--tau applies to the exponential program (add --guidance exponential)");
         }
+        m.guidance.law_mut().set("tau_s", tau);
     }
     if a.kick_speed.is_some() || a.kick_angle.is_some() {
-        match &mut m.guidance {
-            Guidance::GravityTurn(GravityTurn { trigger, kick_angle_rad }) => {
-                if let Some(v) = a.kick_speed {
-                    *trigger = KickTrigger::Speed(v);
-                }
-                if let Some(a) = a.kick_angle {
-                    *kick_angle_rad = a.to_radians();
-                }
-            }
-            _ => return bad("--kick-speed/--kick-angle apply to the gravity turn (add --guidance gravity-turn)"),
+        if !takes(m, "kick_speed_m_s") || !takes(m, "kick_angle_deg") {
+            return bad("--kick-speed/--kick-angle apply to the gravity turn (add --guidance gravity-turn)");
+        }
+        if let Some(v) = a.kick_speed {
+            m.guidance.law_mut().choose("kick_speed_m_s", v);
+        }
+        if let Some(deg) = a.kick_angle {
+            m.guidance.law_mut().set("kick_angle_deg", deg);
         }
     }
     upper_flags(&a.upper, m)?;

@@ -9,6 +9,7 @@ use crate::body::Body;
 pub use crate::check::Problem;
 use crate::check::{fmt_num, round_deg};
 use crate::guidance::law::LawError;
+pub use crate::guidance::{ClosedLoop, Upper};
 pub use crate::guidance::{Guidance, KickTrigger, TableAxis, MAX_PITCH_TABLE_POINTS};
 use crate::integrate::Method;
 use serde::Serialize;
@@ -101,44 +102,6 @@ pub enum LaunchDirection {
     Northerly,
     /// Heading south of east (or west).
     Southerly,
-}
-
-/// The guidance of the vacuum phase, after the open-loop ascent.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
-#[serde(tag = "mode", rename_all = "kebab-case")]
-pub enum Upper {
-    /// The seed's sequence: cut-off when the apoapsis reaches the target,
-    /// coast, circularise at apoapsis.
-    #[default]
-    Seed,
-    /// Closed-loop guidance to the target apsides and inclination in one
-    /// burn over every remaining stage (`guidance/peg.rs`).
-    ClosedLoop(ClosedLoop),
-}
-
-/// Settings of the closed-loop upper-stage guidance.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct ClosedLoop {
-    /// Altitude at which the closed loop takes over from the open-loop
-    /// program, m; `None`: the atmosphere's top (half the target periapsis
-    /// altitude on an airless body). It also takes over, whatever the
-    /// altitude, when the Keplerian apoapsis reaches the target apoapsis
-    /// (where the seed's sequence would cut the engines).
-    pub engage_altitude_m: Option<f64>,
-    /// Guidance cycle: the solution is updated this often, s.
-    pub cycle_s: f64,
-    /// Insert into a transfer orbit instead (periapsis where the ascent is
-    /// heading: its apoapsis at engage, not below the atmosphere's top or the
-    /// vehicle, at most the target periapsis; apoapsis at the target's), coast
-    /// to its apoapsis and circularise there with the seed's burn: cheaper
-    /// for a high target.
-    pub coast: bool,
-}
-
-impl Default for ClosedLoop {
-    fn default() -> Self {
-        ClosedLoop { engage_altitude_m: None, cycle_s: 1.0, coast: false }
-    }
 }
 
 /// The orbit plane and the vacuum phase.
@@ -403,14 +366,7 @@ impl Mission {
         if let Some(q) = self.throttle.max_dynamic_pressure_pa {
             positive("throttle.max_dynamic_pressure_pa", q)?;
         }
-        if let Upper::ClosedLoop(c) = self.targeting.upper {
-            if let Some(h) = c.engage_altitude_m {
-                non_negative("upper.engage_altitude_m", h)?;
-            }
-            positive("upper.cycle_s", c.cycle_s)?;
-            check(c.cycle_s <= 100.0, "upper.cycle_s", c.cycle_s, "must be at most 100 s")?;
-            check(c.cycle_s >= 0.01, "upper.cycle_s", c.cycle_s, "must be at least 0.01 s")?;
-        }
+        self.targeting.upper.law().validate()?;
         self.launch_azimuth()?;
         Ok(())
     }

@@ -3,16 +3,14 @@
 
 use super::ctx::*;
 use super::error::*;
+use super::law_table::{and_or, one_of, Ascent, RawGuidance, RawLaw, RawUpper, RawValue, Reader, Registry, Vacuum};
 use super::raw::*;
 use crate::atmosphere::Atmosphere;
 use crate::body::Body;
 use crate::check::fmt_num;
 use crate::check::truncate;
-use crate::guidance::{Exponential, GravityTurn, Law, PitchTable};
-use crate::mission::MAX_PITCH_TABLE_POINTS;
-use crate::mission::{
-    ClosedLoop, Cutoff, Guidance, KickTrigger, LaunchDirection, LaunchSite, Mission, TableAxis, Target,
-};
+use crate::guidance::law::{Key, KeyError, KeyKind};
+use crate::mission::{Cutoff, Guidance, LaunchDirection, LaunchSite, Mission, Target};
 use crate::mission::{Targeting, ThrottleLimits, Upper};
 use std::ops::Range;
 use toml::Spanned;
@@ -266,47 +264,48 @@ fn build_target(ctx: &mut Ctx, t: Option<&RawTarget>) -> Result<Target, LoadErro
     Ok(target)
 }
 
-/// The vacuum phase's guidance of `[mission.upper]`.
+/// The vacuum phase's guidance of `[mission.upper]`: the mode named by
+/// `mode`, read by the mode itself ([`Upper::read`]) after the keys it does
+/// not take are refused.
 fn build_upper(ctx: &mut Ctx, u: &RawUpper) -> Result<Upper, LoadError> {
-    let upper = match u.mode.get_ref().as_str() {
-        "seed" => {
-            if u.coast.is_some() {
-                return Err(
-                    ctx.at(Some(u.mode.span()), "mission.upper: coast belongs to mode = \"closed-loop\"".into())
-                );
-            }
-            if let Some(x) = u.engage_altitude_m.as_ref().or(u.cycle_s.as_ref()) {
-                return Err(ctx.at(
-                    Some(x.span()),
-                    "mission.upper: engage_altitude_m and cycle_s belong to mode = \"closed-loop\"".into(),
-                ));
-            }
-            Upper::Seed
-        }
-        "closed-loop" => {
-            let mut c = ClosedLoop::default();
-            if let Some(h) = &u.engage_altitude_m {
-                ctx.note("mission.upper.engage_altitude_m".into(), "engage_altitude_m", h);
-                c.engage_altitude_m = Some(*h.get_ref());
-            }
-            if let Some(t) = &u.cycle_s {
-                ctx.note("mission.upper.cycle_s".into(), "cycle_s", t);
-                c.cycle_s = *t.get_ref();
-            }
-            c.coast = u.coast.unwrap_or(false);
-            Upper::ClosedLoop(c)
-        }
-        other => {
-            let mut e = ctx.at(
-                Some(u.mode.span()),
-                format!("mission.upper: mode = \"{}\": must be \"seed\" or \"closed-loop\"", truncate(other)),
-            );
-            e.field = Some("mission.upper.mode".into());
-            e.value = Some(truncate(other));
-            return Err(e);
-        }
+    let place = "mission.upper";
+    let mode = u.name.get_ref().as_str();
+    let Some(law) = Upper::registered().into_iter().find(|m| m.law().mode() == mode) else {
+        let mut e = ctx.at(
+            Some(u.name.span()),
+            format!("{place}: mode = \"{}\": must be {}", truncate(mode), one_of(&Upper::ALL)),
+        );
+        e.field = Some(format!("{place}.mode"));
+        e.value = Some(truncate(mode));
+        return Err(e);
     };
-    Ok(upper)
+    // A key of another mode: flags first (at the `mode`, a flag has no
+    // span of its own), then the rest, each with the keys of its kind that
+    // mode owns.
+    let foreign = |k: &Key| !law.law().keys().iter().any(|o| o.name == k.name);
+    let flags_first = |k: &&(Key, _)| k.0.kind != KeyKind::Flag;
+    let mut strays: Vec<&(Key, RawValue)> = u.given.iter().filter(|(k, _)| foreign(k)).collect();
+    strays.sort_by_key(|k| (flags_first(k), Vacuum::keys().iter().position(|o| o.name == k.0.name)));
+    if let Some((key, _)) = strays.first() {
+        let flag = key.kind == KeyKind::Flag;
+        let owner = Upper::registered().into_iter().find(|m| m.law().keys().contains(key)).unwrap_or(law);
+        let same_kind = |k: &&Key| (k.kind == KeyKind::Flag) == flag;
+        let group: Vec<&Key> = owner.law().keys().iter().filter(same_kind).collect();
+        let span = match group.iter().find_map(|k| u.get(k.name)) {
+            Some(v) if !flag => v.span(),
+            _ => u.name.span(),
+        };
+        let names: Vec<String> = group.iter().map(|k| k.name.to_string()).collect();
+        let verb = if names.len() == 1 { "belongs" } else { "belong" };
+        let message = format!("{place}: {} {verb} to mode = \"{}\"", and_or(&names, "and"), owner.law().mode());
+        return Err(ctx.at(Some(span), message));
+    }
+    let mut keys = Reader { ctx, raw: u, place };
+    match Upper::read(mode, &mut keys) {
+        Some(Ok(upper)) => Ok(upper),
+        Some(Err(e)) => Err(key_error(ctx, u, place, None, &e)),
+        None => Ok(law),
+    }
 }
 
 /// A launch direction by name: `northerly` or `southerly`.
@@ -327,120 +326,78 @@ pub fn parse_cutoff(s: &str) -> Option<Cutoff> {
     }
 }
 
+/// `[mission.guidance]`: the law named by `program`, read by the law itself
+/// ([`Guidance::read`]) after the keys it does not take are refused.
 pub(super) fn build_guidance(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result<Guidance, LoadError> {
     let g = sp.get_ref();
-    let program = g.program.get_ref().as_str();
+    let program = g.name.get_ref().as_str();
     let place = "mission.guidance";
-    let spans = [
-        g.tau_s.as_ref().map(|s| s.span()),
-        g.kick_speed_m_s.as_ref().map(|s| s.span()),
-        g.kick_altitude_m.as_ref().map(|s| s.span()),
-        g.kick_angle_deg.as_ref().map(|s| s.span()),
-        g.by.as_ref().map(|s| s.span()),
-        g.points.as_ref().map(|s| s.span()),
-    ];
-    // One span per key: a field added to `RawGuidance` without its key is a type error here.
-    let given: [(&str, Option<Range<usize>>); GUIDANCE_KEYS.len()] =
-        std::array::from_fn(|i| (GUIDANCE_KEYS[i], spans[i].clone()));
-    let only = |ctx: &Ctx, allowed: &[&str]| -> Result<(), LoadError> {
-        for (key, span) in given.iter().cloned() {
-            if let Some(span) = span {
-                if !allowed.contains(&key) {
-                    return Err(ctx.at(Some(span), format!("{place}: {key} does not apply to program = \"{program}\"")));
-                }
-            }
-        }
-        Ok(())
+    let Some(law) = Guidance::named(program) else {
+        return Err(ctx.at(
+            Some(g.name.span()),
+            format!("{place}: program = \"{}\": must be {}", truncate(program), one_of(&Guidance::ALL)),
+        ));
     };
-    match program {
-        "exponential" => {
-            only(ctx, Exponential::default().keys())?;
-            let tau = match &g.tau_s {
-                Some(t) => {
-                    ctx.note("mission.guidance.tau_s".into(), "tau_s", t);
-                    *t.get_ref()
-                }
-                None => 170.0,
-            };
-            Ok(Guidance::Exponential(Exponential { tau_s: tau }))
+    let law = law.law();
+    for key in Ascent::keys() {
+        let Some(v) = g.get(key.name) else { continue };
+        if !law.keys().contains(key) {
+            return Err(
+                ctx.at(Some(v.span()), format!("{place}: {} does not apply to program = \"{program}\"", key.name))
+            );
         }
-        "gravity-turn" => {
-            only(ctx, GravityTurn::default().keys())?;
-            let trigger = match (&g.kick_speed_m_s, &g.kick_altitude_m) {
-                (Some(v), None) => {
-                    ctx.note("mission.guidance.kick_speed_m_s".into(), "kick_speed_m_s", v);
-                    KickTrigger::Speed(*v.get_ref())
-                }
-                (None, Some(h)) => {
-                    ctx.note("mission.guidance.kick_altitude_m".into(), "kick_altitude_m", h);
-                    KickTrigger::Altitude(*h.get_ref())
-                }
-                (Some(v), Some(_)) => {
-                    return Err(
-                        ctx.at(Some(v.span()), format!("{place}: give kick_speed_m_s or kick_altitude_m, not both"))
-                    )
-                }
-                (None, None) => KickTrigger::Speed(50.0),
-            };
-            let angle = match &g.kick_angle_deg {
-                Some(a) => {
-                    ctx.note("mission.guidance.kick_angle_deg".into(), "kick_angle_deg", a);
-                    a.get_ref().to_radians()
-                }
-                None => 5f64.to_radians(),
-            };
-            Ok(Guidance::GravityTurn(GravityTurn { trigger, kick_angle_rad: angle }))
-        }
-        "pitch-table" => {
-            only(ctx, PitchTable { axis: TableAxis::Time, points: Vec::new() }.keys())?;
-            build_pitch_table(ctx, sp)
-        }
-        other => Err(ctx.at(
-            Some(g.program.span()),
-            format!(
-                "{place}: program = \"{}\": must be \"exponential\", \"gravity-turn\" or \"pitch-table\"",
-                truncate(other)
-            ),
-        )),
+    }
+    let alternatives: Vec<&str> = law.alternatives().iter().copied().filter(|k| g.get(k).is_some()).collect();
+    if let [first, _, ..] = alternatives[..] {
+        let names: Vec<String> = law.alternatives().iter().map(|k| k.to_string()).collect();
+        let not = if names.len() == 2 { "not both" } else { "only one" };
+        let span = g.get(first).map(RawValue::span);
+        return Err(ctx.at(span, format!("{place}: give {}, {not}", and_or(&names, "or"))));
+    }
+    let mut keys = Reader { ctx, raw: g, place };
+    match Guidance::read(program, &mut keys) {
+        Some(Ok(guidance)) => Ok(guidance),
+        Some(Err(e)) => Err(key_error(ctx, g, place, Some(sp.span()), &e)),
+        None => Ok(Guidance::default()),
     }
 }
 
-/// The keys of `[mission.guidance]` the parser reads besides `program`, in
-/// the order of `RawGuidance`'s fields; each is declared by a law
-/// ([`crate::guidance::Law::keys`], checked by a test).
-pub(super) const GUIDANCE_KEYS: [&str; 6] =
-    ["tau_s", "kick_speed_m_s", "kick_altitude_m", "kick_angle_deg", "by", "points"];
-
-/// The `by` and `points` of a pitch table.
-fn build_pitch_table(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result<Guidance, LoadError> {
-    let g = sp.get_ref();
-    let place = "mission.guidance";
-    let axis = match &g.by {
-        None => TableAxis::Time,
-        Some(b) => match b.get_ref().as_str() {
-            "time" => TableAxis::Time,
-            "altitude" => TableAxis::Altitude,
-            other => {
-                return Err(ctx.at(
-                    Some(b.span()),
-                    format!("{place}: by = \"{}\": must be \"time\" or \"altitude\"", truncate(other)),
-                ))
-            }
-        },
-    };
-    let Some(pts) = &g.points else {
-        return Err(ctx.at(Some(sp.span()), format!("{place}: missing points = [[x, pitch_deg], …]")));
-    };
-    ctx.note_table("mission.guidance.points".into(), "points", pts.span());
-    let mut points = Vec::with_capacity(pts.get_ref().len().min(MAX_PITCH_TABLE_POINTS + 1));
-    for (i, p) in pts.get_ref().iter().enumerate() {
-        if p.len() != 2 {
-            return Err(ctx.at(
-                Some(pts.span()),
-                format!("{place}: points[{i}] must be a pair of finite numbers [x, pitch_deg]"),
-            ));
+/// A law reader's [`KeyError`], worded at the key (`table`: the span of
+/// the law's whole table, where a missing key is reported).
+fn key_error<R: Registry>(
+    ctx: &Ctx,
+    raw: &RawLaw<R>,
+    place: &str,
+    table: Option<Range<usize>>,
+    e: &KeyError,
+) -> LoadError {
+    let kind = |key: &str| R::keys().iter().find(|k| k.name == key).map(|k| k.kind);
+    match *e {
+        KeyError::Missing(key) => {
+            let form = match kind(key) {
+                Some(KeyKind::Pairs(a, b)) => format!(" = [[{a}, {b}], …]"),
+                _ => String::new(),
+            };
+            ctx.at(table, format!("{place}: missing {key}{form}"))
         }
-        points.push((p[0], p[1].to_radians()));
+        KeyError::UnknownWord(key) => {
+            let (span, word) = match raw.get(key) {
+                Some(RawValue::Word(w)) => (Some(w.span()), w.get_ref().as_str()),
+                _ => (None, ""),
+            };
+            let words = match kind(key) {
+                Some(KeyKind::Word(w)) => w,
+                _ => &[],
+            };
+            ctx.at(span, format!("{place}: {key} = \"{}\": must be {}", truncate(word), one_of(words)))
+        }
+        KeyError::NotAPair { key, index } => {
+            let (a, b) = match kind(key) {
+                Some(KeyKind::Pairs(a, b)) => (a, b),
+                _ => ("x", "y"),
+            };
+            let span = raw.get(key).map(RawValue::span);
+            ctx.at(span, format!("{place}: {key}[{index}] must be a pair of finite numbers [{a}, {b}]"))
+        }
     }
-    Ok(Guidance::PitchTable(PitchTable { axis, points }))
 }

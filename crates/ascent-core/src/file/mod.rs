@@ -9,6 +9,7 @@
 
 mod ctx;
 mod error;
+mod law_table;
 mod mission;
 mod raw;
 pub mod schema;
@@ -161,24 +162,20 @@ mod tests {
     }
 
     #[test]
-    fn every_guidance_key_the_parser_reads_is_declared_by_a_law_and_each_law_key_is_read() {
-        use crate::guidance::Law;
-        let laws: [&dyn Law; 3] = [
-            &crate::guidance::Exponential::default(),
-            &crate::guidance::GravityTurn::default(),
-            &crate::guidance::PitchTable { axis: crate::guidance::TableAxis::Time, points: Vec::new() },
-        ];
-        assert_eq!(laws.map(|l| l.program()), Guidance::ALL);
-        for key in mission::GUIDANCE_KEYS {
-            assert!(laws.iter().any(|l| l.keys().contains(&key)), "{key} is read but no law declares it");
+    fn the_guidance_tables_take_the_registered_laws_keys_each_once() {
+        use crate::guidance::Upper;
+        let fields = law_table::fields_of_type("RawGuidance").unwrap();
+        assert_eq!(fields[0], "program");
+        for g in Guidance::registered() {
+            for k in g.law().keys() {
+                assert_eq!(fields.iter().filter(|f| **f == k.name).count(), 1, "{}", k.name);
+            }
         }
-        for law in laws {
-            for key in law.keys() {
-                assert!(
-                    mission::GUIDANCE_KEYS.contains(key),
-                    "{} declares {key}, the parser never reads it",
-                    law.program()
-                );
+        let fields = law_table::fields_of_type("RawUpper").unwrap();
+        assert_eq!(fields, ["mode", "engage_altitude_m", "cycle_s", "coast"]);
+        for u in Upper::registered() {
+            for k in u.law().keys() {
+                assert!(fields.contains(&k.name), "{}", k.name);
             }
         }
     }

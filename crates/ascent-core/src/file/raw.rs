@@ -1,5 +1,7 @@
 //! The file as TOML gives it: serde's raw types, every value with its span.
+//! The guidance laws' tables are `law_table.rs`'s (their keys are the laws').
 
+use super::law_table::{RawGuidance, RawUpper};
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -110,15 +112,6 @@ pub(super) struct RawMission {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-pub(super) struct RawUpper {
-    pub(super) mode: Spanned<String>,
-    pub(super) engage_altitude_m: Option<Spanned<f64>>,
-    pub(super) cycle_s: Option<Spanned<f64>>,
-    pub(super) coast: Option<bool>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 pub(super) struct RawTarget {
     pub(super) apoapsis_m: Option<Spanned<f64>>,
     pub(super) periapsis_m: Option<Spanned<f64>>,
@@ -133,18 +126,6 @@ pub(super) struct RawLaunch {
     pub(super) altitude_m: Option<Spanned<f64>>,
     pub(super) azimuth_deg: Option<Spanned<f64>>,
     pub(super) direction: Option<Spanned<String>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct RawGuidance {
-    pub(super) program: Spanned<String>,
-    pub(super) tau_s: Option<Spanned<f64>>,
-    pub(super) kick_speed_m_s: Option<Spanned<f64>>,
-    pub(super) kick_altitude_m: Option<Spanned<f64>>,
-    pub(super) kick_angle_deg: Option<Spanned<f64>>,
-    pub(super) by: Option<Spanned<String>>,
-    pub(super) points: Option<Spanned<Vec<Vec<f64>>>>,
 }
 
 #[derive(Deserialize)]

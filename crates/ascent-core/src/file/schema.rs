@@ -14,7 +14,7 @@
 //! declared number round-trips parse → write → parse.
 
 use crate::atmosphere::Atmosphere;
-use crate::mission::Guidance;
+use crate::mission::{Guidance, Upper};
 
 /// The rule a number's value must meet (checked by the one home of the
 /// rules, `Vehicle::validate`/`Mission::validate`, or by the parser).
@@ -194,7 +194,7 @@ pub const KEYS: &[Key] = &[
     num("mission.target.inclination_deg", "deg", Range(0.0, 180.0), A::None, "Target inclination."),
     other("mission.launch.direction", Kind::Word(&["northerly", "southerly"]), "Direction of the launch."),
     other("mission.guidance.program", Kind::Word(&Guidance::ALL), "The guidance law."),
-    other("mission.upper.mode", Kind::Word(&["seed", "closed-loop"]), "Upper-stage guidance."),
+    other("mission.upper.mode", Kind::Word(&Upper::ALL), "Upper-stage guidance."),
     num("mission.upper.engage_altitude_m", "m", NonNegative, A::None, "Altitude where the closed loop engages."),
     num("mission.upper.cycle_s", "s", Positive, A::None, "Guidance cycle of the closed loop."),
     other("mission.upper.coast", Kind::Flag, "Whether the closed loop may coast."),
@@ -283,12 +283,13 @@ pub fn law_keys() -> Vec<LawKey> {
     let mut out: Vec<LawKey> = Vec::new();
     for g in laws() {
         let law = g.law();
-        for &key in law.keys() {
+        for k in law.keys() {
+            let key = k.name;
             if out.iter().any(|k| k.key == key) {
                 continue;
             }
             let exclusive = law.alternatives().contains(&key);
-            let numeric = exclusive || law.get(key).is_some();
+            let numeric = k.kind == crate::guidance::law::KeyKind::Number;
             out.push(LawKey { key, program: law.program(), numeric, exclusive });
         }
     }

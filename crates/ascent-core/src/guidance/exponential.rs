@@ -1,6 +1,6 @@
 //! Seed 000's exponential pitch program α(t) = (π/2)·exp(−t/τ) (S0-10).
 
-use super::law::{check, FileValue, Law, LawError, Parameter, Tunable, TuneContext};
+use super::law::{check, Caption, FileValue, Key, KeyError, Keys, Law, LawError, Parameter, Tunable, TuneContext};
 use super::{Steer, TurnMode};
 use serde::Serialize;
 
@@ -17,13 +17,21 @@ impl Default for Exponential {
     }
 }
 
+impl Exponential {
+    /// The law from its keys: `tau_s` (170 s when not given).
+    pub fn read(keys: &mut dyn Keys) -> Result<Exponential, KeyError> {
+        Ok(Exponential { tau_s: keys.number("tau_s").unwrap_or(Exponential::default().tau_s) })
+    }
+}
+
 impl Law for Exponential {
     fn program(&self) -> &'static str {
         "exponential"
     }
 
-    fn keys(&self) -> &'static [&'static str] {
-        &["tau_s"]
+    fn keys(&self) -> &'static [Key] {
+        const KEYS: [Key; 1] = [Key::number("tau_s")];
+        &KEYS
     }
 
     fn steer(&self, _turn: TurnMode, _inside: bool, _has_atmosphere: bool) -> Steer<'_> {
@@ -54,5 +62,13 @@ impl Law for Exponential {
     fn tunables(&self, ctx: &TuneContext) -> Vec<Tunable> {
         let t1 = ctx.first_burn_s;
         vec![Tunable { name: "tau_s".into(), lower: 0.05 * t1, upper: 5.0 * t1, log: true }]
+    }
+
+    fn caption(&self) -> Vec<Caption> {
+        vec![
+            Caption::Text("exponential pitch program, tau = "),
+            Caption::Number(self.tau_s),
+            Caption::Text(" s (S0-10)"),
+        ]
     }
 }

@@ -4,7 +4,8 @@
 //! inertial above it). Each switch is a located event of the flight.
 
 use super::law::{
-    check, non_negative, positive, Cue, FileValue, Law, LawError, Moment, Parameter, Tunable, TuneContext, Watch,
+    check, non_negative, positive, Caption, Cue, FileValue, Key, KeyError, Keys, Law, LawError, Moment, Parameter,
+    Tunable, TuneContext, Watch,
 };
 use super::{KickTrigger, Steer, TurnMode};
 use serde::Serialize;
@@ -25,13 +26,31 @@ impl Default for GravityTurn {
     }
 }
 
+impl GravityTurn {
+    /// The law from its keys: the kick at `kick_speed_m_s` or
+    /// `kick_altitude_m` (50 m/s when neither is given; the parser refuses
+    /// both, [`Law::alternatives`]), tilted `kick_angle_deg` (5°).
+    pub fn read(keys: &mut dyn Keys) -> Result<GravityTurn, KeyError> {
+        let d = GravityTurn::default();
+        let trigger = match (keys.number("kick_speed_m_s"), keys.number("kick_altitude_m")) {
+            (Some(v), _) => KickTrigger::Speed(v),
+            (None, Some(h)) => KickTrigger::Altitude(h),
+            (None, None) => d.trigger,
+        };
+        let kick_angle_rad = keys.number("kick_angle_deg").map_or(d.kick_angle_rad, f64::to_radians);
+        Ok(GravityTurn { trigger, kick_angle_rad })
+    }
+}
+
 impl Law for GravityTurn {
     fn program(&self) -> &'static str {
         "gravity-turn"
     }
 
-    fn keys(&self) -> &'static [&'static str] {
-        &["kick_speed_m_s", "kick_altitude_m", "kick_angle_deg"]
+    fn keys(&self) -> &'static [Key] {
+        const KEYS: [Key; 3] =
+            [Key::number("kick_speed_m_s"), Key::number("kick_altitude_m"), Key::number("kick_angle_deg")];
+        &KEYS
     }
 
     fn alternatives(&self) -> &'static [&'static str] {
@@ -106,6 +125,15 @@ impl Law for GravityTurn {
         true
     }
 
+    fn choose(&mut self, name: &str, value: f64) -> bool {
+        match name {
+            "kick_speed_m_s" => self.trigger = KickTrigger::Speed(value),
+            "kick_altitude_m" => self.trigger = KickTrigger::Altitude(value),
+            _ => return self.set(name, value),
+        }
+        true
+    }
+
     /// Kick speed ∈ [5, 300] m/s (log) or kick altitude ∈ pad + [50, 20 000]
     /// m (log); kick angle ∈ [0.1°, 45°] (log: the knife edge is relative).
     fn tunables(&self, ctx: &TuneContext) -> Vec<Tunable> {
@@ -117,5 +145,18 @@ impl Law for GravityTurn {
             KickTrigger::Speed(_) => Tunable { name: "kick_speed_m_s".into(), lower: 5.0, upper: 300.0, log: true },
         };
         vec![trigger, Tunable { name: "kick_angle_deg".into(), lower: 0.1, upper: 45.0, log: true }]
+    }
+
+    fn caption(&self) -> Vec<Caption> {
+        let mut c = vec![
+            Caption::Text("gravity turn, "),
+            Caption::Fixed(self.kick_angle_rad.to_degrees(), 2),
+            Caption::Text(" deg kick at "),
+        ];
+        match self.trigger {
+            KickTrigger::Speed(v) => c.extend([Caption::Number(v), Caption::Text(" m/s")]),
+            KickTrigger::Altitude(h) => c.push(Caption::Altitude(h)),
+        }
+        c
     }
 }

@@ -3,7 +3,15 @@
 //! ask the law instead of matching on the program.
 //!
 //! Adding a law: one module under `guidance/` with a type implementing
-//! [`Law`], and one line in `program.rs` (the registry).
+//! [`Law`] (and its reader, `fn read(&mut dyn Keys)`), and its registration
+//! in `program.rs` (the registry).
+//!
+//! The laws read their own vehicle-file keys through [`Keys`], which the
+//! file's parser implements over the raw table (`guidance/` does not know
+//! the file: the parser sits above it). A law declares each key once
+//! ([`Key`]: its name and [`KeyKind`]); the parser types the values by that
+//! declaration, refuses the keys a law does not declare, and words the
+//! [`KeyError`]s the readers return.
 
 use super::{Steer, TurnMode};
 use crate::check::Problem;
@@ -43,6 +51,82 @@ pub enum FileValue {
     Word(&'static str),
     /// A table of `[x, angle_deg]` pairs, the angles in rad.
     AngleTable(Vec<(f64, f64)>),
+    /// `true` or `false`.
+    Flag(bool),
+}
+
+/// What a law's vehicle-file key holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KeyKind {
+    /// A number in the unit its name ends with.
+    Number,
+    /// One of these words.
+    Word(&'static [&'static str]),
+    /// `true` or `false`.
+    Flag,
+    /// A table of pairs `[[a, b], …]`: the names of its two columns.
+    Pairs(&'static str, &'static str),
+}
+
+/// One vehicle-file key of a law, relative to its table (`tau_s`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Key {
+    /// The key as the file spells it.
+    pub name: &'static str,
+    /// What it holds.
+    pub kind: KeyKind,
+}
+
+impl Key {
+    /// A number key.
+    pub const fn number(name: &'static str) -> Key {
+        Key { name, kind: KeyKind::Number }
+    }
+}
+
+/// The keys of a law's table as a vehicle file gives them, values in the
+/// keys' units. Implemented by the file's parser (which notes where each
+/// value was written, for its messages) and by the tests. Each method
+/// returns `None` for a key the table does not give.
+pub trait Keys {
+    /// The number at `key`.
+    fn number(&mut self, key: &'static str) -> Option<f64>;
+    /// The word at `key`.
+    fn word(&mut self, key: &'static str) -> Option<String>;
+    /// The flag at `key`.
+    fn flag(&mut self, key: &'static str) -> Option<bool>;
+    /// The table of pairs at `key`, as written (`[x, pitch_deg]`).
+    fn pairs(&mut self, key: &'static str) -> Result<Option<Vec<(f64, f64)>>, KeyError>;
+}
+
+/// Why a law's keys do not make a law (the parser words it, at the key).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum KeyError {
+    /// A key the law needs is not given.
+    Missing(&'static str),
+    /// A word key holds a word its [`KeyKind::Word`] does not list.
+    UnknownWord(&'static str),
+    /// A row of a [`KeyKind::Pairs`] table (0-based) is not a pair.
+    NotAPair {
+        /// The key.
+        key: &'static str,
+        /// 0-based row.
+        index: usize,
+    },
+}
+
+/// A piece of the line the text summary shows for a law: the law's own
+/// words, and values the writer formats in its way.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Caption {
+    /// Words, as they are.
+    Text(&'static str),
+    /// A number, in Rust's shortest form.
+    Number(f64),
+    /// A number with this many decimals.
+    Fixed(f64, usize),
+    /// An altitude, m (the writer's km).
+    Altitude(f64),
 }
 
 /// What the tuner knows of the vehicle and the site, for the laws' ranges.
@@ -121,7 +205,7 @@ pub trait Law {
     fn program(&self) -> &'static str;
 
     /// The keys of `[mission.guidance]` the law reads, besides `program`.
-    fn keys(&self) -> &'static [&'static str];
+    fn keys(&self) -> &'static [Key];
 
     /// Keys of [`Law::keys`] of which the law takes exactly one (the gravity
     /// turn's kick trigger, `kick_speed_m_s` or `kick_altitude_m`): numbers
@@ -168,6 +252,14 @@ pub trait Law {
     /// law has no such parameter (the value is left as it was).
     fn set(&mut self, name: &str, value: f64) -> bool;
 
+    /// Set parameter `name` to `value` as [`Law::set`] does, and for one of
+    /// the [`Law::alternatives`], in place of the alternative in force (a
+    /// gravity turn kicked by altitude becomes one kicked by speed, as the
+    /// command line's `--kick-speed` asks); `false` when the law has no such key.
+    fn choose(&mut self, name: &str, value: f64) -> bool {
+        self.set(name, value)
+    }
+
     /// The parameter `name`, in its key's unit, if the law has it.
     fn get(&self, name: &str) -> Option<f64> {
         self.parameters().into_iter().find(|p| p.name == name).map(|p| p.value)
@@ -175,6 +267,9 @@ pub trait Law {
 
     /// The parameters a tuner moves, with their ranges.
     fn tunables(&self, ctx: &TuneContext) -> Vec<Tunable>;
+
+    /// The text summary's line for the law (`gravity turn, 5.00 deg kick at 50 m/s`).
+    fn caption(&self) -> Vec<Caption>;
 
     /// The abscissae of a table law's knots, one per tunable (a tuner scans
     /// a one-parameter family over a long table instead of every knot).

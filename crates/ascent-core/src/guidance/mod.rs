@@ -11,17 +11,20 @@
 //! |---|---|
 //! | `mod.rs` | [`Steer`], [`Context`], the local frame |
 //! | `pitch.rs` | open-loop pitch programs: seed 000's exponential (S0-10), tables |
-//! | `law.rs` | the [`Law`] trait every ascent program implements |
+//! | `law.rs` | the [`Law`] trait every ascent program implements, and [`law::Keys`], how laws read their file keys |
 //! | `program.rs` | the registry: [`Guidance`], one variant per law |
 //! | `exponential.rs`, `gravity_turn.rs`, `pitch_table.rs` | one module per ascent program |
 //! | `turn.rs` | the gravity turn's modes and the ascent's choice of law |
 //! | `circularise.rs` | the circularisation law (null the radial velocity at circular speed) |
 //! | `throttle.rs` | throttle limits (acceleration, dynamic pressure) |
-//! | `peg.rs` | closed-loop vacuum guidance to a target orbit (PEG-like, pitch and yaw) |
+//! | `upper.rs` | the [`UpperLaw`] trait of the vacuum phase's modes, and their registry [`Upper`] |
+//! | `seed.rs`, `closed_loop.rs` | one module per vacuum-phase mode (the closed loop's settings, keys, rules) |
+//! | `peg.rs` | closed-loop vacuum guidance to a target orbit (PEG-like, pitch and yaw): the closed loop's mathematics |
 //!
 //! **Frame:** body-centred inertial. **Units:** rad, s, m.
 
 mod circularise;
+mod closed_loop;
 mod exponential;
 mod gravity_turn;
 pub mod law;
@@ -29,19 +32,24 @@ pub mod peg;
 mod pitch;
 mod pitch_table;
 mod program;
+mod seed;
 mod throttle;
 mod turn;
+pub mod upper;
 
 pub use circularise::{null_radial_pitch, MAX_PITCH_RAD as CIRCULARISATION_MAX_PITCH_RAD};
+pub use closed_loop::ClosedLoop;
 pub use exponential::Exponential;
 pub use gravity_turn::GravityTurn;
 pub use law::Law;
 pub use pitch::{exponential_pitch, interpolate};
 pub use pitch_table::{PitchTable, MAX_PITCH_TABLE_POINTS};
 pub use program::{Guidance, KickTrigger, TableAxis};
+pub use seed::Seed;
 pub use throttle::{compose, Piece, ThrottleCommand, ThrottleProfile};
 pub use throttle::{throttle, Q_LIMITER_GAIN};
 pub use turn::{ascent_steer, TurnMode};
+pub use upper::{Upper, UpperLaw};
 
 use crate::Vec3;
 use std::f64::consts::FRAC_PI_2;

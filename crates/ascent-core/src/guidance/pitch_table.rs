@@ -2,7 +2,8 @@
 //! altitude m, pitch rad), held constant beyond its ends. Each point is a
 //! breakpoint the flight steps to.
 
-use super::law::{Cue, FileValue, Law, LawError, Moment, Parameter, Tunable, TuneContext, Watch};
+use super::law::{Caption, Cue, FileValue, Key, KeyError, KeyKind, Keys, Law, LawError, Moment, Parameter};
+use super::law::{Tunable, TuneContext, Watch};
 use super::{Steer, TableAxis, TurnMode};
 use crate::check::fmt_num;
 use serde::Serialize;
@@ -25,13 +26,33 @@ fn knot(name: &str) -> Option<usize> {
     name.strip_prefix("points[")?.strip_suffix("].pitch_deg")?.parse().ok()
 }
 
+/// The words of `by`, in the order of [`TableAxis`].
+const AXES: [&str; 2] = ["time", "altitude"];
+
+impl PitchTable {
+    /// The law from its keys: `by` (`time` when not given) and `points`
+    /// (`[x, pitch_deg]` pairs, needed).
+    pub fn read(keys: &mut dyn Keys) -> Result<PitchTable, KeyError> {
+        let axis = match keys.word("by").as_deref() {
+            None | Some("time") => TableAxis::Time,
+            Some("altitude") => TableAxis::Altitude,
+            Some(_) => return Err(KeyError::UnknownWord("by")),
+        };
+        let points = keys.pairs("points")?.ok_or(KeyError::Missing("points"))?;
+        Ok(PitchTable { axis, points: points.into_iter().map(|(x, p)| (x, p.to_radians())).collect() })
+    }
+}
+
 impl Law for PitchTable {
     fn program(&self) -> &'static str {
         "pitch-table"
     }
 
-    fn keys(&self) -> &'static [&'static str] {
-        &["by", "points"]
+    fn keys(&self) -> &'static [Key] {
+        &[
+            Key { name: "by", kind: KeyKind::Word(&AXES) },
+            Key { name: "points", kind: KeyKind::Pairs("x", "pitch_deg") },
+        ]
     }
 
     fn steer(&self, _turn: TurnMode, _inside: bool, _has_atmosphere: bool) -> Steer<'_> {
@@ -98,8 +119,8 @@ impl Law for PitchTable {
 
     fn file_keys(&self) -> Vec<(&'static str, FileValue)> {
         let by = match self.axis {
-            TableAxis::Time => "time",
-            TableAxis::Altitude => "altitude",
+            TableAxis::Time => AXES[0],
+            TableAxis::Altitude => AXES[1],
         };
         vec![("by", FileValue::Word(by)), ("points", FileValue::AngleTable(self.points.clone()))]
     }
@@ -127,5 +148,9 @@ impl Law for PitchTable {
 
     fn knots(&self) -> Option<Vec<f64>> {
         Some(self.points.iter().map(|p| p.0).collect())
+    }
+
+    fn caption(&self) -> Vec<Caption> {
+        vec![Caption::Text("pitch table ("), Caption::Number(self.points.len() as f64), Caption::Text(" points)")]
     }
 }

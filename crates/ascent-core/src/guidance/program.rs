@@ -5,9 +5,11 @@
 //! the hot path, `Clone`/`PartialEq`/`Serialize` for the mission).
 //!
 //! Registering a law: a variant below, and its arm in [`Guidance::law`],
-//! [`Guidance::law_mut`], [`Guidance::ALL`] and [`Guidance::registered`].
+//! [`Guidance::law_mut`], [`Guidance::steer`], [`Guidance::read`],
+//! [`Guidance::ALL`] and [`Guidance::registered`]. The file's parser, the
+//! schema, the sweep, the tuner and the writers then take it from here.
 
-use super::law::Law;
+use super::law::{KeyError, Keys, Law};
 use super::{Exponential, GravityTurn, PitchTable};
 use serde::Serialize;
 
@@ -64,6 +66,35 @@ impl Guidance {
             Guidance::GravityTurn(GravityTurn::default()),
             Guidance::PitchTable(PitchTable { axis: TableAxis::Time, points: Vec::new() }),
         ]
+    }
+
+    /// The law named `program`, read from its keys ([`Keys`]); `None` for
+    /// a name no law is registered under.
+    pub fn read(program: &str, keys: &mut dyn Keys) -> Option<Result<Guidance, KeyError>> {
+        Some(match program {
+            "exponential" => Exponential::read(keys).map(Guidance::Exponential),
+            "gravity-turn" => GravityTurn::read(keys).map(Guidance::GravityTurn),
+            "pitch-table" => PitchTable::read(keys).map(Guidance::PitchTable),
+            _ => return None,
+        })
+    }
+
+    /// The registered law named `program` with its defaults (what
+    /// [`Guidance::registered`] lists).
+    pub fn named(program: &str) -> Option<Guidance> {
+        Guidance::registered().into_iter().find(|g| g.law().program() == program)
+    }
+
+    /// Become `base` again, keeping this value's allocation when both are
+    /// the same law (a sweep restores its mission before every flight).
+    pub fn reset_to(&mut self, base: &Guidance) {
+        match (self, base) {
+            (Guidance::PitchTable(a), Guidance::PitchTable(b)) => {
+                a.axis = b.axis;
+                a.points.clone_from(&b.points);
+            }
+            (this, _) => this.clone_from(base),
+        }
     }
 
     /// The law, to ask.
@@ -150,7 +181,7 @@ mod tests {
                 assert!(t.lower < t.upper);
             }
             for (key, _) in law.file_keys() {
-                assert!(law.keys().contains(&key), "{} writes {key} it does not read", law.program());
+                assert!(law.keys().iter().any(|k| k.name == key), "{} writes {key} it does not read", law.program());
             }
         }
     }

@@ -35,7 +35,7 @@ pub use paths::{FieldPath, PathError};
 pub use stats::{Statistics, RELATIVE_ACCURACY, ZERO_BAND};
 
 use crate::flight::{self, Discard, Flight, FlightError, Outcome};
-use crate::mission::{Guidance, Mission, MissionError, Options};
+use crate::mission::{Mission, MissionError, Options};
 use crate::vehicle::Vehicle;
 use std::ops::{ControlFlow, Range};
 use std::sync::{mpsc, Condvar, Mutex};
@@ -402,11 +402,8 @@ impl Work {
         m.body.radius_m = base_m.body.radius_m;
         m.body.rotation_rate_rad_s = base_m.body.rotation_rate_rad_s;
         m.body.atmosphere = base_m.body.atmosphere;
-        // No field path sets a pitch table: only the other programs (whose
-        // copy allocates nothing) are restored.
-        if !matches!(base_m.guidance, Guidance::PitchTable(..)) {
-            m.guidance = base_m.guidance.clone();
-        }
+        // In place: a table law's copy reuses this mission's allocation.
+        m.guidance.reset_to(&base_m.guidance);
     }
 
     fn fly(&mut self, job: &Job<'_>, index: u64, slot: &mut Slot) {

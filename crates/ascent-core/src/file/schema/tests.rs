@@ -9,7 +9,8 @@ use toml::{Table, Value};
 
 /// The leaf keys of raw.rs's serde types, as paths from `RawFile`: a field
 /// whose type names another `Raw…` struct is a table (`[]` when a list of
-/// them), every other field a key.
+/// them), a field whose type is a law's table (`law_table.rs`) holds that
+/// table's keys, every other field a key.
 fn raw_keys() -> BTreeSet<String> {
     let text = include_str!("../raw.rs");
     let mut structs: Vec<(String, Vec<(String, String)>)> = Vec::new();
@@ -40,7 +41,15 @@ fn walk(structs: &[(String, Vec<(String, String)>)], name: &str, prefix: &str, o
                 walk(structs, c, &format!("{prefix}{field}{list}."), out);
             }
             None => {
-                out.insert(format!("{prefix}{field}"));
+                let law = ty
+                    .split(|c: char| !c.is_alphanumeric() && c != '_')
+                    .find_map(super::super::law_table::fields_of_type);
+                match law {
+                    Some(keys) => out.extend(keys.iter().map(|k| format!("{prefix}{field}.{k}"))),
+                    None => {
+                        out.insert(format!("{prefix}{field}"));
+                    }
+                }
             }
         }
     }
