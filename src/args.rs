@@ -142,7 +142,7 @@ pub struct UpperArgs {
     /// Vacuum-phase guidance: `seed` (cut-off on apoapsis, coast,
     /// circularise) or `closed-loop` (to the target apsides and inclination
     /// in one burn). Default: the file's `[mission.upper]`, else seed.
-    #[arg(long, value_parser = ["seed", "closed-loop"], value_name = "MODE")]
+    #[arg(long, value_parser = ascent_core::mission::Upper::ALL, value_name = "MODE")]
     pub upper: Option<String>,
 
     /// Closed loop: altitude at which it takes over, e.g. 40km (default: the

@@ -9,7 +9,7 @@ use crate::input::Loaded;
 use crate::message::{bad, bad_flag, echo};
 use anyhow::Result;
 use ascent_core::body::PRESETS;
-use ascent_core::mission::{ClosedLoop, Cutoff, Guidance, LaunchDirection, Mission, Target, Upper};
+use ascent_core::mission::{Cutoff, Guidance, LaunchDirection, Mission, Target, Upper};
 use clap::ValueEnum;
 
 /// The file's mission with the mission flags applied (not yet validated).
@@ -92,17 +92,16 @@ pub(super) fn mission_flags(a: &MissionArgs, loaded: &Loaded) -> Result<Mission>
 
 /// The vacuum-phase guidance flags applied to `m`.
 fn upper_flags(a: &UpperArgs, m: &mut Mission) -> Result<()> {
-    match a.upper.as_deref() {
-        Some("seed") => {
-            if a.engage_altitude.is_some() {
-                return bad("--engage-altitude needs --upper closed-loop");
-            }
-            m.targeting.upper = Upper::Seed;
+    // A mode by its registered name, with its defaults unless it is
+    // already flown.
+    if let Some(mode) = a.upper.as_deref().and_then(Upper::named) {
+        let engages = mode.law().keys().iter().any(|k| k.name == "engage_altitude_m");
+        if a.engage_altitude.is_some() && !engages {
+            return bad("--engage-altitude needs --upper closed-loop");
         }
-        Some(_) if !matches!(m.targeting.upper, Upper::ClosedLoop(_)) => {
-            m.targeting.upper = Upper::ClosedLoop(ClosedLoop::default());
+        if m.targeting.upper.law().mode() != mode.law().mode() {
+            m.targeting.upper = mode;
         }
-        _ => {}
     }
     if a.coast {
         match &mut m.targeting.upper {

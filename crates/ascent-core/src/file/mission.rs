@@ -270,7 +270,7 @@ fn build_target(ctx: &mut Ctx, t: Option<&RawTarget>) -> Result<Target, LoadErro
 fn build_upper(ctx: &mut Ctx, u: &RawUpper) -> Result<Upper, LoadError> {
     let place = "mission.upper";
     let mode = u.name.get_ref().as_str();
-    let Some(law) = Upper::registered().into_iter().find(|m| m.law().mode() == mode) else {
+    let Some(law) = Upper::named(mode) else {
         let mut e = ctx.at(
             Some(u.name.span()),
             format!("{place}: mode = \"{}\": must be {}", truncate(mode), one_of(&Upper::ALL)),

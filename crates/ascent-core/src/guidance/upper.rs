@@ -67,6 +67,11 @@ impl Upper {
         })
     }
 
+    /// The registered mode named `mode` with its defaults.
+    pub fn named(mode: &str) -> Option<Upper> {
+        Upper::registered().into_iter().find(|u| u.law().mode() == mode)
+    }
+
     /// The mode, to ask.
     pub fn law(&self) -> &dyn UpperLaw {
         match self {
