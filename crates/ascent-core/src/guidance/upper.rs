@@ -80,3 +80,45 @@ impl Upper {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn each() -> Vec<Upper> {
+        let mut v = Upper::registered();
+        v.push(Upper::ClosedLoop(ClosedLoop { engage_altitude_m: Some(40e3), cycle_s: 2.0, coast: true }));
+        v
+    }
+
+    #[test]
+    fn every_mode_is_registered_under_the_name_its_json_carries() {
+        let names: Vec<&str> = Upper::registered().iter().map(|u| u.law().mode()).collect();
+        assert_eq!(names, Upper::ALL);
+        for u in each() {
+            let json = serde_json::to_value(u).unwrap();
+            assert_eq!(json["mode"], u.law().mode());
+            assert_eq!(Upper::named(u.law().mode()).map(|n| n.law().mode()), Some(u.law().mode()));
+            u.law().validate().unwrap();
+        }
+        assert_eq!(serde_json::to_string(&Upper::Seed).unwrap(), r#"{"mode":"seed"}"#);
+        assert_eq!(
+            serde_json::to_string(&Upper::ClosedLoop(ClosedLoop::default())).unwrap(),
+            r#"{"mode":"closed-loop","engage_altitude_m":null,"cycle_s":1.0,"coast":false}"#
+        );
+    }
+
+    #[test]
+    fn every_file_key_and_parameter_is_declared() {
+        for u in each() {
+            let law = u.law();
+            let declared = |name: &str| law.keys().iter().any(|k| k.name == name);
+            for (key, _) in law.file_keys().unwrap_or_default() {
+                assert!(declared(key), "{} writes {key} it does not read", law.mode());
+            }
+            for p in law.parameters() {
+                assert!(declared(&p.name), "{} has {} it does not read", law.mode(), p.name);
+            }
+        }
+    }
+}
