@@ -288,7 +288,8 @@ fn build_upper(ctx: &mut Ctx, u: &RawUpper) -> Result<Upper, LoadError> {
     strays.sort_by_key(|k| (flags_first(k), Vacuum::keys().iter().position(|o| o.name == k.0.name)));
     if let Some((key, _)) = strays.first() {
         let flag = key.kind == KeyKind::Flag;
-        let owner = Upper::registered().into_iter().find(|m| m.law().keys().contains(key)).unwrap_or(law);
+        let owns = |m: &Upper| m.law().keys().iter().any(|k| k.name == key.name);
+        let owner = Upper::registered().into_iter().find(owns).unwrap_or(law);
         let same_kind = |k: &&Key| (k.kind == KeyKind::Flag) == flag;
         let group: Vec<&Key> = owner.law().keys().iter().filter(same_kind).collect();
         let span = match group.iter().find_map(|k| u.get(k.name)) {
@@ -304,6 +305,7 @@ fn build_upper(ctx: &mut Ctx, u: &RawUpper) -> Result<Upper, LoadError> {
     match Upper::read(mode, &mut keys) {
         Some(Ok(upper)) => Ok(upper),
         Some(Err(e)) => Err(key_error(ctx, u, place, None, &e)),
+        // Not reached: `Upper::named` found the mode.
         None => Ok(law),
     }
 }
@@ -341,7 +343,7 @@ pub(super) fn build_guidance(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result
     let law = law.law();
     for key in Ascent::keys() {
         let Some(v) = g.get(key.name) else { continue };
-        if !law.keys().contains(key) {
+        if !law.keys().iter().any(|k| k.name == key.name) {
             return Err(
                 ctx.at(Some(v.span()), format!("{place}: {} does not apply to program = \"{program}\"", key.name))
             );
@@ -358,6 +360,7 @@ pub(super) fn build_guidance(ctx: &mut Ctx, sp: &Spanned<RawGuidance>) -> Result
     match Guidance::read(program, &mut keys) {
         Some(Ok(guidance)) => Ok(guidance),
         Some(Err(e)) => Err(key_error(ctx, g, place, Some(sp.span()), &e)),
+        // Not reached: `Guidance::named` found the program.
         None => Ok(Guidance::default()),
     }
 }

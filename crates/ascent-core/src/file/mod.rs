@@ -166,16 +166,22 @@ mod tests {
         use crate::guidance::Upper;
         let fields = law_table::fields_of_type("RawGuidance").unwrap();
         assert_eq!(fields[0], "program");
+        let mut kinds = std::collections::HashMap::new();
         for g in Guidance::registered() {
             for k in g.law().keys() {
                 assert_eq!(fields.iter().filter(|f| **f == k.name).count(), 1, "{}", k.name);
+                // The parser types a key's value by its declared kind: laws
+                // that share a key share its kind.
+                assert_eq!(*kinds.entry(k.name).or_insert(k.kind), k.kind, "{} has two kinds", k.name);
             }
         }
         let fields = law_table::fields_of_type("RawUpper").unwrap();
         assert_eq!(fields, ["mode", "engage_altitude_m", "cycle_s", "coast"]);
+        kinds.clear();
         for u in Upper::registered() {
             for k in u.law().keys() {
                 assert!(fields.contains(&k.name), "{}", k.name);
+                assert_eq!(*kinds.entry(k.name).or_insert(k.kind), k.kind, "{} has two kinds", k.name);
             }
         }
     }
