@@ -364,6 +364,9 @@ mod tests {
         let top = ours.as_object_mut().unwrap();
         assert_eq!(top.remove("margin_note").unwrap(), super::super::text::margin_note_text(b.margin_note).as_str());
         assert_eq!(top.remove("staging_note").unwrap(), serde_json::Value::Null);
+        let max_payload = top.get_mut("max_payload").unwrap().as_object_mut().unwrap();
+        let words = super::super::text::payload_note_text(b.max_payload.note);
+        assert_eq!(max_payload.remove("note").unwrap(), words.as_ref());
         for (part, words) in [
             ("drag", super::super::text::drag_note_text(b.required.as_ref().unwrap().drag.note)),
             ("rotation", super::super::text::rotation_note_text(b.required.as_ref().unwrap().rotation.note)),

@@ -80,7 +80,7 @@ pub use gravity::{Gravity, InverseSquare};
 // The mission: target, site, guidance and the numerical options.
 pub use guidance::law::{self, Law};
 pub use guidance::{exponential_pitch, interpolate, null_radial_pitch, CIRCULARISATION_MAX_PITCH_RAD, Q_LIMITER_GAIN};
-pub use guidance::{Exponential, GravityTurn, PitchTable, Steer, MAX_PITCH_TABLE_POINTS};
+pub use guidance::{Exponential, GravityTurn, PitchTable, Seed, Steer, UpperLaw, MAX_PITCH_TABLE_POINTS};
 pub use mission::MIN_SAMPLE_INTERVAL_S;
 pub use mission::{ClosedLoop, Cutoff, LaunchDirection, LaunchSite, Mission, MissionError, Options, Target};
 pub use mission::{Guidance, KickTrigger, TableAxis, Targeting, ThrottleLimits, Upper};

@@ -159,7 +159,7 @@ pub struct Estimate {
 #[serde(rename_all = "kebab-case")]
 pub enum EstimateNote {
     /// The budget ran and found none (its own note).
-    Budget(budget::PayloadNote),
+    Budget(#[serde(skip)] budget::PayloadNote),
     /// The budget could not be computed (its error, worded by its `Display`).
     Failed(#[serde(serialize_with = "display")] crate::estimate::EstimateError),
 }

@@ -18,13 +18,14 @@ pub struct MaxPayload {
     pub margin_m_s: Option<f64>,
     /// Lift-off mass with that payload, kg.
     pub lift_off_mass_kg: Option<f64>,
-    /// How it was found, or why there is none (the binary words it).
+    /// How it was found, or why there is none (the binary words it; not
+    /// serialised by the core, as the budget's other notes).
+    #[serde(skip)]
     pub note: PayloadNote,
 }
 
 /// How the largest payload was found, or why there is none.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PayloadNote {
     /// Bisection on the payload mass, recomputing the vehicle's Δv and the
     /// target's V_ch at every step.
