@@ -1,6 +1,6 @@
 //! The size rules of ARCHITECTURE.md, held against the code (issue 17): no
 //! non-test source file over 800 lines, no function over 100 lines, in the
-//! binary (`src/`) and the core (`crates/ascent-core/src/`).
+//! binary (`src/`), the core (`crates/ascent-core/src/`) and the Python bindings (`python/src/`).
 //!
 //! A function's length runs from the line of its `fn` to the line of its
 //! closing brace. Test code is left out: files named `tests.rs` or under a
@@ -186,7 +186,7 @@ fn the_scanner_measures_what_it_should() {
 fn no_source_file_over_800_lines_and_no_function_over_100() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files = Vec::new();
-    for dir in ["src", "crates/ascent-core/src"] {
+    for dir in ["src", "crates/ascent-core/src", "python/src"] {
         sources(&root.join(dir), &mut files);
     }
     assert!(files.len() > 50, "the scan found the sources ({} files)", files.len());
