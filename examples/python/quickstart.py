@@ -14,7 +14,7 @@ import ascent
 # %% [markdown]
 # ## Load a vehicle
 # `ascent.load()` is the embedded Z-MAP kit (vehicles/zmap.toml);
-# `ascent.load("vehicles/saturn_v.toml")` a file, `ascent.loads(text)` a string.
+# `ascent.load("vehicles/saturn-v.toml")` a file, `ascent.loads(text)` a string.
 
 # %%
 zmap = ascent.load()
