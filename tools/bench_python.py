@@ -43,7 +43,7 @@ def main():
 
     def loop():
         for tau in taus:
-            ascent.simulate(zmap.with_values([(FIELD, tau)]), sample_interval_s=None).final_orbit.apoapsis_altitude_m
+            ascent.simulate(zmap.with_values({FIELD: tau}), sample_interval_s=None).final_orbit.apoapsis_altitude_m
 
     # The loop is one thread whatever --threads says.
     looped = best(loop, a.repeat)

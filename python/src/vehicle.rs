@@ -47,9 +47,15 @@ impl Vehicle {
         Ok(path.get(v, m))
     }
 
-    /// A copy with the fields of `values` (key path → value in its key's
-    /// unit) set as a sweep sets them. Checked when flown, as a sweep's are.
-    fn with_values(&self, values: Vec<(String, f64)>) -> PyResult<Vehicle> {
+    /// A copy with the fields of `values` (a dict, or pairs, of key path →
+    /// value in its key's unit) set as a sweep sets them. Checked when
+    /// flown, as a sweep's are.
+    fn with_values(&self, values: &Bound<'_, PyAny>) -> PyResult<Vehicle> {
+        let values: Vec<(String, f64)> = if values.hasattr("items")? {
+            values.call_method0("items")?.try_iter()?.map(|pair| pair?.extract()).collect::<PyResult<_>>()?
+        } else {
+            values.extract()?
+        };
         let mut out = self.clone();
         for (field, value) in values {
             let path = FieldPath::resolve(&field, &out.file.vehicle, &out.file.mission).map_err(crate::refused)?;

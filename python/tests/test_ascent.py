@@ -135,7 +135,7 @@ def test_a_bad_option_is_an_ascent_error():
 
 def test_with_values_sets_a_field_as_a_sweep_does():
     v = ascent.load()
-    w = v.with_values([("mission.guidance.tau_s", 160.0)])
+    w = v.with_values({"mission.guidance.tau_s": 160.0})
     assert v.get("mission.guidance.tau_s") == 170.0 and w.get("mission.guidance.tau_s") == 160.0
     row = ascent.sweep(v, {"mission.guidance.tau_s": (160.0, 160.0, 1)}, **FAST)
     assert ascent.simulate(w, **FAST).final_orbit.apoapsis_altitude_m == row["apoapsis_m"][0]
@@ -223,3 +223,8 @@ def test_a_bad_dispersions_file_is_a_load_error():
     with pytest.raises(ascent.LoadError) as info:
         ascent.montecarlo(None, '[[dispersion]]\nfield = "mission.nope"\nkind = "uniform"\nmin = 0\nmax = 1\n', n=1)
     assert info.value.file == "<string>" and info.value.line is not None
+
+
+def test_with_values_takes_pairs_too():
+    v = ascent.load().with_values([("mission.guidance.tau_s", 150.0), ("payload.mass_kg", 1000.0)])
+    assert v.get("mission.guidance.tau_s") == 150.0 and v.get("payload.mass_kg") == 1000.0
