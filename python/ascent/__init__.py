@@ -98,13 +98,24 @@ class Flight:
     ``telemetry`` (column → NumPy array, the CSV's columns). The summary's
     top-level fields are attributes too (``flight.outcome``)."""
 
-    def __init__(self, summary: Record, telemetry: Dict[str, np.ndarray]):
-        self.summary = summary
+    def __init__(self, summary: Union[str, Record], telemetry: Dict[str, np.ndarray]):
+        # The document is parsed when first read: parsing is most of a
+        # simulate call's cost over the flight itself (BENCHMARKS.md).
+        self._summary = summary
         self.telemetry = telemetry
 
+    @property
+    def summary(self) -> Record:
+        """The binary's ``simulate --json`` document (without ``outcome_description``)."""
+        if isinstance(self._summary, str):
+            self._summary = _parse(self._summary)
+        return self._summary
+
     def __getattr__(self, name: str) -> Any:
-        summary = self.__dict__.get("summary")
-        if summary is not None and name in summary:
+        if name.startswith("_"):
+            raise AttributeError(name)
+        summary = self.summary
+        if name in summary:
             return summary[name]
         raise AttributeError(name)
 
@@ -201,7 +212,7 @@ def simulate(vehicle: Union[Vehicle, PathLike, None] = None, **solver: Any) -> F
     ``rtol``, ``step_s`` (rk4), ``max_step_s``, ``max_time_s``,
     ``sample_interval_s`` (None: events only)."""
     doc, columns = _ascent.simulate(_vehicle(vehicle), _solver(**solver))
-    return Flight(_parse(doc), _columns(columns))
+    return Flight(doc, _columns(columns))
 
 
 def budget(
@@ -226,7 +237,7 @@ def tune(
     tuned one) and the tuned flight (``flight.tuning``: how it was tuned)."""
     search = _search(tolerance_m, max_flights, reject_dynamic_pressure_pa, reject_acceleration_g)
     tuned, doc, columns = _ascent.tune(_vehicle(vehicle), search, _solver(**solver))
-    return tuned, Flight(_parse(doc), _columns(columns))
+    return tuned, Flight(doc, _columns(columns))
 
 
 def payload(
