@@ -364,6 +364,8 @@ mod tests {
         let top = ours.as_object_mut().unwrap();
         assert_eq!(top.remove("margin_note").unwrap(), super::super::text::margin_note_text(b.margin_note).as_str());
         assert_eq!(top.remove("staging_note").unwrap(), serde_json::Value::Null);
+        let note = top["max_payload"].as_object_mut().unwrap().remove("note").unwrap();
+        assert_eq!(note, super::super::text::payload_note_text(b.max_payload.note).as_ref());
         for (part, words) in [
             ("drag", super::super::text::drag_note_text(b.required.as_ref().unwrap().drag.note)),
             ("rotation", super::super::text::rotation_note_text(b.required.as_ref().unwrap().rotation.note)),
@@ -372,7 +374,8 @@ mod tests {
         }
         // Field for field the core's budget, nothing missing, nothing added.
         // (Both through text: serde_json's parse of a float may differ from the value in its last digit.)
-        let core: serde_json::Value = serde_json::from_str(&serde_json::to_string(&b).unwrap()).unwrap();
+        let mut core: serde_json::Value = serde_json::from_str(&serde_json::to_string(&b).unwrap()).unwrap();
+        core["max_payload"].as_object_mut().unwrap().remove("note");
         assert_eq!(ours, core);
     }
 }
