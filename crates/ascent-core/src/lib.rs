@@ -37,6 +37,7 @@ pub mod gravity;
 pub mod guidance;
 pub mod integrate;
 pub mod mission;
+pub mod optimize;
 pub mod orbit;
 pub mod roots;
 pub mod staging;

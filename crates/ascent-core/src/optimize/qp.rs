@@ -1,0 +1,191 @@
+//! The SQP's quadratic subproblem, in its elastic (Sℓ1QP) form so that it
+//! always has a solution, even where the linearised constraints and the
+//! bounds contradict each other:
+//!
+//! min ½ dᵀBd + gᵀd + ρ·Σ(pᵢ + qᵢ)
+//! subject to  J d + c = p − q,  p, q ≥ 0,  lo ≤ d ≤ hi
+//!
+//! (Fletcher's ℓ1 SQP; Nocedal & Wright, Numerical Optimization, 2nd ed.,
+//! §18.5). Solved by the `clarabel` interior-point solver. Matrices are dense
+//! and row-major: the problems here have tens of variables.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT, ZeroConeT,
+};
+
+/// One subproblem.
+pub(super) struct Subproblem<'a> {
+    /// The Hessian approximation, n × n, row-major, symmetric positive definite.
+    pub b: &'a [f64],
+    /// The objective's gradient, n.
+    pub g: &'a [f64],
+    /// The constraints' Jacobian, m × n, row-major.
+    pub jac: &'a [f64],
+    /// The constraints' values, m.
+    pub c: &'a [f64],
+    /// Lower bounds of the step, n.
+    pub lo: &'a [f64],
+    /// Upper bounds of the step, n.
+    pub hi: &'a [f64],
+    /// The ℓ1 penalty on the constraints' violation after the step.
+    pub penalty: f64,
+}
+
+/// The subproblem's solution.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Step {
+    /// The step, n.
+    pub d: Vec<f64>,
+    /// The equality constraints' multipliers, m (L = f + λᵀc).
+    pub lambda: Vec<f64>,
+}
+
+/// Columns of a sparse matrix, built column by column.
+struct Columns {
+    colptr: Vec<usize>,
+    rowval: Vec<usize>,
+    nzval: Vec<f64>,
+}
+
+impl Columns {
+    fn new() -> Columns {
+        Columns { colptr: vec![0], rowval: Vec::new(), nzval: Vec::new() }
+    }
+
+    fn push(&mut self, row: usize, value: f64) {
+        if value != 0.0 {
+            self.rowval.push(row);
+            self.nzval.push(value);
+        }
+    }
+
+    fn end_column(&mut self) {
+        self.colptr.push(self.rowval.len());
+    }
+
+    fn build(self, rows: usize) -> CscMatrix<f64> {
+        let cols = self.colptr.len() - 1;
+        CscMatrix::new(rows, cols, self.colptr, self.rowval, self.nzval)
+    }
+}
+
+/// Solve the subproblem; `None` when clarabel finds no solution (or the
+/// input is not finite).
+pub(super) fn solve(sp: &Subproblem) -> Option<Step> {
+    let n = sp.g.len();
+    let m = sp.c.len();
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    let sizes_ok = sp.b.len() == n * n && sp.jac.len() == m * n && sp.lo.len() == n && sp.hi.len() == n;
+    if !sizes_ok || ![sp.b, sp.g, sp.jac, sp.c].iter().all(|v| finite(v)) || !sp.penalty.is_finite() {
+        return None;
+    }
+    if sp.lo.iter().zip(sp.hi).any(|(l, h)| l.is_nan() || h.is_nan() || l > h) {
+        return None;
+    }
+    let nv = n + 2 * m;
+    // P: the upper triangle of blockdiag(B, 0, 0).
+    let mut p = Columns::new();
+    for j in 0..nv {
+        if j < n {
+            for i in 0..=j {
+                p.push(i, 0.5 * (sp.b[i * n + j] + sp.b[j * n + i]));
+            }
+        }
+        p.end_column();
+    }
+    let p = p.build(nv);
+    let mut q = sp.g.to_vec();
+    q.extend(std::iter::repeat_n(sp.penalty, 2 * m));
+    // Rows: m equalities, p ≥ 0 (m), q ≥ 0 (m), d ≤ hi (n), −d ≤ −lo (n).
+    let rows = 3 * m + 2 * n;
+    let mut a = Columns::new();
+    for j in 0..n {
+        for i in 0..m {
+            a.push(i, sp.jac[i * n + j]);
+        }
+        a.push(3 * m + j, 1.0);
+        a.push(3 * m + n + j, -1.0);
+        a.end_column();
+    }
+    for i in 0..m {
+        a.push(i, -1.0);
+        a.push(m + i, -1.0);
+        a.end_column();
+    }
+    for i in 0..m {
+        a.push(i, 1.0);
+        a.push(2 * m + i, -1.0);
+        a.end_column();
+    }
+    let a = a.build(rows);
+    // A finite stand-in for an infinite bound.
+    let big = 1e20;
+    let mut bvec: Vec<f64> = sp.c.iter().map(|c| -c).collect();
+    bvec.extend(std::iter::repeat_n(0.0, 2 * m));
+    bvec.extend(sp.hi.iter().map(|h| h.min(big)));
+    bvec.extend(sp.lo.iter().map(|l| (-l).min(big)));
+    let cones: Vec<SupportedConeT<f64>> = if m > 0 {
+        vec![ZeroConeT(m), NonnegativeConeT(2 * m + 2 * n)]
+    } else {
+        vec![NonnegativeConeT(2 * n)]
+    };
+    let settings = DefaultSettingsBuilder::default().verbose(false).max_iter(200).build().ok()?;
+    let mut solver = DefaultSolver::new(&p, &q, &a, &bvec, &cones, settings).ok()?;
+    solver.solve();
+    let sol = &solver.solution;
+    if !matches!(sol.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+        return None;
+    }
+    let d: Vec<f64> = sol.x[..n].to_vec();
+    let lambda: Vec<f64> = sol.z[..m].to_vec();
+    (finite(&d) && finite(&lambda)).then_some(Step { d, lambda })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounded_quadratic_with_an_equality() {
+        // min ½(d0² + d1²) − d0 − 2 d1, d0 + d1 = 1 (c = −1), d ≤ 0.8.
+        // Unbounded optimum of the equality: d = (0, 1) → d1 at its bound 0.8, d0 = 0.2.
+        let b = [1.0, 0.0, 0.0, 1.0];
+        let sp = Subproblem {
+            b: &b,
+            g: &[-1.0, -2.0],
+            jac: &[1.0, 1.0],
+            c: &[-1.0],
+            lo: &[-10.0, -10.0],
+            hi: &[0.8, 0.8],
+            penalty: 1e3,
+        };
+        let s = solve(&sp).unwrap();
+        assert!((s.d[0] - 0.2).abs() < 1e-6 && (s.d[1] - 0.8).abs() < 1e-6, "{:?}", s.d);
+        // Stationarity in d0 (not at a bound): d0 − 1 + λ = 0.
+        assert!((s.d[0] - 1.0 + s.lambda[0]).abs() < 1e-6, "{:?}", s.lambda);
+    }
+
+    #[test]
+    fn contradictory_linearisation_is_answered_elastically() {
+        // d0 = 5 asked, d0 ≤ 1 allowed: the step goes to the bound.
+        let sp = Subproblem {
+            b: &[1.0],
+            g: &[0.0],
+            jac: &[1.0],
+            c: &[-5.0],
+            lo: &[-1.0],
+            hi: &[1.0],
+            penalty: 10.0,
+        };
+        let s = solve(&sp).unwrap();
+        assert!((s.d[0] - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn non_finite_input_is_refused() {
+        let sp =
+            Subproblem { b: &[f64::NAN], g: &[0.0], jac: &[], c: &[], lo: &[-1.0], hi: &[1.0], penalty: 1.0 };
+        assert!(solve(&sp).is_none());
+    }
+}

@@ -1,0 +1,344 @@
+//! A small dense SQP for equality constraints and bounds: the elastic QP
+//! subproblem (`qp.rs`), a damped BFGS approximation of the Lagrangian's
+//! Hessian (Powell's damping, Nocedal & Wright §18.3, procedure 18.2), the ℓ1
+//! merit function with a backtracking (Armijo) line search (§18.4, §18.5) and
+//! a box on each step (a trust region in the variables' own scale). Gradients
+//! by forward finite differences, their columns on worker threads: each
+//! column is the same computation whichever thread makes it, so the result
+//! does not depend on the thread count.
+
+use super::qp::{solve as solve_qp, Subproblem};
+
+/// A problem: minimise f(x) subject to c(x) = 0 and lower ≤ x ≤ upper.
+pub trait Nlp: Sync {
+    /// Why an evaluation failed.
+    type Error: Send;
+    /// Lower bounds, one per variable.
+    fn lower(&self) -> &[f64];
+    /// Upper bounds, one per variable.
+    fn upper(&self) -> &[f64];
+    /// The objective and the constraints at `x`.
+    fn evaluate(&self, x: &[f64]) -> Result<Point, Self::Error>;
+}
+
+/// The objective and the constraints at one point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Point {
+    /// f(x).
+    pub objective: f64,
+    /// c(x).
+    pub constraints: Vec<f64>,
+}
+
+/// Settings of the SQP.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SqpSettings {
+    /// Largest number of iterations.
+    pub max_iterations: usize,
+    /// Converged when every |cᵢ| is at most this…
+    pub constraint_tol: f64,
+    /// …and the QP step's largest component at most this.
+    pub step_tol: f64,
+    /// Forward-difference step, in the variables' units.
+    pub fd_step: f64,
+    /// The box on each step, at first, in the variables' units.
+    pub trust: f64,
+    /// Worker threads for the difference columns (1: none).
+    pub threads: usize,
+}
+
+impl Default for SqpSettings {
+    fn default() -> Self {
+        SqpSettings { max_iterations: 100, constraint_tol: 1e-9, step_tol: 1e-7, fd_step: 1e-7, trust: 1.0, threads: 2 }
+    }
+}
+
+/// How the iteration ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SqpEnd {
+    /// The constraints met and the step negligible.
+    Converged,
+    /// The iteration limit.
+    MaxIterations,
+    /// No step along the QP's direction decreased the merit function.
+    LineSearch,
+    /// The QP subproblem had no solution.
+    Subproblem,
+}
+
+/// The SQP's result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SqpResult {
+    /// The last accepted point.
+    pub x: Vec<f64>,
+    /// f and c there.
+    pub point: Point,
+    /// Iterations made.
+    pub iterations: usize,
+    /// Evaluations of the problem (line search and differences).
+    pub evaluations: usize,
+    /// Why it stopped.
+    pub end: SqpEnd,
+}
+
+/// The gradient (n) and Jacobian (m × n, row-major) at `x` by forward
+/// differences; a step that would leave the box is taken backwards.
+fn differences<P: Nlp>(p: &P, x: &[f64], at: &Point, s: &SqpSettings) -> Result<(Vec<f64>, Vec<f64>), P::Error> {
+    let n = x.len();
+    let m = at.constraints.len();
+    let column = |j: usize| -> Result<(f64, Vec<f64>), P::Error> {
+        let mut xp = x.to_vec();
+        let h = if x[j] + s.fd_step <= p.upper()[j] { s.fd_step } else { -s.fd_step };
+        xp[j] += h;
+        let q = p.evaluate(&xp)?;
+        let dc = q.constraints.iter().zip(&at.constraints).map(|(a, b)| (a - b) / h).collect();
+        Ok(((q.objective - at.objective) / h, dc))
+    };
+    let threads = s.threads.clamp(1, n.max(1));
+    let mut cols: Vec<Option<Result<(f64, Vec<f64>), P::Error>>> = (0..n).map(|_| None).collect();
+    if threads > 1 {
+        std::thread::scope(|scope| {
+            let mut handles = Vec::new();
+            for w in 1..threads {
+                let column = &column;
+                let b = std::thread::Builder::new();
+                let work = move || (w..n).step_by(threads).map(|j| (j, column(j))).collect::<Vec<_>>();
+                if let Ok(h) = b.spawn_scoped(scope, work) {
+                    handles.push(h);
+                }
+            }
+            for j in (0..n).step_by(threads) {
+                cols[j] = Some(column(j));
+            }
+            for h in handles {
+                if let Ok(done) = h.join() {
+                    for (j, r) in done {
+                        cols[j] = Some(r);
+                    }
+                }
+            }
+        });
+    }
+    let mut g = vec![0.0; n];
+    let mut jac = vec![0.0; m * n];
+    for (j, c) in cols.into_iter().enumerate() {
+        // A column no worker made (a thread that could not start) is made here.
+        let (gj, dc) = match c {
+            Some(r) => r?,
+            None => column(j)?,
+        };
+        g[j] = gj;
+        for i in 0..m.min(dc.len()) {
+            jac[i * n + j] = dc[i];
+        }
+    }
+    Ok((g, jac))
+}
+
+fn l1(v: &[f64]) -> f64 {
+    v.iter().map(|x| x.abs()).sum()
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |a, x| a.max(x.abs()))
+}
+
+/// Powell's damped BFGS update of `b` (n × n) with the step `s` and the
+/// change of the Lagrangian's gradient `y`.
+fn bfgs(b: &mut [f64], s: &[f64], y: &[f64]) {
+    let n = s.len();
+    let bs: Vec<f64> = (0..n).map(|i| (0..n).map(|j| b[i * n + j] * s[j]).sum()).collect();
+    let sbs: f64 = s.iter().zip(&bs).map(|(a, b)| a * b).sum();
+    let sy: f64 = s.iter().zip(y).map(|(a, b)| a * b).sum();
+    if sbs <= 1e-300 || !sbs.is_finite() || !sy.is_finite() {
+        return;
+    }
+    let theta = if sy >= 0.2 * sbs { 1.0 } else { 0.8 * sbs / (sbs - sy) };
+    let r: Vec<f64> = y.iter().zip(&bs).map(|(y, bs)| theta * y + (1.0 - theta) * bs).collect();
+    let sr: f64 = s.iter().zip(&r).map(|(a, b)| a * b).sum();
+    if sr <= 1e-300 {
+        return;
+    }
+    for i in 0..n {
+        for j in 0..n {
+            b[i * n + j] += r[i] * r[j] / sr - bs[i] * bs[j] / sbs;
+        }
+    }
+}
+
+/// The state of the iteration at an accepted point.
+struct Iterate {
+    x: Vec<f64>,
+    point: Point,
+    g: Vec<f64>,
+    jac: Vec<f64>,
+}
+
+/// Minimise `problem` from `x0` (moved into the bounds first).
+pub fn minimise<P: Nlp>(problem: &P, x0: &[f64], s: &SqpSettings) -> Result<SqpResult, P::Error> {
+    let (lo, hi) = (problem.lower(), problem.upper());
+    let n = x0.len();
+    let x: Vec<f64> = (0..n).map(|i| x0[i].max(lo[i]).min(hi[i])).collect();
+    let point = problem.evaluate(&x)?;
+    let (g, jac) = differences(problem, &x, &point, s)?;
+    let mut evaluations = 1 + n;
+    let mut it = Iterate { x, point, g, jac };
+    let mut b: Vec<f64> = (0..n * n).map(|k| if k % (n + 1) == 0 { 1.0 } else { 0.0 }).collect();
+    let mut mu = 0.0f64;
+    let mut trust = s.trust;
+    let mut end = SqpEnd::MaxIterations;
+    let mut iterations = 0;
+    while iterations < s.max_iterations {
+        iterations += 1;
+        let c = &it.point.constraints;
+        let dlo: Vec<f64> = (0..n).map(|i| (lo[i] - it.x[i]).max(-trust)).collect();
+        let dhi: Vec<f64> = (0..n).map(|i| (hi[i] - it.x[i]).min(trust)).collect();
+        let penalty = 1e3 * (1.0 + max_abs(&it.g)).max(10.0 * mu);
+        let sp = Subproblem { b: &b, g: &it.g, jac: &it.jac, c, lo: &dlo, hi: &dhi, penalty };
+        let Some(step) = solve_qp(&sp) else {
+            end = SqpEnd::Subproblem;
+            break;
+        };
+        if max_abs(c) <= s.constraint_tol && max_abs(&step.d) <= s.step_tol {
+            end = SqpEnd::Converged;
+            break;
+        }
+        mu = mu.max(1.1 * max_abs(&step.lambda) + 1e-6);
+        let Some((xt, pt, evals)) = line_search(problem, &it, &step.d, mu, s) else {
+            // Start the curvature afresh with a smaller box; give up when
+            // that box is already tiny.
+            evaluations += 20;
+            if trust < 1e-6 * s.trust {
+                end = SqpEnd::LineSearch;
+                break;
+            }
+            trust *= 0.1;
+            b.iter_mut().enumerate().for_each(|(k, v)| *v = if k % (n + 1) == 0 { 1.0 } else { 0.0 });
+            continue;
+        };
+        evaluations += evals;
+        let (gt, jt) = differences(problem, &xt, &pt, s)?;
+        evaluations += n;
+        let m = pt.constraints.len();
+        let sv: Vec<f64> = xt.iter().zip(&it.x).map(|(a, b)| a - b).collect();
+        let y: Vec<f64> = (0..n)
+            .map(|j| gt[j] - it.g[j] + (0..m).map(|i| (jt[i * n + j] - it.jac[i * n + j]) * step.lambda[i]).sum::<f64>())
+            .collect();
+        bfgs(&mut b, &sv, &y);
+        // A full step accepted: the box may grow back.
+        if max_abs(&sv) >= 0.99 * trust {
+            trust = (2.0 * trust).min(s.trust);
+        }
+        it = Iterate { x: xt, point: pt, g: gt, jac: jt };
+    }
+    Ok(SqpResult { x: it.x, point: it.point, iterations, evaluations, end })
+}
+
+/// Backtrack along `d` from the iterate until the ℓ1 merit f + μ‖c‖₁
+/// decreases enough (Armijo); `None` when no step of the 20 tried does. A
+/// point the problem cannot evaluate counts as no decrease.
+fn line_search<P: Nlp>(p: &P, it: &Iterate, d: &[f64], mu: f64, s: &SqpSettings) -> Option<(Vec<f64>, Point, usize)> {
+    let (lo, hi) = (p.lower(), p.upper());
+    let n = d.len();
+    let c = &it.point.constraints;
+    let m = c.len();
+    let lin: Vec<f64> = (0..m).map(|i| c[i] + (0..n).map(|j| it.jac[i * n + j] * d[j]).sum::<f64>()).collect();
+    let slope = it.g.iter().zip(d).map(|(g, d)| g * d).sum::<f64>() - mu * (l1(c) - l1(&lin));
+    let phi0 = it.point.objective + mu * l1(c);
+    let mut alpha = 1.0;
+    for k in 1..=20 {
+        let xt: Vec<f64> = (0..n).map(|i| (it.x[i] + alpha * d[i]).max(lo[i]).min(hi[i])).collect();
+        if let Ok(pt) = p.evaluate(&xt) {
+            let phi = pt.objective + mu * l1(&pt.constraints);
+            if phi.is_finite() && phi <= phi0 + 1e-4 * alpha * slope.min(0.0) {
+                return Some((xt, pt, k));
+            }
+        }
+        alpha *= 0.5;
+    }
+    let _ = s;
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Hock–Schittkowski problem 6: min (1 − x0)², 10(x1 − x0²) = 0, from
+    /// (−1.2, 1); optimum (1, 1), f = 0.
+    struct Hs6;
+    impl Nlp for Hs6 {
+        type Error = ();
+        fn lower(&self) -> &[f64] {
+            &[-10.0, -10.0]
+        }
+        fn upper(&self) -> &[f64] {
+            &[10.0, 10.0]
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Point, ()> {
+            Ok(Point { objective: (1.0 - x[0]).powi(2), constraints: vec![10.0 * (x[1] - x[0] * x[0])] })
+        }
+    }
+
+    /// A constrained quadratic with an active bound: min Σ(xi − 2)²,
+    /// x0 + x1 + x2 = 3, x2 ≤ 0.5: optimum (1.25, 1.25, 0.5).
+    struct Quadratic;
+    impl Nlp for Quadratic {
+        type Error = ();
+        fn lower(&self) -> &[f64] {
+            &[-5.0, -5.0, -5.0]
+        }
+        fn upper(&self) -> &[f64] {
+            &[5.0, 5.0, 0.5]
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Point, ()> {
+            let f = x.iter().map(|v| (v - 2.0).powi(2)).sum();
+            Ok(Point { objective: f, constraints: vec![x.iter().sum::<f64>() - 3.0] })
+        }
+    }
+
+    /// HS071: min x0 x3 (x0 + x1 + x2) + x2, Σx² = 40 (its inequality
+    /// x0x1x2x3 ≥ 25 is active at the optimum, here an equality), 1 ≤ x ≤ 5;
+    /// optimum f = 17.0140173.
+    struct Hs71;
+    impl Nlp for Hs71 {
+        type Error = ();
+        fn lower(&self) -> &[f64] {
+            &[1.0; 4]
+        }
+        fn upper(&self) -> &[f64] {
+            &[5.0; 4]
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Point, ()> {
+            let f = x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2];
+            let c = vec![x.iter().map(|v| v * v).sum::<f64>() - 40.0, x[0] * x[1] * x[2] * x[3] - 25.0];
+            Ok(Point { objective: f, constraints: c })
+        }
+    }
+
+    #[test]
+    fn hs6_from_its_standard_start() {
+        let r = minimise(&Hs6, &[-1.2, 1.0], &SqpSettings::default()).unwrap();
+        assert_eq!(r.end, SqpEnd::Converged);
+        assert!((r.x[0] - 1.0).abs() < 1e-5 && (r.x[1] - 1.0).abs() < 1e-5, "{:?}", r.x);
+    }
+
+    #[test]
+    fn quadratic_with_an_active_bound() {
+        let r = minimise(&Quadratic, &[0.0, 0.0, 0.0], &SqpSettings::default()).unwrap();
+        assert_eq!(r.end, SqpEnd::Converged);
+        for (x, want) in r.x.iter().zip([1.25, 1.25, 0.5]) {
+            assert!((x - want).abs() < 1e-6, "{:?}", r.x);
+        }
+    }
+
+    #[test]
+    fn hs71_and_the_thread_count_does_not_matter() {
+        let one = SqpSettings { threads: 1, ..Default::default() };
+        let a = minimise(&Hs71, &[1.0, 5.0, 5.0, 1.0], &one).unwrap();
+        let b = minimise(&Hs71, &[1.0, 5.0, 5.0, 1.0], &SqpSettings { threads: 3, ..one }).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a.end, SqpEnd::Converged);
+        assert!((a.point.objective - 17.0140173).abs() < 1e-5, "{}", a.point.objective);
+    }
+}
