@@ -114,6 +114,17 @@ pub enum Upper {
     /// Closed-loop guidance to the target apsides and inclination in one
     /// burn over every remaining stage (`guidance/peg.rs`).
     ClosedLoop(ClosedLoop),
+    /// The open-loop program flies every stage; the engines are cut at a
+    /// given time after lift-off and the flight ends there (or earlier, when
+    /// the propellant runs out): the optimiser's cut-off (`optimize/`).
+    Timed(Timed),
+}
+
+/// Settings of the timed cut-off.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Timed {
+    /// Cut-off time after lift-off, s.
+    pub cutoff_s: f64,
 }
 
 /// Settings of the closed-loop upper-stage guidance.
@@ -410,6 +421,10 @@ impl Mission {
             positive("upper.cycle_s", c.cycle_s)?;
             check(c.cycle_s <= 100.0, "upper.cycle_s", c.cycle_s, "must be at most 100 s")?;
             check(c.cycle_s >= 0.01, "upper.cycle_s", c.cycle_s, "must be at least 0.01 s")?;
+        }
+        if let Upper::Timed(t) = self.targeting.upper {
+            positive("upper.cutoff_s", t.cutoff_s)?;
+            check(t.cutoff_s < 1e7, "upper.cutoff_s", t.cutoff_s, "must be below 1e7 s")?;
         }
         self.launch_azimuth()?;
         Ok(())

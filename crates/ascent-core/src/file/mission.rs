@@ -13,7 +13,7 @@ use crate::mission::MAX_PITCH_TABLE_POINTS;
 use crate::mission::{
     ClosedLoop, Cutoff, Guidance, KickTrigger, LaunchDirection, LaunchSite, Mission, TableAxis, Target,
 };
-use crate::mission::{Targeting, ThrottleLimits, Upper};
+use crate::mission::{Targeting, ThrottleLimits, Timed, Upper};
 use std::ops::Range;
 use toml::Spanned;
 
@@ -281,9 +281,16 @@ fn build_upper(ctx: &mut Ctx, u: &RawUpper) -> Result<Upper, LoadError> {
                     "mission.upper: engage_altitude_m and cycle_s belong to mode = \"closed-loop\"".into(),
                 ));
             }
+            if let Some(x) = &u.cutoff_s {
+                return Err(ctx.at(Some(x.span()), "mission.upper: cutoff_s belongs to mode = \"timed\"".into()));
+            }
             Upper::Seed
         }
+        "timed" => build_timed(ctx, u)?,
         "closed-loop" => {
+            if let Some(x) = &u.cutoff_s {
+                return Err(ctx.at(Some(x.span()), "mission.upper: cutoff_s belongs to mode = \"timed\"".into()));
+            }
             let mut c = ClosedLoop::default();
             if let Some(h) = &u.engage_altitude_m {
                 ctx.note("mission.upper.engage_altitude_m".into(), "engage_altitude_m", h);
@@ -307,6 +314,21 @@ fn build_upper(ctx: &mut Ctx, u: &RawUpper) -> Result<Upper, LoadError> {
         }
     };
     Ok(upper)
+}
+
+/// `[mission.upper] mode = "timed"`: the cut-off time, required.
+fn build_timed(ctx: &mut Ctx, u: &RawUpper) -> Result<Upper, LoadError> {
+    if u.coast.is_some() || u.engage_altitude_m.is_some() || u.cycle_s.is_some() {
+        return Err(ctx.at(
+            Some(u.mode.span()),
+            "mission.upper: coast, engage_altitude_m and cycle_s belong to mode = \"closed-loop\"".into(),
+        ));
+    }
+    let Some(t) = &u.cutoff_s else {
+        return Err(ctx.at(Some(u.mode.span()), "mission.upper: mode = \"timed\" needs cutoff_s".into()));
+    };
+    ctx.note("mission.upper.cutoff_s".into(), "cutoff_s", t);
+    Ok(Upper::Timed(Timed { cutoff_s: *t.get_ref() }))
 }
 
 /// A launch direction by name: `northerly` or `southerly`.

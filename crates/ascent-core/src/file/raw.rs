@@ -115,6 +115,7 @@ pub(super) struct RawUpper {
     pub(super) engage_altitude_m: Option<Spanned<f64>>,
     pub(super) cycle_s: Option<Spanned<f64>>,
     pub(super) coast: Option<bool>,
+    pub(super) cutoff_s: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]

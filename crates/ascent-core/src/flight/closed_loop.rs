@@ -30,7 +30,7 @@ impl Sequencer<'_> {
     pub(super) fn closed_loop(&self) -> Option<crate::mission::ClosedLoop> {
         match self.mission.targeting.upper {
             Upper::ClosedLoop(c) => Some(c),
-            Upper::Seed => None,
+            Upper::Seed | Upper::Timed(_) => None,
         }
     }
 

@@ -10,7 +10,7 @@ use super::sequencer::Sequencer;
 use crate::dynamics::{position, EventKind, Segment};
 use crate::environment::Environment;
 use crate::guidance::law::{Cue, Moment, Watch};
-use crate::mission::Cutoff;
+use crate::mission::{Cutoff, Upper};
 
 /// Push an event function onto `seg` and its tag onto `tags`.
 fn push(seg: &mut Segment, tags: &mut Vec<Tag>, k: EventKind, tag: Tag) {
@@ -96,14 +96,11 @@ impl Sequencer<'_> {
     /// engagement and the guidance program's own.
     fn arm_ascent(&self, seg: &mut Segment, tags: &mut Vec<Tag>) {
         let r_target_apo = self.body.radius_m + self.mission.target.apoapsis_altitude_m;
-        match self.mission.cutoff {
-            Cutoff::Keplerian => push(seg, tags, EventKind::ApoapsisReaches { radius_m: r_target_apo }, Tag::Cutoff),
-            Cutoff::FlatField => push(
-                seg,
-                tags,
-                EventKind::FlatFieldApoapsisReaches { altitude_m: self.mission.target.apoapsis_altitude_m },
-                Tag::Cutoff,
-            ),
+        if let Upper::Timed(t) = self.mission.targeting.upper {
+            // The engines burn to the given time (or run dry), whatever the apoapsis.
+            push(seg, tags, EventKind::Time(t.cutoff_s + self.t_liftoff), Tag::TimedCutoff);
+        } else {
+            self.arm_apoapsis_cutoff(seg, tags, r_target_apo);
         }
         push(seg, tags, EventKind::AltitudeDown(GROUND_M), Tag::Impact);
         if let Some(h) = self.engage_altitude() {
@@ -127,6 +124,19 @@ impl Sequencer<'_> {
                 Cue::TableBreak => Tag::TableBreak,
             };
             push(seg, tags, kind, tag);
+        }
+    }
+
+    /// The seed's cut-off on the apoapsis reaching the target.
+    fn arm_apoapsis_cutoff(&self, seg: &mut Segment, tags: &mut Vec<Tag>, r_target_apo: f64) {
+        match self.mission.cutoff {
+            Cutoff::Keplerian => push(seg, tags, EventKind::ApoapsisReaches { radius_m: r_target_apo }, Tag::Cutoff),
+            Cutoff::FlatField => push(
+                seg,
+                tags,
+                EventKind::FlatFieldApoapsisReaches { altitude_m: self.mission.target.apoapsis_altitude_m },
+                Tag::Cutoff,
+            ),
         }
     }
 

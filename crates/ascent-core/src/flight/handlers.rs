@@ -51,6 +51,13 @@ impl Sequencer<'_> {
             Tag::Engage => self.engage(),
             Tag::GuidanceCycle => self.guidance_cycle(),
             Tag::GuidedCutoff => self.guided_cutoff(),
+            Tag::TimedCutoff => {
+                self.rebase();
+                self.engines_on = false;
+                self.phase = Phase::Done;
+                self.record(EventName::CutOff, None);
+                self.outcome = Some(self.classify(false));
+            }
             Tag::Apex => self.record(EventName::Apex, None),
             Tag::MaxQ => {
                 let d = seg.derive(self.t, &self.y);

@@ -176,6 +176,8 @@ pub(super) enum Tag {
     GuidanceCycle,
     /// The closed loop's cut-off: the target energy reached.
     GuidedCutoff,
+    /// The timed cut-off (`Upper::Timed`): the flight ends there.
+    TimedCutoff,
 }
 
 #[cfg(test)]

@@ -4,12 +4,179 @@
 //! `flight::simulate_with` (the same integrator and events as `simulate`);
 //! an SQP over a clarabel QP finds the most mass in the target orbit.
 //!
+//! Why direct shooting over the flight rather than collocation: the
+//! optimum is then a flight of the product's own sequencer (staging, events,
+//! the same integrator), so `simulate` flies the written table into the same
+//! orbit by construction; the price is a flight per finite-difference
+//! column, a few tens of flights per iteration, over two threads.
+//!
+//! The initial guess needs no hand-made input: `studies::tune` with the
+//! closed-loop upper stage (the vehicle's own program family tuned for the
+//! apsides, PEG above the atmosphere) flown once, its pitch sampled at the
+//! knots and its cut-off time taken.
+//!
 //! | file | holds |
 //! |---|---|
+//! | `mod.rs` | [`optimize`]: the initial guess, the solve, the optimal flight ([`Optimum`]) |
+//! | `problem.rs` | the nonlinear program over the flight ([`Ascent`]) |
 //! | `qp.rs` | the SQP's elastic QP subproblem, solved by clarabel |
 //! | `sqp.rs` | the SQP: damped BFGS, ℓ1 merit and line search, parallel finite differences ([`Nlp`], [`minimise`]) |
 
+mod problem;
 mod qp;
 mod sqp;
 
+pub use problem::{Ascent, EvalError, MIN_PITCH_RAD, TIME_SCALE_S};
 pub use sqp::{minimise, Nlp, Point, SqpEnd, SqpResult, SqpSettings};
+
+use crate::flight::{self, EventName, Flight, FlightError};
+use crate::guidance::interpolate;
+use crate::mission::{ClosedLoop, Mission, Options, Upper};
+use crate::studies::tune::{self, TuneError, TuneOptions};
+use crate::vehicle::Vehicle;
+use thiserror::Error;
+
+/// Settings of [`optimize`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OptimizeOptions {
+    /// The vertical rise after lift-off, s (pitch 90°, not optimised); 0:
+    /// none, the pitch at lift-off is free (Betts' Delta III).
+    pub vertical_rise_s: f64,
+    /// Pitch knots between the rise and the last stage's ignition.
+    pub knots_before: usize,
+    /// Pitch knots over the last stage's burn.
+    pub knots_last: usize,
+    /// Relative tolerance of every flight (tight, so that the finite
+    /// differences see little integration noise).
+    pub rtol: f64,
+    /// The SQP's settings.
+    pub sqp: SqpSettings,
+}
+
+impl Default for OptimizeOptions {
+    fn default() -> Self {
+        OptimizeOptions {
+            vertical_rise_s: 5.0,
+            knots_before: 12,
+            knots_last: 8,
+            rtol: 1e-10,
+            sqp: SqpSettings { max_iterations: 60, constraint_tol: 1e-8, step_tol: 1e-6, fd_step: 3e-4, trust: 0.3, threads: 2 },
+        }
+    }
+}
+
+/// Why no optimum could be computed.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum OptimizeError {
+    /// The vehicle or mission was refused, or a flight failed.
+    #[error(transparent)]
+    Flight(#[from] FlightError),
+    /// The initial guess's tune failed.
+    #[error(transparent)]
+    Tune(#[from] TuneError),
+    /// The initial guess never lit the last stage.
+    #[error("the initial guess never ignites the last stage")]
+    LastStageNotLit,
+    /// A flight's final state has no orbit elements.
+    #[error("a flight ended with no orbit elements")]
+    NoElements,
+}
+
+impl From<EvalError> for OptimizeError {
+    fn from(e: EvalError) -> Self {
+        match e {
+            EvalError::Flight(f) => OptimizeError::Flight(f),
+            EvalError::NoElements => OptimizeError::NoElements,
+        }
+    }
+}
+
+/// The optimum found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Optimum {
+    /// The optimal mission: the pitch table and the timed cut-off.
+    pub mission: Mission,
+    /// Its flight, with the options' telemetry.
+    pub flight: Flight,
+    /// The constraints there (relative periapsis, relative energy, inclination rad).
+    pub constraints: Vec<f64>,
+    /// The SQP's end, iterations and evaluations.
+    pub sqp: SqpResult,
+    /// The initial guess's final mass, kg, and whether its tune reached the target.
+    pub initial_mass_kg: f64,
+    /// Flights flown by the initial guess's tune.
+    pub tune_flights: usize,
+    /// The optimum meets the constraints within the tolerance.
+    pub reached: bool,
+}
+
+/// The initial guess: the tuned closed-loop flight, its pitch samples (time
+/// after lift-off, rad), its lift-off and last-stage ignition times, s.
+struct Guess {
+    samples: Vec<(f64, f64)>,
+    last_ignition_s: f64,
+    cutoff_s: f64,
+    mass_kg: f64,
+    flights: usize,
+}
+
+fn initial_guess(vehicle: &Vehicle, mission: &Mission) -> Result<Guess, OptimizeError> {
+    let mut m = mission.clone();
+    if !matches!(m.targeting.upper, Upper::ClosedLoop(_)) {
+        m.targeting.upper = Upper::ClosedLoop(ClosedLoop::default());
+    }
+    let tuned = tune::tune(vehicle, &m, &TuneOptions::default())?;
+    let f = flight::simulate(vehicle, &tuned.mission, &Options::default())?;
+    let t0 = f.events.iter().find(|e| e.name == EventName::LiftOff).map_or(0.0, |e| e.t_s);
+    let last = f.stages.last().and_then(|s| s.ignition_t_s).ok_or(OptimizeError::LastStageNotLit)?;
+    let samples = f.samples.iter().map(|s| (s.t_s - t0, s.pitch_deg.to_radians())).collect::<Vec<_>>();
+    let mut clean: Vec<(f64, f64)> = Vec::with_capacity(samples.len());
+    for s in samples {
+        // The table interpolation wants increasing times: events share a time with a sample.
+        if clean.last().is_none_or(|p| s.0 > p.0) && s.1.is_finite() {
+            clean.push(s);
+        }
+    }
+    Ok(Guess {
+        samples: clean,
+        last_ignition_s: last - t0,
+        cutoff_s: f.end_t_s - t0,
+        mass_kg: f.end_mass_kg,
+        flights: tuned.flights_flown,
+    })
+}
+
+/// The most mass in the mission's target orbit (periapsis, apoapsis and,
+/// when given, the inclination) by a pitch table over every phase and the
+/// last stage's cut-off time.
+pub fn optimize(vehicle: &Vehicle, mission: &Mission, settings: &OptimizeOptions) -> Result<Optimum, OptimizeError> {
+    vehicle.validate().map_err(FlightError::from)?;
+    mission.validate().map_err(FlightError::from)?;
+    let guess = initial_guess(vehicle, mission)?;
+    let options = Options { rtol: settings.rtol, sample_interval_s: None, ..Options::default() };
+    let burn_s = vehicle.stages.last().map_or(1.0, |s| s.burn_time());
+    let rise_s = settings.vertical_rise_s.clamp(0.0, (0.5 * guess.last_ignition_s).max(0.0));
+    let grid = (rise_s, guess.last_ignition_s, settings.knots_before.max(1), settings.knots_last.max(1));
+    let problem = Ascent::new(vehicle, mission, options, grid, burn_s);
+    let cutoff_s = guess.cutoff_s.max(guess.last_ignition_s + 1.0);
+    let mut x0: Vec<f64> = problem
+        .knot_times(cutoff_s)
+        .iter()
+        .map(|&t| interpolate(&guess.samples, t).clamp(MIN_PITCH_RAD, std::f64::consts::FRAC_PI_2))
+        .collect();
+    x0.push(cutoff_s / TIME_SCALE_S);
+    let sqp = minimise(&problem, &x0, &settings.sqp)?;
+    let m = problem.mission_for(&sqp.x);
+    let flight = flight::simulate(vehicle, &m, &Options { rtol: settings.rtol, ..Options::default() })?;
+    let point = problem.measure(&flight)?;
+    let reached = point.constraints.iter().all(|c| c.abs() <= 1e3 * settings.sqp.constraint_tol);
+    Ok(Optimum {
+        mission: m,
+        flight,
+        constraints: point.constraints,
+        sqp,
+        initial_mass_kg: guess.mass_kg,
+        tune_flights: guess.flights,
+        reached,
+    })
+}
