@@ -43,6 +43,8 @@ pub enum Command {
     Tune(TuneArgs),
     /// The largest payload the tuned ascent still puts into the target orbit, beside the budget's estimate.
     Payload(PayloadArgs),
+    /// The optimal ascent: the most mass in the target orbit by a pitch table over every phase and the cut-off time, `-o optimal.toml`.
+    Optimize(OptimizeArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
     Completions {
         /// The shell.
@@ -59,6 +61,7 @@ pub fn command() -> clap::Command {
     Cli::command()
         .mut_subcommand("tune", |c| c.mut_arg("output", |a| a.help(TUNE_OUTPUT_HELP).value_name("FILE")))
         .mut_subcommand("payload", |c| c.mut_arg("output", |a| a.help(PAYLOAD_OUTPUT_HELP).value_name("FILE")))
+        .mut_subcommand("optimize", |c| c.mut_arg("output", |a| a.help(OPTIMIZE_OUTPUT_HELP).value_name("FILE")))
         .mut_subcommand("sweep", |c| c.mut_arg("json", |a| a.help(SWEEP_JSON_HELP)))
         .mut_subcommand("montecarlo", |c| c.mut_arg("json", |a| a.help(MONTECARLO_JSON_HELP)))
 }
@@ -307,6 +310,34 @@ pub struct SearchArgs {
     #[command(flatten)]
     pub work: WorkArgs,
 }
+
+/// Options of `ascent optimize`: the flight flags of `simulate` (its `-o`
+/// is the optimal vehicle file here) and the optimiser's own.
+#[derive(Debug, Clone, Args)]
+pub struct OptimizeArgs {
+    #[command(flatten)]
+    pub flight: FlightArgs,
+
+    /// The vertical rise after lift-off, e.g. 5s (0s: none, the pitch at lift-off is free).
+    #[arg(long, value_parser = units::parse_duration_or_seconds, default_value = "5s", value_name = "TIME", allow_hyphen_values = true)]
+    pub vertical_rise: f64,
+
+    /// Pitch knots between the vertical rise and the last stage's ignition.
+    #[arg(long, default_value_t = 12, value_name = "N")]
+    pub knots: usize,
+
+    /// Pitch knots over the last stage's burn.
+    #[arg(long, default_value_t = 8, value_name = "N")]
+    pub knots_last: usize,
+
+    /// Largest number of SQP iterations.
+    #[arg(long, default_value_t = 100, value_name = "N")]
+    pub max_iterations: usize,
+}
+
+/// Help of `-o` for `ascent optimize`.
+pub const OPTIMIZE_OUTPUT_HELP: &str =
+    "Write the optimal vehicle file here: the input with [mission] set to the optimal pitch table and timed cut-off ('-' for stdout; the summary then goes to stderr)";
 
 /// Help of `-o` for `ascent tune` (the flag is `simulate`'s, whose help speaks of telemetry).
 pub const TUNE_OUTPUT_HELP: &str =

@@ -6,6 +6,7 @@
 
 mod budget;
 mod montecarlo;
+mod optimize;
 mod payload;
 mod simulate;
 mod sweep;
@@ -23,15 +24,17 @@ pub fn run(resolved: &Resolved) -> Result<()> {
         Resolved::MonteCarlo(r) => montecarlo::run(r),
         Resolved::Tune(r) => tune::run(r),
         Resolved::Payload(r) => payload::run(r),
+        Resolved::Optimize(r) => optimize::run(r),
     }
 }
 
 #[cfg(test)]
 mod tests {
     /// Each command's source, by name.
-    const SOURCES: [(&str, &str); 6] = [
+    const SOURCES: [(&str, &str); 7] = [
         ("budget", include_str!("budget.rs")),
         ("montecarlo", include_str!("montecarlo.rs")),
+        ("optimize", include_str!("optimize.rs")),
         ("payload", include_str!("payload.rs")),
         ("simulate", include_str!("simulate.rs")),
         ("sweep", include_str!("sweep.rs")),

@@ -162,6 +162,10 @@ pub fn tuned(
             }
             m.insert("upper", inline(&upper));
         }
+        Upper::Timed(t) => {
+            let upper: Vec<(&str, Value)> = vec![("mode", "timed".into()), ("cutoff_s", t.cutoff_s.into())];
+            m.insert("upper", inline(&upper));
+        }
     }
     m.insert("guidance", guidance(mission));
     let t = &mission.throttle;

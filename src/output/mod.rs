@@ -96,6 +96,8 @@ pub struct Role {
 
 /// `-o` of `simulate`, `sweep` and `montecarlo`.
 pub const CSV: Role = Role { flag: "--output", shown: "-o", what: "CSV" };
+/// `-o` of `optimize`.
+pub const OPTIMAL_VEHICLE: Role = Role { flag: "--output", shown: "-o", what: "optimal vehicle file" };
 /// `-o` of `tune` and `payload`.
 pub const TUNED_VEHICLE: Role = Role { flag: "--output", shown: "-o", what: "tuned vehicle file" };
 /// `--plot`.

@@ -107,13 +107,13 @@ fn upper_flags(a: &UpperArgs, m: &mut Mission) -> Result<()> {
     if a.coast {
         match &mut m.targeting.upper {
             Upper::ClosedLoop(c) => c.coast = true,
-            Upper::Seed => return bad("--coast needs --upper closed-loop"),
+            Upper::Seed | Upper::Timed(_) => return bad("--coast needs --upper closed-loop"),
         }
     }
     if let Some(h) = a.engage_altitude {
         match &mut m.targeting.upper {
             Upper::ClosedLoop(c) => c.engage_altitude_m = Some(h),
-            Upper::Seed => return bad("--engage-altitude needs --upper closed-loop"),
+            Upper::Seed | Upper::Timed(_) => return bad("--engage-altitude needs --upper closed-loop"),
         }
     }
     Ok(())

@@ -18,11 +18,11 @@ mod plan;
 
 use mission::{flight_flags, mission_flags};
 pub use plan::{json_errors, Plan};
-use plan::{plan, Formats, BUDGET, MONTECARLO, PAYLOAD, SIMULATE, SWEEP, TUNE};
+use plan::{plan, Formats, BUDGET, MONTECARLO, OPTIMIZE, PAYLOAD, SIMULATE, SWEEP, TUNE};
 
 use crate::args::{
-    BudgetArgs, CampaignArgs, Command, FlightArgs, Integrator, MissionArgs, MonteCarloArgs, PayloadArgs, SearchArgs,
-    Shard, SweepArgs, WorkArgs,
+    BudgetArgs, CampaignArgs, Command, FlightArgs, Integrator, MissionArgs, MonteCarloArgs, OptimizeArgs, PayloadArgs,
+    SearchArgs, Shard, SweepArgs, WorkArgs,
 };
 use crate::input::{self, Loaded, DISPERSIONS_FILE};
 use crate::message::{bad, bad_flag, cut_in, echo, BadInput};
@@ -30,6 +30,7 @@ use anyhow::Result;
 use ascent_core::estimate::budget::BudgetOptions;
 use ascent_core::integrate::Method;
 use ascent_core::mission::{Mission, MissionError, Options};
+use ascent_core::optimize::OptimizeOptions;
 use ascent_core::studies::batch::{self, load_dispersions, Axis, FieldPath, Grid, MonteCarlo, Variants};
 use ascent_core::studies::payload::PayloadOptions;
 use ascent_core::studies::tune::TuneOptions;
@@ -49,6 +50,16 @@ pub enum Resolved {
     Tune(Search<TuneOptions>),
     /// `ascent payload`.
     Payload(Search<PayloadOptions>),
+    /// `ascent optimize`.
+    Optimize(Optimizing),
+}
+
+/// `ascent optimize`: the flight optimised and the optimiser's settings.
+pub struct Optimizing {
+    /// The flight optimised (its mission's target).
+    pub flying: Flying,
+    /// The optimiser's settings.
+    pub options: OptimizeOptions,
 }
 
 /// The loaded vehicle, the mission as flown and the output plan.
@@ -181,6 +192,7 @@ pub fn resolve(command: &Command) -> Result<Option<Resolved>> {
         Command::Montecarlo(a) => Resolved::MonteCarlo(montecarlo(a)?),
         Command::Tune(a) => Resolved::Tune(tune(&a.flight, &a.search, None)?),
         Command::Payload(a) => Resolved::Payload(payload(a, None)?),
+        Command::Optimize(a) => Resolved::Optimize(optimizing(a, None)?),
         Command::Completions { .. } | Command::Man => return Ok(None),
     }))
 }
@@ -201,6 +213,7 @@ pub fn check(command: &Command, embedded: &Loaded) -> Result<()> {
         }
         Command::Tune(a) => tune(&a.flight, &a.search, Some(&given)).map(drop),
         Command::Payload(a) => payload(a, Some(&given)).map(drop),
+        Command::Optimize(a) => optimizing(a, Some(&given)).map(drop),
         Command::Completions { .. } | Command::Man => Ok(()),
     }
 }
@@ -300,6 +313,27 @@ fn tune(a: &FlightArgs, s: &SearchArgs, source: Source<'_>) -> Result<Search<Tun
         search_option_error(&e)?;
     }
     Ok(Search { flying, options, work: s.work })
+}
+
+fn optimizing(a: &OptimizeArgs, source: Source<'_>) -> Result<Optimizing> {
+    let flying = flying(&a.flight, &OPTIMIZE, source)?;
+    if !(0.0..=600.0).contains(&a.vertical_rise) {
+        let r = a.vertical_rise;
+        return bad_flag("--vertical-rise", r, format!("--vertical-rise {r} s: must be within 0 to 600 s"));
+    }
+    for (flag, n) in [("--knots", a.knots), ("--knots-last", a.knots_last)] {
+        if !(1..=200).contains(&n) {
+            return bad_flag(flag, n, format!("{flag} {n}: must be within 1 to 200"));
+        }
+    }
+    let mut options = OptimizeOptions {
+        vertical_rise_s: a.vertical_rise,
+        knots_before: a.knots,
+        knots_last: a.knots_last,
+        ..Default::default()
+    };
+    options.sqp.max_iterations = a.max_iterations.clamp(1, 10_000);
+    Ok(Optimizing { flying, options })
 }
 
 fn payload(a: &PayloadArgs, source: Source<'_>) -> Result<Search<PayloadOptions>> {

@@ -56,6 +56,7 @@ pub(super) const SIMULATE: Formats = Formats { command: "simulate", default: For
 pub(super) const BUDGET: Formats = Formats { command: "budget", default: FormatArg::Text, csv: false };
 pub(super) const TUNE: Formats = Formats { command: "tune", default: FormatArg::Text, csv: false };
 pub(super) const PAYLOAD: Formats = Formats { command: "payload", default: FormatArg::Text, csv: false };
+pub(super) const OPTIMIZE: Formats = Formats { command: "optimize", default: FormatArg::Text, csv: false };
 pub(super) const SWEEP: Formats = Formats { command: "sweep", default: FormatArg::Csv, csv: true };
 pub(super) const MONTECARLO: Formats = Formats { command: "montecarlo", default: FormatArg::Text, csv: true };
 
@@ -76,6 +77,7 @@ pub fn json_errors(command: &Command) -> bool {
         Command::Montecarlo(a) => &a.campaign.mission,
         Command::Tune(a) => &a.flight.mission,
         Command::Payload(a) => &a.flight.mission,
+        Command::Optimize(a) => &a.flight.mission,
         Command::Completions { .. } | Command::Man => return false,
     };
     m.json || m.format == Some(FormatArg::Json)

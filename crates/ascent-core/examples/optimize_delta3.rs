@@ -9,12 +9,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t = Instant::now();
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
     let mut s = optimize::OptimizeOptions::default();
-    if let Some(v) = env("KB") { s.knots_before = v as usize; }
-    if let Some(v) = env("KL") { s.knots_last = v as usize; }
-    if let Some(v) = env("IT") { s.sqp.max_iterations = v as usize; }
-    if let Some(v) = env("RISE") { s.vertical_rise_s = v; }
-    if let Some(v) = env("FD") { s.sqp.fd_step = v; }
-    if let Some(v) = env("TR") { s.sqp.trust = v; }
+    if let Some(v) = env("KB") {
+        s.knots_before = v as usize;
+    }
+    if let Some(v) = env("KL") {
+        s.knots_last = v as usize;
+    }
+    if let Some(v) = env("IT") {
+        s.sqp.max_iterations = v as usize;
+    }
+    if let Some(v) = env("RISE") {
+        s.vertical_rise_s = v;
+    }
+    if let Some(v) = env("FD") {
+        s.sqp.fd_step = v;
+    }
+    if let Some(v) = env("TR") {
+        s.sqp.trust = v;
+    }
     let o = optimize::optimize(&f.vehicle, &f.mission, &s)?;
     println!(
         "final mass {:.3} kg (guess {:.1} kg, {} tune flights), {:?} after {} iterations, {} evaluations, {:.2} s; constraints {:?}",

@@ -60,7 +60,14 @@ impl Default for OptimizeOptions {
             knots_before: 12,
             knots_last: 8,
             rtol: 1e-10,
-            sqp: SqpSettings { max_iterations: 60, constraint_tol: 1e-8, step_tol: 1e-6, fd_step: 3e-4, trust: 0.3, threads: 2 },
+            sqp: SqpSettings {
+                max_iterations: 60,
+                constraint_tol: 1e-8,
+                step_tol: 1e-6,
+                fd_step: 3e-4,
+                trust: 0.3,
+                threads: 2,
+            },
         }
     }
 }

@@ -148,7 +148,8 @@ impl<'a> Ascent<'a> {
         // inclination) fixes; pitch moves the inclination only through the
         // rotating air's drag (1e-5 rad per rad), and constraining it
         // drives the multipliers and the merit's penalty without bound.
-        let constraints = vec![(el.periapsis_radius_m - rp_t) / rp_t, (el.specific_energy_j_kg - energy_t) / energy_t.abs()];
+        let constraints =
+            vec![(el.periapsis_radius_m - rp_t) / rp_t, (el.specific_energy_j_kg - energy_t) / energy_t.abs()];
         Ok(Point { objective: -f.end_mass_kg / self.mass_scale_kg, constraints })
     }
 }

@@ -125,11 +125,8 @@ pub(super) fn solve(sp: &Subproblem) -> Option<Step> {
     bvec.extend(std::iter::repeat_n(0.0, 2 * m));
     bvec.extend(sp.hi.iter().map(|h| h.min(big)));
     bvec.extend(sp.lo.iter().map(|l| (-l).min(big)));
-    let cones: Vec<SupportedConeT<f64>> = if m > 0 {
-        vec![ZeroConeT(m), NonnegativeConeT(2 * m + 2 * n)]
-    } else {
-        vec![NonnegativeConeT(2 * n)]
-    };
+    let cones: Vec<SupportedConeT<f64>> =
+        if m > 0 { vec![ZeroConeT(m), NonnegativeConeT(2 * m + 2 * n)] } else { vec![NonnegativeConeT(2 * n)] };
     let settings = DefaultSettingsBuilder::default().verbose(false).max_iter(200).build().ok()?;
     let mut solver = DefaultSolver::new(&p, &q, &a, &bvec, &cones, settings).ok()?;
     solver.solve();
@@ -169,23 +166,14 @@ mod tests {
     #[test]
     fn contradictory_linearisation_is_answered_elastically() {
         // d0 = 5 asked, d0 ≤ 1 allowed: the step goes to the bound.
-        let sp = Subproblem {
-            b: &[1.0],
-            g: &[0.0],
-            jac: &[1.0],
-            c: &[-5.0],
-            lo: &[-1.0],
-            hi: &[1.0],
-            penalty: 10.0,
-        };
+        let sp = Subproblem { b: &[1.0], g: &[0.0], jac: &[1.0], c: &[-5.0], lo: &[-1.0], hi: &[1.0], penalty: 10.0 };
         let s = solve(&sp).unwrap();
         assert!((s.d[0] - 1.0).abs() < 1e-6);
     }
 
     #[test]
     fn non_finite_input_is_refused() {
-        let sp =
-            Subproblem { b: &[f64::NAN], g: &[0.0], jac: &[], c: &[], lo: &[-1.0], hi: &[1.0], penalty: 1.0 };
+        let sp = Subproblem { b: &[f64::NAN], g: &[0.0], jac: &[], c: &[], lo: &[-1.0], hi: &[1.0], penalty: 1.0 };
         assert!(solve(&sp).is_none());
     }
 }

@@ -222,7 +222,9 @@ pub fn minimise<P: Nlp>(problem: &P, x0: &[f64], s: &SqpSettings) -> Result<SqpR
         let m = pt.constraints.len();
         let sv: Vec<f64> = xt.iter().zip(&it.x).map(|(a, b)| a - b).collect();
         let y: Vec<f64> = (0..n)
-            .map(|j| gt[j] - it.g[j] + (0..m).map(|i| (jt[i * n + j] - it.jac[i * n + j]) * step.lambda[i]).sum::<f64>())
+            .map(|j| {
+                gt[j] - it.g[j] + (0..m).map(|i| (jt[i * n + j] - it.jac[i * n + j]) * step.lambda[i]).sum::<f64>()
+            })
             .collect();
         bfgs(&mut b, &sv, &y);
         // A full step accepted: the box may grow back.

@@ -1,0 +1,81 @@
+//! `ascent optimize`: the optimal ascent (`ascent_core::optimize`), printed
+//! as `simulate` prints a flight plus the optimisation, and the optimal
+//! vehicle file with `-o`. Exit 0 only when the target is reached.
+
+use crate::export::{optimum, text, vehicle_file};
+use crate::fly::{self, Outputs};
+use crate::message::bad;
+use crate::output;
+use crate::resolve::Optimizing;
+use anyhow::{Context, Result};
+use ascent_core::flight::{self, FlightError, Sample};
+use ascent_core::optimize::{self, OptimizeError};
+use ascent_core::studies::tune::TuneError;
+use std::io::Write;
+use std::ops::ControlFlow;
+use std::time::Instant;
+
+/// Run `ascent optimize`.
+pub fn run(r: &Optimizing) -> Result<()> {
+    let f = &r.flying;
+    let (loaded, mission) = (&f.setup.loaded, &f.setup.mission);
+    let vehicle = &loaded.file.vehicle;
+    let Outputs { file: out, mut plot } = fly::open_outputs(f, mission, output::OPTIMAL_VEHICLE)?;
+    let start = Instant::now();
+    let o = match optimize::optimize(vehicle, mission, &r.options) {
+        Ok(o) => o,
+        Err(
+            OptimizeError::Flight(FlightError::Mission(e))
+            | OptimizeError::Tune(TuneError::Flight(FlightError::Mission(e))),
+        ) => return bad(format!("{}: mission: {e}", loaded.source)),
+        Err(
+            OptimizeError::Flight(FlightError::Vehicle(e))
+            | OptimizeError::Tune(TuneError::Flight(FlightError::Vehicle(e))),
+        ) => return bad(format!("{}: {e}", loaded.source)),
+        Err(e) => return Err(anyhow::Error::new(e).context("optimisation failed")),
+    };
+    let seconds = start.elapsed().as_secs_f64();
+    // The optimum again, as `simulate` flies it (the command's solver
+    // settings, telemetry sampled for the summary).
+    let mut highlights = text::Highlights::default();
+    let mut sink = |s: &Sample| {
+        highlights.observe(s);
+        if let Some(p) = plot.as_mut() {
+            p.observe(s);
+        }
+        ControlFlow::Continue(())
+    };
+    let flight = flight::simulate_with(vehicle, &o.mission, &f.solver.sampled, &mut sink)
+        .context("simulation of the optimal flight failed")?;
+    if let Some(p) = plot {
+        p.finish(&flight)?;
+    }
+    let mut summary = fly::summary(f, &o.mission, &flight, &highlights, false, None)?;
+    if f.setup.plan.summary == Some(crate::export::report::Style::Json) {
+        // The flight's JSON document with the optimisation beside its fields.
+        let mut doc: serde_json::Value = serde_json::from_str(&summary)?;
+        if let Some(map) = doc.as_object_mut() {
+            map.insert("optimization".into(), optimum::json(&o));
+        }
+        summary = serde_json::to_string_pretty(&doc)? + "\n";
+    } else {
+        summary.push_str(&optimum::text(&o, seconds));
+    }
+    if let Some(mut w) = out {
+        let shown = w.path().display().to_string();
+        let header = format!(
+            "Optimised by `ascent optimize` ({} flights, final mass {:.1} kg): [mission] flies the optimal pitch table and cut-off with `ascent simulate`.",
+            o.sqp.evaluations, o.flight.end_mass_kg
+        );
+        let text = vehicle_file::tuned(&loaded.text, &o.mission, &f.body_name, f.payload_kg, &header)
+            .with_context(|| format!("cannot edit {} into an optimal vehicle file", loaded.source))?;
+        w.write_all(text.as_bytes()).with_context(|| format!("cannot write {shown}"))?;
+        w.commit()?;
+    }
+    fly::print_summary(&summary, &f.setup.plan)?;
+    if o.reached {
+        Ok(())
+    } else {
+        Err(anyhow::anyhow!("target not reached: the optimiser ended with the constraints unmet"))
+    }
+}
