@@ -13,7 +13,6 @@ use ascent_core::optimize::{self, OptimizeError};
 use ascent_core::studies::tune::TuneError;
 use std::io::Write;
 use std::ops::ControlFlow;
-use std::time::Instant;
 
 /// Run `ascent optimize`.
 pub fn run(r: &Optimizing) -> Result<()> {
@@ -21,7 +20,6 @@ pub fn run(r: &Optimizing) -> Result<()> {
     let (loaded, mission) = (&f.setup.loaded, &f.setup.mission);
     let vehicle = &loaded.file.vehicle;
     let Outputs { file: out, mut plot } = fly::open_outputs(f, mission, output::OPTIMAL_VEHICLE)?;
-    let start = Instant::now();
     let o = match optimize::optimize(vehicle, mission, &r.options) {
         Ok(o) => o,
         Err(
@@ -34,7 +32,6 @@ pub fn run(r: &Optimizing) -> Result<()> {
         ) => return bad(format!("{}: {e}", loaded.source)),
         Err(e) => return Err(anyhow::Error::new(e).context("optimisation failed")),
     };
-    let seconds = start.elapsed().as_secs_f64();
     // The optimum again, as `simulate` flies it (the command's solver
     // settings, telemetry sampled for the summary).
     let mut highlights = text::Highlights::default();
@@ -59,7 +56,7 @@ pub fn run(r: &Optimizing) -> Result<()> {
         }
         summary = serde_json::to_string_pretty(&doc)? + "\n";
     } else {
-        summary.push_str(&optimum::text(&o, seconds));
+        summary.push_str(&optimum::text(&o));
     }
     if let Some(mut w) = out {
         let shown = w.path().display().to_string();

@@ -27,7 +27,7 @@ fn end_key(e: SqpEnd) -> &'static str {
 }
 
 /// The text section.
-pub fn text(o: &Optimum, seconds: f64) -> String {
+pub fn text(o: &Optimum) -> String {
     let mut t = String::new();
     let _ = writeln!(t, "\nOptimisation (direct shooting, SQP)");
     let _ = writeln!(
@@ -37,12 +37,11 @@ pub fn text(o: &Optimum, seconds: f64) -> String {
     );
     let _ = writeln!(
         t,
-        "  {}: {} iterations, {} flights (+ {} for the initial guess's tune), {:.2} s",
+        "  {}: {} iterations, {} flights (+ {} for the initial guess's tune)",
         end_words(o.sqp.end),
         o.sqp.iterations,
         o.sqp.evaluations,
-        o.tune_flights,
-        seconds
+        o.tune_flights
     );
     if let [rp, energy, ..] = o.constraints.as_slice() {
         let _ = writeln!(t, "  constraints: periapsis {rp:+.2e}, energy {energy:+.2e} (relative)");

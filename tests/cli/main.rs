@@ -8,6 +8,7 @@ mod events;
 mod format;
 mod guidance;
 mod montecarlo;
+mod optimize;
 mod outputs;
 mod payload;
 mod plot;

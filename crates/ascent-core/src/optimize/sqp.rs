@@ -188,6 +188,8 @@ pub fn minimise<P: Nlp>(problem: &P, x0: &[f64], s: &SqpSettings) -> Result<SqpR
     let mut trust = s.trust;
     let mut end = SqpEnd::MaxIterations;
     let mut iterations = 0;
+    // The curvature was just reset (after a failed subproblem).
+    let mut fresh = false;
     while iterations < s.max_iterations {
         iterations += 1;
         let c = &it.point.constraints;
@@ -196,9 +198,18 @@ pub fn minimise<P: Nlp>(problem: &P, x0: &[f64], s: &SqpSettings) -> Result<SqpR
         let penalty = 1e3 * (1.0 + max_abs(&it.g)).max(10.0 * mu);
         let sp = Subproblem { b: &b, g: &it.g, jac: &it.jac, c, lo: &dlo, hi: &dhi, penalty };
         let Some(step) = solve_qp(&sp) else {
-            end = SqpEnd::Subproblem;
-            break;
+            // An ill-conditioned curvature can defeat the interior point:
+            // once, start it afresh with a smaller box before giving up.
+            if fresh {
+                end = SqpEnd::Subproblem;
+                break;
+            }
+            fresh = true;
+            trust *= 0.5;
+            b.iter_mut().enumerate().for_each(|(k, v)| *v = if k % (n + 1) == 0 { 1.0 } else { 0.0 });
+            continue;
         };
+        fresh = false;
         if max_abs(c) <= s.constraint_tol && max_abs(&step.d) <= s.step_tol {
             end = SqpEnd::Converged;
             break;

@@ -1,0 +1,61 @@
+//! `ascent optimize` end to end on Betts' Delta III (vehicles/delta-iii-gto.toml,
+//! apsides and inclination): the published optimum's final mass within
+//! 0.1 %, the `-o` file that `simulate` flies into the same orbit with the
+//! same mass, byte-identical output run to run, bad flags.
+
+use crate::{ascent, repo};
+use serde_json::Value;
+
+/// Betts' published optimal final mass, kg (Practical Methods for Optimal
+/// Control, 2nd ed., SIAM 2010, the Delta III example).
+const BETTS_KG: f64 = 7529.712;
+
+fn delta3() -> String {
+    repo("vehicles/delta-iii-gto.toml").display().to_string()
+}
+
+#[test]
+fn delta_iii_reaches_betts_optimum_and_simulate_repeats_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let optimal = dir.path().join("optimal.toml");
+    let out =
+        ascent().args(["optimize", &delta3(), "--vertical-rise", "0s", "--json", "-o"]).arg(&optimal).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let o: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let opt = &o["optimization"];
+    assert_eq!(opt["reached"], true);
+    let mass = opt["final_mass_kg"].as_f64().unwrap();
+    assert!(mass >= 7522.0, "final mass {mass} kg against Betts' {BETTS_KG} kg");
+    // The written file, flown by simulate at its default tolerance.
+    let s = ascent().args(["simulate", "--json"]).arg(&optimal).output().unwrap();
+    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+    let s: Value = serde_json::from_slice(&s.stdout).unwrap();
+    let orbit = &s["final_orbit"];
+    let apo = orbit["apoapsis_altitude_m"].as_f64().unwrap();
+    let peri = orbit["periapsis_altitude_m"].as_f64().unwrap();
+    let inc = orbit["inclination_deg"].as_f64().unwrap();
+    assert!((apo - 35_786_116.112).abs() < 1000.0, "apoapsis {apo}");
+    assert!((peri - 179_873.888).abs() < 1000.0, "periapsis {peri}");
+    assert!((inc - 28.5).abs() < 0.05, "inclination {inc}");
+    let m = s["end_mass_kg"].as_f64().unwrap();
+    assert!((m - mass).abs() <= 1e-3 * mass, "simulate {m} kg, optimize {mass} kg");
+}
+
+#[test]
+fn optimize_output_is_byte_identical_run_to_run() {
+    let args = ["optimize", &delta3(), "--vertical-rise", "0s"];
+    let a = ascent().args(args).output().unwrap();
+    let b = ascent().args(args).output().unwrap();
+    assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
+    assert_eq!(a.stdout, b.stdout);
+    let text = String::from_utf8(a.stdout).unwrap();
+    assert!(text.contains("Optimisation (direct shooting, SQP)") && text.contains("target reached"), "{text}");
+}
+
+#[test]
+fn bad_optimizer_flags_exit_2() {
+    for (flag, value) in [("--knots", "0"), ("--knots-last", "1000"), ("--vertical-rise", "-1s")] {
+        let out = ascent().args(["optimize", &delta3(), flag, value]).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{flag} {value}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+}
