@@ -170,3 +170,47 @@ impl Nlp for Ascent<'_> {
         self.measure(&f)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::file;
+    use crate::flight::{EventName, Outcome};
+
+    #[test]
+    fn the_timed_cutoff_ends_the_flight_at_its_time() {
+        let z = file::load_str(file::ZMAP_TOML).unwrap();
+        let mut m = z.mission.clone();
+        m.targeting.upper = Upper::Timed(Timed { cutoff_s: 30.0 });
+        let f = flight::simulate(&z.vehicle, &m, &Options::default()).unwrap();
+        assert!((f.end_t_s - 30.0).abs() < 1e-9, "{}", f.end_t_s);
+        assert_eq!(f.events.last().map(|e| e.name), Some(EventName::CutOff));
+        assert_eq!(f.outcome, Outcome::Suborbital);
+        // No circularisation, no coast: the flight ends at the cut-off.
+        assert!(f.circularisation.is_none());
+    }
+
+    #[test]
+    fn the_timed_mode_loads_from_the_file_and_needs_its_time() {
+        let with = |upper: &str| file::ZMAP_TOML.replace("drag = false\n", &format!("drag = false\nupper = {upper}\n"));
+        let f = file::load_str(&with("{ mode = \"timed\", cutoff_s = 120.5 }")).unwrap();
+        assert_eq!(f.mission.targeting.upper, Upper::Timed(Timed { cutoff_s: 120.5 }));
+        let e = file::load_str(&with("{ mode = \"timed\" }")).unwrap_err().to_string();
+        assert!(e.contains("mode = \"timed\" needs cutoff_s"), "{e}");
+        let e = file::load_str(&with("{ mode = \"seed\", cutoff_s = 3.0 }")).unwrap_err().to_string();
+        assert!(e.contains("cutoff_s belongs to mode = \"timed\""), "{e}");
+        let e = file::load_str(&with("{ mode = \"timed\", cutoff_s = -3.0 }")).unwrap_err().to_string();
+        assert!(e.contains("cutoff_s"), "{e}");
+    }
+
+    #[test]
+    fn knots_follow_the_cutoff_and_start_at_lift_off_without_a_rise() {
+        let z = file::load_str(file::ZMAP_TOML).unwrap();
+        let a = Ascent::new(&z.vehicle, &z.mission, Options::default(), (0.0, 100.0, 4, 2), 200.0);
+        assert_eq!(a.knot_times(300.0), vec![0.0, 100.0 / 3.0, 200.0 / 3.0, 100.0, 200.0, 300.0]);
+        let b = Ascent::new(&z.vehicle, &z.mission, Options::default(), (5.0, 105.0, 4, 2), 200.0);
+        assert_eq!(b.knot_times(205.0), vec![30.0, 55.0, 80.0, 105.0, 155.0, 205.0]);
+        let m = b.mission_for(&[1.0, 0.9, 0.8, 0.7, 0.5, 0.2, 2.5]);
+        assert_eq!(m.targeting.upper, Upper::Timed(Timed { cutoff_s: 250.0 }));
+    }
+}

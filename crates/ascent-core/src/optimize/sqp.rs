@@ -81,12 +81,15 @@ pub struct SqpResult {
     pub end: SqpEnd,
 }
 
+/// One difference column: ∂f/∂xⱼ and ∂c/∂xⱼ.
+type Column<E> = Result<(f64, Vec<f64>), E>;
+
 /// The gradient (n) and Jacobian (m × n, row-major) at `x` by forward
 /// differences; a step that would leave the box is taken backwards.
 fn differences<P: Nlp>(p: &P, x: &[f64], at: &Point, s: &SqpSettings) -> Result<(Vec<f64>, Vec<f64>), P::Error> {
     let n = x.len();
     let m = at.constraints.len();
-    let column = |j: usize| -> Result<(f64, Vec<f64>), P::Error> {
+    let column = |j: usize| -> Column<P::Error> {
         let mut xp = x.to_vec();
         let h = if x[j] + s.fd_step <= p.upper()[j] { s.fd_step } else { -s.fd_step };
         xp[j] += h;
@@ -95,7 +98,7 @@ fn differences<P: Nlp>(p: &P, x: &[f64], at: &Point, s: &SqpSettings) -> Result<
         Ok(((q.objective - at.objective) / h, dc))
     };
     let threads = s.threads.clamp(1, n.max(1));
-    let mut cols: Vec<Option<Result<(f64, Vec<f64>), P::Error>>> = (0..n).map(|_| None).collect();
+    let mut cols: Vec<Option<Column<P::Error>>> = (0..n).map(|_| None).collect();
     if threads > 1 {
         std::thread::scope(|scope| {
             let mut handles = Vec::new();
