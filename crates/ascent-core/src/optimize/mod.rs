@@ -81,8 +81,8 @@ pub enum OptimizeError {
     /// The initial guess's tune failed.
     #[error(transparent)]
     Tune(#[from] TuneError),
-    /// The initial guess never lit the last stage.
-    #[error("the initial guess never ignites the last stage")]
+    /// The initial guess never lit a stage.
+    #[error("the initial guess never ignites a stage")]
     LastStageNotLit,
     /// A flight's final state has no orbit elements.
     #[error("a flight ended with no orbit elements")]
@@ -113,7 +113,8 @@ pub struct Optimum {
     pub initial_mass_kg: f64,
     /// Flights flown by the initial guess's tune.
     pub tune_flights: usize,
-    /// The optimum meets the constraints within the tolerance.
+    /// The optimum's flight is in orbit with both apsides within 1 km of
+    /// the target's (`tune`'s default tolerance).
     pub reached: bool,
 }
 
@@ -121,6 +122,8 @@ pub struct Optimum {
 /// after lift-off, rad), its lift-off and last-stage ignition times, s.
 struct Guess {
     samples: Vec<(f64, f64)>,
+    /// The last stage lit, by index.
+    stage: usize,
     last_ignition_s: f64,
     cutoff_s: f64,
     mass_kg: f64,
@@ -135,7 +138,16 @@ fn initial_guess(vehicle: &Vehicle, mission: &Mission) -> Result<Guess, Optimize
     let tuned = tune::tune(vehicle, &m, &TuneOptions::default())?;
     let f = flight::simulate(vehicle, &tuned.mission, &Options::default())?;
     let t0 = f.events.iter().find(|e| e.name == EventName::LiftOff).map_or(0.0, |e| e.t_s);
-    let last = f.stages.last().and_then(|s| s.ignition_t_s).ok_or(OptimizeError::LastStageNotLit)?;
+    // The last stage the guess lights burns to the cut-off (a vehicle
+    // that reaches its orbit before lighting its top stage is optimised
+    // without it).
+    let (stage, last) = f
+        .stages
+        .iter()
+        .enumerate()
+        .rev()
+        .find_map(|(i, s)| s.ignition_t_s.map(|t| (i, t)))
+        .ok_or(OptimizeError::LastStageNotLit)?;
     let samples = f.samples.iter().map(|s| (s.t_s - t0, s.pitch_deg.to_radians())).collect::<Vec<_>>();
     let mut clean: Vec<(f64, f64)> = Vec::with_capacity(samples.len());
     for s in samples {
@@ -147,6 +159,7 @@ fn initial_guess(vehicle: &Vehicle, mission: &Mission) -> Result<Guess, Optimize
     Ok(Guess {
         samples: clean,
         last_ignition_s: last - t0,
+        stage,
         cutoff_s: f.end_t_s - t0,
         mass_kg: f.end_mass_kg,
         flights: tuned.flights_flown,
@@ -161,7 +174,7 @@ pub fn optimize(vehicle: &Vehicle, mission: &Mission, settings: &OptimizeOptions
     mission.validate().map_err(FlightError::from)?;
     let guess = initial_guess(vehicle, mission)?;
     let options = Options { rtol: settings.rtol, sample_interval_s: None, ..Options::default() };
-    let burn_s = vehicle.stages.last().map_or(1.0, |s| s.burn_time());
+    let burn_s = vehicle.stages.get(guess.stage).map_or(1.0, |s| s.burn_time());
     let rise_s = settings.vertical_rise_s.clamp(0.0, (0.5 * guess.last_ignition_s).max(0.0));
     let grid = (rise_s, guess.last_ignition_s, settings.knots_before.max(1), settings.knots_last.max(1));
     let problem = Ascent::new(vehicle, mission, options, grid, burn_s);
@@ -176,7 +189,14 @@ pub fn optimize(vehicle: &Vehicle, mission: &Mission, settings: &OptimizeOptions
     let m = problem.mission_for(&sqp.x);
     let flight = flight::simulate(vehicle, &m, &Options { rtol: settings.rtol, ..Options::default() })?;
     let point = problem.measure(&flight)?;
-    let reached = point.constraints.iter().all(|c| c.abs() <= 1e3 * settings.sqp.constraint_tol);
+    // Reached as `tune` judges it: in orbit, both apsides within its 1 km.
+    let t = &mission.target;
+    let tolerance = TuneOptions::default().tolerance_m;
+    let reached = flight.outcome == flight::Outcome::Orbit
+        && flight.final_orbit.as_ref().is_some_and(|o| {
+            (o.apoapsis_altitude_m - t.apoapsis_altitude_m).abs() <= tolerance
+                && (o.periapsis_altitude_m - t.periapsis_altitude_m).abs() <= tolerance
+        });
     Ok(Optimum {
         mission: m,
         flight,
