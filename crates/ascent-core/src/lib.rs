@@ -83,7 +83,7 @@ pub use guidance::{exponential_pitch, interpolate, null_radial_pitch, CIRCULARIS
 pub use guidance::{Exponential, GravityTurn, PitchTable, Seed, Steer, UpperLaw, MAX_PITCH_TABLE_POINTS};
 pub use mission::MIN_SAMPLE_INTERVAL_S;
 pub use mission::{ClosedLoop, Cutoff, LaunchDirection, LaunchSite, Mission, MissionError, Options, Target};
-pub use mission::{Guidance, KickTrigger, TableAxis, Targeting, ThrottleLimits, Upper};
+pub use mission::{Guidance, KickTrigger, TableAxis, Targeting, ThrottleLimits, Timed, Upper};
 
 // A flight: simulate, its report, its telemetry.
 pub use flight::{
@@ -126,5 +126,5 @@ pub use estimate::{EstimateError, EARTH_MU_BOOK_M3_S2, EARTH_RADIUS_BOOK_M, GRAV
 
 // Studies of many flights: tuning, payload, sweeps and Monte Carlo, the
 // published experiments.
-pub use studies::{batch, payload, tune};
+pub use studies::{batch, optimize, payload, tune};
 pub use studies::{gravity_turn, work_precision, ExperimentError, GravityTurnRun, WorkPrecisionPoint};

@@ -9,7 +9,7 @@ use crate::body::Body;
 pub use crate::check::Problem;
 use crate::check::{fmt_num, round_deg};
 use crate::guidance::law::LawError;
-pub use crate::guidance::{ClosedLoop, Upper};
+pub use crate::guidance::{ClosedLoop, Timed, Upper};
 pub use crate::guidance::{Guidance, KickTrigger, TableAxis};
 use crate::integrate::Method;
 use serde::Serialize;

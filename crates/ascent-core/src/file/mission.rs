@@ -306,7 +306,7 @@ fn build_upper(ctx: &mut Ctx, u: &RawUpper) -> Result<Upper, LoadError> {
     let mut keys = Reader { ctx, raw: u, place };
     match Upper::read(mode, &mut keys) {
         Some(Ok(upper)) => Ok(upper),
-        Some(Err(e)) => Err(key_error(ctx, u, place, None, &e)),
+        Some(Err(e)) => Err(key_error(ctx, u, place, Some(u.name.span()), &e)),
         // Not reached: `Upper::named` found the mode.
         None => Ok(law),
     }

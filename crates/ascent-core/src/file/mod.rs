@@ -186,7 +186,7 @@ mod tests {
             }
         }
         let fields = law_table::fields_of_type("RawUpper").unwrap();
-        assert_eq!(fields, ["mode", "engage_altitude_m", "cycle_s", "coast"]);
+        assert_eq!(fields, ["mode", "engage_altitude_m", "cycle_s", "coast", "cutoff_s"]);
         kinds.clear();
         for u in Upper::registered() {
             for k in u.law().keys() {

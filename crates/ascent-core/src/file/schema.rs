@@ -128,6 +128,7 @@ pub enum Access {
     Inclination,
     EngageAltitude,
     UpperCycle,
+    UpperCutoff,
     WetMass,
     CoastBefore,
     /// A number of a stage's `throttle_bucket`.
@@ -266,6 +267,7 @@ pub const KEYS: &[Key] = &[
         "Altitude where the closed loop engages.",
     ),
     num("mission.upper.cycle_s", "s", Range(0.01, 100.0), A::UpperCycle, "Guidance cycle of the closed loop."),
+    num("mission.upper.cutoff_s", "s", Positive, A::UpperCutoff, "Cut-off time of the timed mode, after lift-off."),
     other("mission.upper.coast", Kind::Flag, "Whether the closed loop may coast."),
     other("stage[].name", Kind::Text, "The stage's name."),
     other("stage[].burns_with_next", Kind::Flag, "Burns in parallel with the next stage."),

@@ -34,6 +34,7 @@ mod pitch_table;
 mod program;
 mod seed;
 mod throttle;
+mod timed;
 mod turn;
 pub mod upper;
 
@@ -48,6 +49,7 @@ pub use program::{Guidance, KickTrigger, TableAxis};
 pub use seed::Seed;
 pub use throttle::{compose, Piece, ThrottleCommand, ThrottleProfile};
 pub use throttle::{throttle, Q_LIMITER_GAIN};
+pub use timed::Timed;
 pub use turn::{ascent_steer, TurnMode};
 pub use upper::{Upper, UpperLaw};
 

@@ -1,7 +1,7 @@
 //! The seam of the vacuum phase's guidance (`[mission.upper]`, after the
 //! open-loop ascent): what every mode answers, and the registry of the
 //! modes, [`Upper`]. Each mode lives in its own module (`seed.rs`,
-//! `closed_loop.rs`) and implements [`UpperLaw`]; this file lists them, and
+//! `closed_loop.rs`, `timed.rs`) and implements [`UpperLaw`]; this file lists them, and
 //! is the one place that matches on [`Upper`]'s variants (besides the
 //! sequencer's use of the closed loop's settings, `flight/closed_loop.rs`).
 //!
@@ -9,7 +9,7 @@
 //! [`Upper::read`], [`Upper::ALL`] and [`Upper::registered`].
 
 use super::law::{Caption, FileValue, Key, KeyError, Keys, LawError, Parameter};
-use super::{ClosedLoop, Seed};
+use super::{ClosedLoop, Seed, Timed};
 use serde::Serialize;
 
 /// A guidance mode of the vacuum phase.
@@ -46,15 +46,18 @@ pub enum Upper {
     /// Closed-loop guidance to the target apsides and inclination in one
     /// burn over every remaining stage (`guidance/peg.rs`).
     ClosedLoop(ClosedLoop),
+    /// The open-loop program flies every stage; the engines are cut at a
+    /// given time after lift-off and the flight ends there (`timed.rs`).
+    Timed(Timed),
 }
 
 impl Upper {
     /// The `mode` names of the registered modes, in the order messages list them.
-    pub const ALL: [&'static str; 2] = ["seed", "closed-loop"];
+    pub const ALL: [&'static str; 3] = ["seed", "closed-loop", "timed"];
 
     /// One value of each registered mode, in the order of [`Upper::ALL`].
     pub fn registered() -> Vec<Upper> {
-        vec![Upper::Seed, Upper::ClosedLoop(ClosedLoop::default())]
+        vec![Upper::Seed, Upper::ClosedLoop(ClosedLoop::default()), Upper::Timed(Timed { cutoff_s: 100.0 })]
     }
 
     /// The mode named `mode`, read from its keys; `None` for a name no mode
@@ -63,6 +66,7 @@ impl Upper {
         Some(match mode {
             "seed" => Seed::read(keys).map(|_| Upper::Seed),
             "closed-loop" => ClosedLoop::read(keys).map(Upper::ClosedLoop),
+            "timed" => Timed::read(keys).map(Upper::Timed),
             _ => return None,
         })
     }
@@ -77,6 +81,7 @@ impl Upper {
         match self {
             Upper::Seed => &Seed,
             Upper::ClosedLoop(c) => c,
+            Upper::Timed(t) => t,
         }
     }
 }
@@ -105,6 +110,10 @@ mod tests {
         assert_eq!(
             serde_json::to_string(&Upper::ClosedLoop(ClosedLoop::default())).unwrap(),
             r#"{"mode":"closed-loop","engage_altitude_m":null,"cycle_s":1.0,"coast":false}"#
+        );
+        assert_eq!(
+            serde_json::to_string(&Upper::Timed(Timed { cutoff_s: 250.5 })).unwrap(),
+            r#"{"mode":"timed","cutoff_s":250.5}"#
         );
     }
 

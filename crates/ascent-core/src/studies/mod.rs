@@ -23,6 +23,7 @@ use crate::integrate::IntegrateError;
 use thiserror::Error;
 
 pub mod batch;
+pub mod optimize;
 pub mod payload;
 mod table_4_1;
 pub mod tune;

@@ -169,12 +169,16 @@ impl Access {
         let atm = exponential_numbers(&mission.body.atmosphere);
         let closed_loop = match mission.targeting.upper {
             Upper::ClosedLoop(c) => Some(c),
-            Upper::Seed => None,
+            Upper::Seed | Upper::Timed(_) => None,
         };
         match self {
             Access::Inclination => mission.targeting.inclination_rad.map_or(f64::NAN, f64::to_degrees),
             Access::EngageAltitude => closed_loop.and_then(|c| c.engage_altitude_m).unwrap_or(f64::NAN),
             Access::UpperCycle => closed_loop.map_or(f64::NAN, |c| c.cycle_s),
+            Access::UpperCutoff => match mission.targeting.upper {
+                Upper::Timed(t) => t.cutoff_s,
+                _ => f64::NAN,
+            },
             Access::TargetApoapsis | Access::TargetAltitude => mission.target.apoapsis_altitude_m,
             Access::TargetPeriapsis => mission.target.periapsis_altitude_m,
             Access::Latitude => mission.launch.latitude_rad.to_degrees(),
@@ -255,6 +259,11 @@ impl Access {
                     } else {
                         c.engage_altitude_m = Some(value);
                     }
+                }
+            }
+            Access::UpperCutoff => {
+                if let Upper::Timed(t) = &mut mission.targeting.upper {
+                    t.cutoff_s = value;
                 }
             }
             Access::TargetApoapsis => mission.target.apoapsis_altitude_m = value,

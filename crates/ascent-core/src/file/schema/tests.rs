@@ -146,7 +146,8 @@ fn slot(path: &str) -> Slot {
 }
 
 /// The Z-MAP with a body of its own (exponential atmosphere), throttle
-/// limits, a target inclination, the closed-loop upper stage, a coast, a
+/// limits, a target inclination, the closed-loop upper stage (the timed
+/// cut-off for its own key), a coast, a
 /// throttle bucket, a cut-off, a jettison, and the guidance law, bucket
 /// window, cut-off and jettison trigger that have the key at `path`.
 fn base(path: &str) -> Table {
@@ -161,7 +162,12 @@ fn base(path: &str) -> Table {
     m.insert("body".into(), "duna-like".into());
     let table = |text: &str| Value::Table(toml::from_str::<Table>(text).unwrap());
     m.insert("throttle".into(), table("max_acceleration_g = 4.0\nmax_dynamic_pressure_pa = 20000.0"));
-    m.insert("upper".into(), table("mode = \"closed-loop\"\nengage_altitude_m = 40000.0\ncycle_s = 2.0"));
+    let upper = if path == "mission.upper.cutoff_s" {
+        "mode = \"timed\"\ncutoff_s = 200.0"
+    } else {
+        "mode = \"closed-loop\"\nengage_altitude_m = 40000.0\ncycle_s = 2.0"
+    };
+    m.insert("upper".into(), table(upper));
     m["target"].as_table_mut().unwrap().insert("inclination_deg".into(), Value::Float(10.0));
     let guidance = match path.strip_prefix(GUIDANCE) {
         Some("kick_altitude_m") => "program = \"gravity-turn\"\nkick_altitude_m = 1000.0\nkick_angle_deg = 5.0",

@@ -118,7 +118,10 @@ fn inapplicable(a: Access, m: &Mission) -> Option<String> {
             Some("the mission sets no target.inclination_deg (it flies launch.azimuth_deg)".into())
         }
         Access::EngageAltitude | Access::UpperCycle if !matches!(m.targeting.upper, Upper::ClosedLoop(_)) => {
-            Some("the mission's upper-stage mode is seed, not closed-loop".into())
+            Some(format!("the mission's upper-stage mode is {}, not closed-loop", m.targeting.upper.law().mode()))
+        }
+        Access::UpperCutoff if !matches!(m.targeting.upper, Upper::Timed(_)) => {
+            Some(format!("the mission's upper-stage mode is {}, not timed", m.targeting.upper.law().mode()))
         }
         Access::EngageAltitude if matches!(m.targeting.upper, Upper::ClosedLoop(c) if c.engage_altitude_m.is_none()) => {
             Some("the mission sets no upper.engage_altitude_m (the closed loop engages at the atmosphere's top)".into())
@@ -304,8 +307,11 @@ mod tests {
         );
         let mut z = file::load_str(&text).unwrap();
         z.mission.targeting.inclination_rad = Some(10f64.to_radians());
-        z.mission.targeting.upper =
-            Upper::ClosedLoop(crate::mission::ClosedLoop { engage_altitude_m: Some(4e4), ..Default::default() });
+        z.mission.targeting.upper = if alt == 2 {
+            Upper::Timed(crate::mission::Timed { cutoff_s: 200.0 })
+        } else {
+            Upper::ClosedLoop(crate::mission::ClosedLoop { engage_altitude_m: Some(4e4), ..Default::default() })
+        };
         let window = match alt {
             0 => BucketWindow::DynamicPressure { from_pa: 2e4, to_pa: 1.5e4 },
             _ => BucketWindow::Time { from_s: 10.0, to_s: 30.0 },
@@ -357,7 +363,7 @@ mod tests {
                         Ok(f) => f,
                         Err(e) => {
                             // Refused only for a form this mission or vehicle does not have.
-                            let form = ["guidance", "throttle_bucket", "cutoff", "jettison"];
+                            let form = ["guidance", "throttle_bucket", "cutoff", "jettison", "upper"];
                             assert!(form.iter().any(|w| p.contains(w)), "{e}");
                             assert!(!e.reason.contains("unknown"), "{e}");
                             refused += 1;
