@@ -48,6 +48,10 @@ impl UpperLaw for Timed {
     }
 
     fn caption(&self) -> Option<Vec<Caption>> {
-        Some(vec![Caption::Text("engines cut at "), Caption::Number(self.cutoff_s), Caption::Text(" s after lift-off")])
+        Some(vec![
+            Caption::Text("engines cut at "),
+            Caption::Fixed(self.cutoff_s, 2),
+            Caption::Text(" s after lift-off"),
+        ])
     }
 }
