@@ -16,9 +16,9 @@ Errors are :class:`LoadError` (a file that does not load: ``file``,
 (anything else refused), both ``ValueError``. The calls that fly release
 the GIL. SI units; a field's value is in the unit its key names.
 
-``optimize`` is not here yet: the core has none (issue 21). When it
-exists it is one native function (python/src/studies.rs) and one wrapper
-below, as :func:`payload` is.
+``optimize`` is not bound yet (the core's ``ascent_core::optimize`` came
+after these bindings): it is one native function (python/src/studies.rs)
+and one wrapper below, as :func:`payload` is.
 """
 
 from __future__ import annotations

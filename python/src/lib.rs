@@ -15,10 +15,10 @@
 //! column, field and value as attributes) and [`AscentError`] (anything
 //! else the core refuses), both `ValueError`s.
 //!
-//! `optimize` is not here because the core has none yet: when
-//! `ascent_core::optimize` exists, it is one more function in `studies.rs`
-//! (options in, a summary JSON out, like `payload`), registered below and
-//! wrapped in python/ascent/__init__.py.
+//! `optimize` is not bound yet (`ascent_core::optimize` came after these
+//! bindings): it is one more function in `studies.rs` (options in, a
+//! summary JSON out, like `payload`), registered below and wrapped in
+//! python/ascent/__init__.py.
 
 mod batch;
 mod flight;
