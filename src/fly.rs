@@ -79,6 +79,34 @@ pub fn summary(
     Ok(report::render(&r, f.setup.plan.summary.unwrap_or(Style::Text))?)
 }
 
+/// The flight a search chose (`tune`, `optimize`), flown again as
+/// `simulate` flies it: the telemetry sampled for the summary's highlights
+/// and fed to the page (written here when asked); sampling does not steer
+/// the integrator, so it is the same flight. `what` names it in an error.
+pub fn fly_again(
+    vehicle: &ascent_core::Vehicle,
+    mission: &Mission,
+    options: &ascent_core::Options,
+    mut plot: Option<plot::Plot>,
+    what: &str,
+) -> Result<(Flight, Highlights)> {
+    use anyhow::Context;
+    let mut highlights = Highlights::default();
+    let mut sink = |s: &ascent_core::Sample| {
+        highlights.observe(s);
+        if let Some(p) = plot.as_mut() {
+            p.observe(s);
+        }
+        std::ops::ControlFlow::Continue(())
+    };
+    let flight = ascent_core::simulate_with(vehicle, mission, options, &mut sink)
+        .with_context(|| format!("simulation of the {what} failed"))?;
+    if let Some(p) = plot {
+        p.finish(&flight)?;
+    }
+    Ok((flight, highlights))
+}
+
 /// `--plot`: the flight page, opened before the flight (refused like `-o`),
 /// fed every sample, written after it. `tune` and `payload` use it as is:
 /// [`open`](plot::open), [`Plot::observe`](plot::Plot::observe) in the

@@ -2,24 +2,23 @@
 //! as `simulate` prints a flight plus the optimisation, and the optimal
 //! vehicle file with `-o`. Exit 0 only when the target is reached.
 
-use crate::export::{optimum, text, vehicle_file};
+use crate::export::{optimum, vehicle_file};
 use crate::fly::{self, Outputs};
 use crate::message::bad;
 use crate::output;
 use crate::resolve::Optimizing;
 use anyhow::{Context, Result};
 use ascent_core::tune::TuneError;
+use ascent_core::FlightError;
 use ascent_core::{optimize, optimize::OptimizeError};
-use ascent_core::{FlightError, Sample};
 use std::io::Write;
-use std::ops::ControlFlow;
 
 /// Run `ascent optimize`.
 pub fn run(r: &Optimizing) -> Result<()> {
     let f = &r.flying;
     let (loaded, mission) = (&f.setup.loaded, &f.setup.mission);
     let vehicle = &loaded.file.vehicle;
-    let Outputs { file: out, mut plot } = fly::open_outputs(f, mission, output::OPTIMAL_VEHICLE)?;
+    let Outputs { file: out, plot } = fly::open_outputs(f, mission, output::OPTIMAL_VEHICLE)?;
     let o = match optimize::optimize(vehicle, mission, &r.options) {
         Ok(o) => o,
         Err(
@@ -34,19 +33,7 @@ pub fn run(r: &Optimizing) -> Result<()> {
     };
     // The optimum again, as `simulate` flies it (the command's solver
     // settings, telemetry sampled for the summary).
-    let mut highlights = text::Highlights::default();
-    let mut sink = |s: &Sample| {
-        highlights.observe(s);
-        if let Some(p) = plot.as_mut() {
-            p.observe(s);
-        }
-        ControlFlow::Continue(())
-    };
-    let flight = ascent_core::simulate_with(vehicle, &o.mission, &f.solver.sampled, &mut sink)
-        .context("simulation of the optimal flight failed")?;
-    if let Some(p) = plot {
-        p.finish(&flight)?;
-    }
+    let (flight, highlights) = fly::fly_again(vehicle, &o.mission, &f.solver.sampled, plot, "optimal flight")?;
     let mut summary = fly::summary(f, &o.mission, &flight, &highlights, false, None)?;
     if f.setup.plan.summary == Some(crate::export::report::Style::Json) {
         // The flight's JSON document with the optimisation beside its fields.

@@ -2,17 +2,16 @@
 //! print the tuned flight as `simulate` does plus the tuning, and write the
 //! tuned vehicle file with `-o`.
 
-use crate::export::{text, vehicle_file};
+use crate::export::vehicle_file;
 use crate::fly::{self, Outputs};
 use crate::message::bad;
 use crate::output;
 use crate::resolve::Search;
 use crate::search::{estimate_search, step_limit_error};
 use anyhow::{Context, Result};
+use ascent_core::FlightError;
 use ascent_core::{tune, tune::TuneError, tune::TuneOptions};
-use ascent_core::{FlightError, Sample};
 use std::io::Write;
-use std::ops::ControlFlow;
 
 /// Run `ascent tune`.
 pub fn run(r: &Search<TuneOptions>) -> Result<()> {
@@ -30,7 +29,7 @@ pub fn run(r: &Search<TuneOptions>) -> Result<()> {
     }
     // `-o` and `--plot` (the tuned flight's page), refused before any work
     // when they cannot be written or are the input.
-    let Outputs { file: out, mut plot } = fly::open_outputs(f, mission, output::TUNED_VEHICLE)?;
+    let Outputs { file: out, plot } = fly::open_outputs(f, mission, output::TUNED_VEHICLE)?;
     estimate();
     let tuning = match tune::tune(vehicle, mission, options) {
         Ok(t) => t,
@@ -44,19 +43,7 @@ pub fn run(r: &Search<TuneOptions>) -> Result<()> {
     // The tuned flight again, as `simulate` flies it (telemetry sampled for
     // the summary's highlights): the same flight, sampling does not steer
     // the integrator.
-    let mut highlights = text::Highlights::default();
-    let mut sink = |s: &Sample| {
-        highlights.observe(s);
-        if let Some(p) = plot.as_mut() {
-            p.observe(s);
-        }
-        ControlFlow::Continue(())
-    };
-    let flight = ascent_core::simulate_with(vehicle, &tuning.mission, &f.solver.sampled, &mut sink)
-        .context("simulation of the tuned flight failed")?;
-    if let Some(p) = plot {
-        p.finish(&flight)?;
-    }
+    let (flight, highlights) = fly::fly_again(vehicle, &tuning.mission, &f.solver.sampled, plot, "tuned flight")?;
     let summary = fly::summary(f, &tuning.mission, &flight, &highlights, false, Some(&tuning))?;
     if let Some(mut o) = out {
         let shown = o.path().display().to_string();

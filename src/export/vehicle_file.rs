@@ -254,12 +254,17 @@ mod tests {
                 }
                 _ => "{ program = \"exponential\", tau_s = 170.0 }",
             };
+            let upper = if rest == "upper.cutoff_s" {
+                "{ mode = \"timed\", cutoff_s = 200.0 }"
+            } else {
+                "{ mode = \"closed-loop\", engage_altitude_m = 40000.0, cycle_s = 2.0 }"
+            };
             let base = ascent_core::ZMAP_TOML
                 .replace(
                     "guidance = { program = \"exponential\", tau_s = 170.0 }",
                     &format!(
                         "guidance = {guidance}\nthrottle = {{ max_acceleration_g = 4.0, max_dynamic_pressure_pa = 20000.0 }}\n\
-                         upper = {{ mode = \"closed-loop\", engage_altitude_m = 40000.0, cycle_s = 2.0 }}"
+                         upper = {upper}"
                     ),
                 )
                 .replace("periapsis_m = 80000.0 }", "periapsis_m = 80000.0, inclination_deg = 10.0 }");
