@@ -16,9 +16,8 @@ Errors are :class:`LoadError` (a file that does not load: ``file``,
 (anything else refused), both ``ValueError``. The calls that fly release
 the GIL. SI units; a field's value is in the unit its key names.
 
-``optimize`` is not bound yet (the core's ``ascent_core::optimize`` came
-after these bindings): it is one native function (python/src/studies.rs)
-and one wrapper below, as :func:`payload` is.
+A new call is one native function (python/src/studies.rs) and one wrapper
+below, as :func:`optimize` is.
 """
 
 from __future__ import annotations
@@ -44,6 +43,7 @@ __all__ = [
     "simulate",
     "budget",
     "tune",
+    "optimize",
     "payload",
     "sweep",
     "montecarlo",
@@ -238,6 +238,24 @@ def tune(
     search = _search(tolerance_m, max_flights, reject_dynamic_pressure_pa, reject_acceleration_g)
     tuned, doc, columns = _ascent.tune(_vehicle(vehicle), search, _solver(**solver))
     return tuned, Flight(doc, _columns(columns))
+
+
+def optimize(
+    vehicle: Union[Vehicle, PathLike, None] = None,
+    vertical_rise_s: float = 5.0,
+    knots: int = 12,
+    knots_last: int = 8,
+    max_iterations: int = 60,
+    **solver: Any,
+) -> Tuple[Vehicle, Flight]:
+    """The optimal ascent to the target (``ascent optimize``): the optimal
+    vehicle (its mission the optimum's pitch table by time and its timed
+    cut-off) and the optimum's flight (``flight.optimization``: the final
+    mass, the SQP's end, iterations and flights, ``reached``)."""
+    optimal, doc, columns = _ascent.optimize(
+        _vehicle(vehicle), _solver(**solver), float(vertical_rise_s), int(knots), int(knots_last), int(max_iterations)
+    )
+    return optimal, Flight(doc, _columns(columns))
 
 
 def payload(

@@ -15,9 +15,8 @@
 //! column, field and value as attributes) and [`AscentError`] (anything
 //! else the core refuses), both `ValueError`s.
 //!
-//! `optimize` is not bound yet (`ascent_core::optimize` came after these
-//! bindings): it is one more function in `studies.rs` (options in, a
-//! summary JSON out, like `payload`), registered below and wrapped in
+//! A new call is one more function (here `studies.rs`: options in, a
+//! summary JSON out, as `optimize`), registered below and wrapped in
 //! python/ascent/__init__.py.
 
 mod batch;
@@ -68,6 +67,7 @@ fn _ascent(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(studies::budget, m)?)?;
     m.add_function(wrap_pyfunction!(studies::tune, m)?)?;
     m.add_function(wrap_pyfunction!(studies::payload, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::optimize, m)?)?;
     m.add_function(wrap_pyfunction!(batch::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(batch::montecarlo, m)?)?;
     m.add("ZMAP_TOML", ascent_core::ZMAP_TOML)?;

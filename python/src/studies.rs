@@ -1,9 +1,10 @@
-//! `budget`, `tune` and `payload`: the estimate and the searches, each a
+//! `budget`, `tune`, `payload` and `optimize`: the estimate and the searches, each a
 //! summary document (JSON text) for the Python half.
 
 use crate::flight::{columns, document, Solver};
 use crate::vehicle::Vehicle;
 use ascent_core::budget::{Budget, BudgetOptions};
+use ascent_core::optimize::{OptimizeOptions, Optimum, SqpEnd};
 use ascent_core::payload::{PayloadOptions, PayloadSearch};
 use ascent_core::tune::TuneOptions;
 use ascent_core::Options;
@@ -147,4 +148,70 @@ struct PayloadDocument<'a> {
     search: &'a PayloadSearch,
     /// The tuned mission of the answer.
     mission: &'a ascent_core::Mission,
+}
+
+/// The optimal ascent of `vehicle` to its target (`ascent optimize`): the
+/// optimal vehicle (its mission the optimum's pitch table and timed
+/// cut-off), the optimum flown again as `simulate` flies it (its summary
+/// document, with `optimization`, and its telemetry). The settings' ranges
+/// are the binary's flags'.
+#[pyfunction]
+#[pyo3(signature = (vehicle, solver, vertical_rise_s=5.0, knots=12, knots_last=8, max_iterations=60))]
+pub fn optimize<'py>(
+    py: Python<'py>,
+    vehicle: &Vehicle,
+    solver: Solver,
+    vertical_rise_s: f64,
+    knots: usize,
+    knots_last: usize,
+    max_iterations: usize,
+) -> PyResult<(Vehicle, String, Bound<'py, PyDict>)> {
+    if !(0.0..=600.0).contains(&vertical_rise_s) {
+        return Err(crate::refused(format!("vertical_rise_s = {vertical_rise_s}: must be within 0 to 600 s")));
+    }
+    for (name, n) in [("knots", knots), ("knots_last", knots_last)] {
+        if !(1..=200).contains(&n) {
+            return Err(crate::refused(format!("{name} = {n}: must be within 1 to 200")));
+        }
+    }
+    let (sampled, name) = solver.options()?;
+    let mut settings = OptimizeOptions { vertical_rise_s, knots_before: knots, knots_last, ..Default::default() };
+    settings.sqp.max_iterations = max_iterations.clamp(1, 10_000);
+    let (v, m) = (&vehicle.file.vehicle, &vehicle.file.mission);
+    let (o, flight) = py
+        .detach(|| {
+            let o = ascent_core::optimize::optimize(v, m, &settings).map_err(|e| e.to_string())?;
+            let flight = ascent_core::simulate(v, &o.mission, &sampled).map_err(|e| e.to_string())?;
+            Ok::<_, String>((o, flight))
+        })
+        .map_err(crate::refused)?;
+    let mut optimal = vehicle.clone();
+    optimal.file.mission = o.mission.clone();
+    let doc = document(&optimal, &o.mission, &flight, (name, solver.rtol()), None)?;
+    let mut doc: serde_json::Value = serde_json::from_str(&doc).map_err(crate::refused)?;
+    if let Some(map) = doc.as_object_mut() {
+        map.insert("optimization".into(), optimization(&o));
+    }
+    let telemetry = columns(py, &optimal, &flight.samples)?;
+    Ok((optimal, doc.to_string(), telemetry))
+}
+
+/// The optimisation's figures, under the binary's `optimization` names.
+fn optimization(o: &Optimum) -> serde_json::Value {
+    let end = match o.sqp.end {
+        SqpEnd::Converged => "converged",
+        SqpEnd::MaxIterations => "max-iterations",
+        SqpEnd::LineSearch => "line-search",
+        SqpEnd::Subproblem => "subproblem",
+    };
+    serde_json::json!({
+        "final_mass_kg": o.flight.end_mass_kg,
+        "initial_guess_mass_kg": o.initial_mass_kg,
+        "end": end,
+        "iterations": o.sqp.iterations,
+        "flights": o.sqp.evaluations,
+        "tune_flights": o.tune_flights,
+        "constraints": o.constraints,
+        "reached": o.reached,
+    })
 }

@@ -186,6 +186,22 @@ def test_payload_numbers_are_the_binarys(binary):
     assert p.estimate.payload_kg == doc["estimate"]["payload_kg"]
 
 
+def test_optimize_is_the_binarys(root, binary):
+    """Betts' Delta III on its apsides: the optimum the binary finds, to the
+    bit, and the optimal vehicle flies it again by simulate."""
+    path = str(root / "vehicles" / "delta-iii-gto.toml")
+    optimal, flight = ascent.optimize(path, vertical_rise_s=0.0)
+    code, doc = run_json(binary, "optimize", path, "--vertical-rise", "0s")
+    assert code == 0
+    assert flight.optimization == doc["optimization"]
+    assert flight.optimization.reached and flight.optimization.final_mass_kg >= 7522.0
+    assert flight.final_orbit == doc["final_orbit"]
+    again = ascent.simulate(optimal)
+    assert abs(again.end_mass_kg - flight.end_mass_kg) <= 1e-3 * flight.end_mass_kg
+    with pytest.raises(ascent.AscentError):
+        ascent.optimize(path, knots=0)
+
+
 # --- sweep, montecarlo -----------------------------------------------------
 
 
