@@ -9,6 +9,16 @@
 //!
 //! # The search
 //!
+//! With the optimal ascent the payload is first found as one program
+//! ([`optimize::max_payload`]: the payload a variable beside the ascent's
+//! controls, the objective the payload), from the start below; its answer
+//! is the first probe, and the bracket steps up from it by the resolution.
+//! One missed probe there closes the search: some ten optimisations become
+//! two. The probe above can still reach (the program meets the orbit to
+//! its own tolerance, the probes are judged within the tune's, worth a few
+//! kilograms), and then the search goes on as below; it starts from the
+//! start below when the program does not reach the target.
+//!
 //! 1. **Start**: the larger of the budget's textbook estimate of the
 //!    largest payload ([`budget::budget`]'s `max_payload`) and the vehicle's
 //!    own payload (a real vehicle's file carries its published payload),
@@ -412,13 +422,14 @@ impl Search<'_> {
                 let iterations = u32::try_from(o.sqp.iterations).unwrap_or(u32::MAX);
                 let t = tune::judged(&v, &o.mission, &self.options.tune, o.flight, flights, iterations)
                     .map_err(|e| PayloadError::Tune(TuneError::Flight(e)))?;
-                let margin = if t.reached {
+                let reached = t.reached;
+                let margin = if reached {
                     self.warm = Some(o.warm);
                     Some(payload_for_dv_spare(&v, dv_to_spare_m_s(&v, &t.flight)))
                 } else {
                     t.shortfall.filter(|s| s.dv_m_s > 0.0).and_then(|s| s.payload_kg).map(|x| -x)
                 };
-                (Probe { payload_kg: p, reached: t.reached, margin_kg: margin, flights }, Some(t))
+                (Probe { payload_kg: p, reached, margin_kg: margin, flights }, Some(t))
             }
             // Bad input, or flights at the step limit: every payload would fail alike.
             Err(
@@ -433,6 +444,40 @@ impl Search<'_> {
         };
         self.probes.push(probe);
         Ok(Tuned { probe, tuning })
+    }
+}
+
+impl Search<'_> {
+    /// The largest payload as one program ([`optimize::max_payload`]) from
+    /// `start`, judged as a probe: `None` when it did not reach the target
+    /// (its flights counted; the search then starts from `start`).
+    fn probe_capacity(&mut self, start: f64) -> Result<Option<(f64, Tuned)>, PayloadError> {
+        let c = match optimize::max_payload(self.vehicle, self.mission, &self.options.optimize, start) {
+            Ok(c) => c,
+            Err(
+                e @ (OptimizeError::Flight(FlightError::Mission(_) | FlightError::Vehicle(_))
+                | OptimizeError::Tune(TuneError::StepLimit { .. })),
+            ) => return Err(e.into()),
+            Err(_) => return Ok(None),
+        };
+        let (p, o) = (c.payload_kg, c.optimum);
+        let flights = o.sqp.evaluations + o.tune_flights + 1;
+        self.flights += flights;
+        if !o.reached {
+            return Ok(None);
+        }
+        let v = with_payload(self.vehicle, p);
+        let iterations = u32::try_from(o.sqp.iterations).unwrap_or(u32::MAX);
+        let t = tune::judged(&v, &o.mission, &self.options.tune, o.flight, flights, iterations)
+            .map_err(|e| PayloadError::Tune(TuneError::Flight(e)))?;
+        if !t.reached {
+            return Ok(None);
+        }
+        self.warm = Some(o.warm);
+        let margin = Some(payload_for_dv_spare(&v, dv_to_spare_m_s(&v, &t.flight)));
+        let probe = Probe { payload_kg: p, reached: true, margin_kg: margin, flights };
+        self.probes.push(probe);
+        Ok(Some((p, Tuned { probe, tuning: Some(t) })))
     }
 }
 
@@ -494,7 +539,20 @@ fn payload_by(
         .find(|p| p.is_finite() && *p > 0.0)
         .unwrap_or(1.0);
     let mut s = Search { vehicle, mission, options, probes: Vec::new(), flights: 0, fly, warm: None };
-    let Bracketed { lo, hi, empty_fail } = bracket(&mut s, start)?;
+    // The optimal ascent finds the payload as one program first; the
+    // search then only checks its edge (a probe a resolution above).
+    let capacity = match options.method {
+        PayloadMethod::Optimal => s.probe_capacity(start)?,
+        PayloadMethod::Tune => None,
+    };
+    let Bracketed { lo, hi, empty_fail } = match capacity {
+        Some((p, first)) => {
+            // Just inside the resolution: one missed probe closes the bracket.
+            let step = s.options.width_kg(p) * (1.0 - 1e-9);
+            bracket_up(&mut s, p, first, step)?
+        }
+        None => bracket(&mut s, start)?,
+    };
     let (lo, hi) = refine(&mut s, lo, hi)?;
     conclude(s, (lo, hi, empty_fail), estimate_kg, &estimated)
 }

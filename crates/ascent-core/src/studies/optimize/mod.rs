@@ -19,14 +19,17 @@
 //! |---|---|
 //! | `mod.rs` | [`optimize`]: the initial guess, the solve, the optimal flight ([`Optimum`]) |
 //! | `problem.rs` | the nonlinear program over the flight ([`Ascent`]) |
+//! | `capacity.rs` | the largest payload as one program: the payload a variable ([`max_payload`]) |
 //! | `qp.rs` | the SQP's elastic QP subproblem, solved by clarabel |
 //! | `sqp.rs` | the SQP: damped BFGS, ℓ1 merit and line search, parallel finite differences ([`Nlp`], [`minimise`]) |
 
+mod capacity;
 mod path;
 mod problem;
 mod qp;
 mod sqp;
 
+pub use capacity::{max_payload, Capacity};
 pub use path::PathLimits;
 pub use problem::{Ascent, Constraint, EvalError, MAX_YAW_RAD, MIN_PITCH_RAD, TIME_SCALE_S};
 pub use sqp::{minimise, Nlp, Point, SqpEnd, SqpResult, SqpSettings};
@@ -54,6 +57,26 @@ const PLANE_REACHED_DEG: f64 = 0.05;
 /// The largest value of a path constraint's aggregate (0 at its limit,
 /// tightened by `path::MARGIN`) that counts as held.
 const PATH_TOLERANCE: f64 = 1e-4;
+
+/// The largest violation of a constraint (relative energy and shape, rad,
+/// the path's aggregates) at which a point counts as meeting them: 1e-6 of
+/// a low orbit's energy is some 7 m of its semi-major axis.
+pub const FEASIBLE_TOLERANCE: f64 = 1e-6;
+
+/// `p` meets its constraints, the last `k` of them inequalities, within
+/// [`FEASIBLE_TOLERANCE`].
+fn meets(p: &Point, k: usize) -> bool {
+    let me = p.constraints.len() - k.min(p.constraints.len());
+    p.constraints.iter().enumerate().all(
+        |(i, c)| {
+            if i < me {
+                c.abs() <= FEASIBLE_TOLERANCE
+            } else {
+                *c <= FEASIBLE_TOLERANCE
+            }
+        },
+    )
+}
 
 /// Fresh starts of a stalled SQP (see [`optimize`]).
 const RESTARTS: usize = 4;
@@ -143,6 +166,9 @@ pub struct Optimum {
     /// The optimum's flight is in orbit with both apsides within 1 km of
     /// the target's (`tune`'s default tolerance).
     pub reached: bool,
+    /// The SQP's last point meets every constraint within
+    /// [`FEASIBLE_TOLERANCE`] (the orbit exactly, not within 1 km).
+    pub exact: bool,
 }
 
 /// The optimisation's figures under the JSON documents' names (the
@@ -196,6 +222,8 @@ struct Guess {
     cutoff_s: f64,
     mass_kg: f64,
     flights: usize,
+    /// The tune reached the target.
+    reached: bool,
 }
 
 fn initial_guess(vehicle: &Vehicle, mission: &Mission) -> Result<Guess, OptimizeError> {
@@ -231,6 +259,7 @@ fn initial_guess(vehicle: &Vehicle, mission: &Mission) -> Result<Guess, Optimize
         cutoff_s: f.end_t_s - t0,
         mass_kg: f.end_mass_kg,
         flights: tuned.flights_flown,
+        reached: tuned.reached,
     })
 }
 
@@ -242,7 +271,7 @@ fn cold_start<'a>(
     mission: &'a Mission,
     settings: &OptimizeOptions,
     options: Options,
-) -> Result<(Ascent<'a>, Vec<f64>, f64, usize), OptimizeError> {
+) -> Result<Start<'a>, OptimizeError> {
     let knots = (settings.knots_before.max(1), settings.knots_last.max(1));
     let guess = initial_guess(vehicle, mission)?;
     let burn_s = vehicle.stages.get(guess.stage).map_or(1.0, |s| s.burn_time());
@@ -267,13 +296,19 @@ fn cold_start<'a>(
         let n = knots.0 + knots.1;
         x0.splice(n..n, std::iter::repeat_n(0.0, problem.yaw_knots));
     }
-    Ok((problem, x0, guess.mass_kg, guess.flights + 1))
+    Ok(Start {
+        problem,
+        x0,
+        initial_mass_kg: guess.mass_kg,
+        tune_flights: guess.flights + 1,
+        guess: Some((guess.stage, guess.reached)),
+    })
 }
 
 /// The SQP from `x0`; a stalled SQP (its box shrunk to nothing after
 /// refused steps, its curvature misled) is started afresh from where it
 /// stopped, with a new curvature and the full box, while that still gains.
-fn solve(problem: &Ascent, x0: &[f64], settings: &SqpSettings) -> Result<SqpResult, EvalError> {
+fn solve<P: Nlp<Error = EvalError>>(problem: &P, x0: &[f64], settings: &SqpSettings) -> Result<SqpResult, EvalError> {
     let mut sqp = minimise(problem, x0, settings)?;
     for _ in 0..RESTARTS {
         if sqp.end == SqpEnd::Converged || sqp.iterations >= settings.max_iterations {
@@ -282,10 +317,7 @@ fn solve(problem: &Ascent, x0: &[f64], settings: &SqpSettings) -> Result<SqpResu
         let left = SqpSettings { max_iterations: settings.max_iterations - sqp.iterations, ..*settings };
         let again = minimise(problem, &sqp.x, &left)?;
         let k = problem.inequalities();
-        let feasible = |p: &Point| {
-            let me = p.constraints.len() - k.min(p.constraints.len());
-            p.constraints.iter().enumerate().all(|(i, c)| if i < me { c.abs() <= 1e-6 } else { *c <= 1e-6 })
-        };
+        let feasible = |p: &Point| meets(p, k);
         let better =
             again.point.objective < sqp.point.objective - 1e-9 || (feasible(&again.point) && !feasible(&sqp.point));
         let (iterations, evaluations) = (sqp.iterations + again.iterations, sqp.evaluations + again.evaluations);
@@ -332,23 +364,59 @@ pub fn optimize_from(
     settings: &OptimizeOptions,
     warm: Option<&WarmStart>,
 ) -> Result<Optimum, OptimizeError> {
+    let start = start(vehicle, mission, settings, warm)?;
+    let sqp = solve(&start.problem, &start.x0, &settings.sqp)?;
+    finish(&start.problem, sqp, settings, (start.initial_mass_kg, start.tune_flights))
+}
+
+/// The problem and where its SQP starts.
+struct Start<'a> {
+    problem: Ascent<'a>,
+    x0: Vec<f64>,
+    initial_mass_kg: f64,
+    tune_flights: usize,
+    /// From a tune: the last stage its flight lit, and whether it reached
+    /// the target (`None` from a warm start).
+    guess: Option<(usize, bool)>,
+}
+
+/// The inputs checked, the problem made, its initial point: from `warm`
+/// when given (and made with these knots), else from a tune.
+fn start<'a>(
+    vehicle: &'a Vehicle,
+    mission: &'a Mission,
+    settings: &OptimizeOptions,
+    warm: Option<&WarmStart>,
+) -> Result<Start<'a>, OptimizeError> {
     vehicle.validate().map_err(FlightError::from)?;
     mission.validate().map_err(FlightError::from)?;
     let options = Options { rtol: settings.rtol, sample_interval_s: None, ..Options::default() };
     let knots = (settings.knots_before.max(1), settings.knots_last.max(1));
     let warm = warm.filter(|w| w.knots == knots);
-    let (problem, x0, initial_mass_kg, tune_flights) = match warm {
+    match warm {
         Some(w) => {
             let grid = (w.rise_s, w.last_ignition_s, knots.0, knots.1);
             let mut problem = Ascent::new(vehicle, mission, options, grid, w.burn_s);
             if w.x.len() > knots.0 + knots.1 + 1 {
                 problem = problem.with_plane();
             }
-            (problem, w.x.clone(), w.mass_kg, 0)
+            Ok(Start { problem, x0: w.x.clone(), initial_mass_kg: w.mass_kg, tune_flights: 0, guess: None })
         }
-        None => cold_start(vehicle, mission, settings, options)?,
-    };
-    let sqp = solve(&problem, &x0, &settings.sqp)?;
+        None => cold_start(vehicle, mission, settings, options),
+    }
+}
+
+/// The optimum of `problem` at the SQP's end: its flight with telemetry,
+/// judged reached as `tune` judges (in orbit, both apsides within its
+/// 1 km, the plane and the targeted angles, the path constraints held).
+fn finish(
+    problem: &Ascent,
+    sqp: SqpResult,
+    settings: &OptimizeOptions,
+    (initial_mass_kg, tune_flights): (f64, usize),
+) -> Result<Optimum, OptimizeError> {
+    let (vehicle, mission) = (problem.vehicle, problem.mission);
+    let knots = (problem.knots_before, problem.knots_last);
     let m = problem.mission_for(&sqp.x);
     let flight = flight::simulate(vehicle, &m, &Options { rtol: settings.rtol, ..Options::default() })?;
     // The constraints at the optimum, the path's aggregates included: the
@@ -376,6 +444,7 @@ pub fn optimize_from(
                 && angle_ok(o.argument_of_periapsis_deg, targeting.periapsis_argument_rad)
         });
     let end_mass_kg = flight.end_mass_kg;
+    let exact = meets(&point, problem.inequalities());
     Ok(Optimum {
         mission: m,
         flight,
@@ -393,5 +462,6 @@ pub fn optimize_from(
         initial_mass_kg,
         tune_flights,
         reached,
+        exact,
     })
 }

@@ -205,6 +205,15 @@ impl<'a> Ascent<'a> {
         self
     }
 
+    /// The same problem (grid, bounds, limits) flown by `vehicle`: the
+    /// vehicle with another payload, say.
+    pub fn flown_by<'b>(&self, vehicle: &'b Vehicle) -> Ascent<'b>
+    where
+        'a: 'b,
+    {
+        Ascent { vehicle, ..self.clone() }
+    }
+
     /// The knots' times after lift-off for a cut-off at `cutoff_s`.
     pub fn knot_times(&self, cutoff_s: f64) -> Vec<f64> {
         let (a, b) = (self.rise_s, self.last_ignition_s);
