@@ -5,9 +5,10 @@
 use super::text::{esc, estimate_note_text, user_name};
 use super::tuning;
 use ascent_core::payload::{Margin, PayloadMethod, PayloadSearch, Probe};
-use ascent_core::tune::{Shortfall, Tuning};
+use ascent_core::tune::{Shortfall, ShortfallReason, Tuning};
 use ascent_core::DeltaVBudget;
 use ascent_core::Mission;
+use ascent_core::PathStatus;
 use serde::Serialize;
 use std::fmt::Write;
 
@@ -142,6 +143,47 @@ pub fn json(source: &str, vehicle: &str, mission: &Mission, search: &PayloadSear
     Ok(t)
 }
 
+/// Why the empty vehicle's best flight is short: its Δv, or (when no Δv
+/// is missing) the tolerance or the constraints it breaks, never a bare
+/// 0 m/s.
+fn shortfall_line(s: &mut String, sh: &Shortfall, t: &Tuning) {
+    match sh.reason {
+        ShortfallReason::DeltaV => {
+            let _ = writeln!(
+                s,
+                "  shortfall of the empty vehicle's best tuned flight: {:.1} m/s of Δv{}",
+                sh.dv_m_s,
+                match sh.payload_kg {
+                    Some(x) => format!(" (about {x:.1} kg of payload on the vehicle as loaded)"),
+                    None => String::new(),
+                }
+            );
+        }
+        ShortfallReason::Tolerance => {
+            let _ = writeln!(
+                s,
+                "  shortfall of the empty vehicle's best tuned flight: no Δv; its {:.1} kg of propellant left would give the {:.1} m/s still needed, but its flight ends outside the tolerance",
+                t.propellant_left_kg, t.miss.dv_m_s
+            );
+        }
+        ShortfallReason::Constraints => {
+            let broken: Vec<&str> = t
+                .flight
+                .path
+                .checks
+                .iter()
+                .filter(|c| c.status == PathStatus::Violated)
+                .map(|c| tuning::constraint_name(c.constraint))
+                .collect();
+            let which = if broken.is_empty() { "a rejection bound".to_string() } else { broken.join(", ") };
+            let _ = writeln!(
+                s,
+                "  shortfall of the empty vehicle's best tuned flight: no Δv is missing, but its flight breaks {which} (the Path block below)"
+            );
+        }
+    }
+}
+
 /// The text of a payload search.
 pub fn text(source: &str, vehicle: &str, mission: &Mission, p: &PayloadSearch) -> String {
     let mut s = String::new();
@@ -176,15 +218,7 @@ pub fn text(source: &str, vehicle: &str, mission: &Mission, p: &PayloadSearch) -
     } else {
         let _ = writeln!(s, "  payload: 0 kg — the target is unreachable even without payload");
         if let Some(sh) = &p.shortfall {
-            let _ = writeln!(
-                s,
-                "  shortfall of the empty vehicle's best tuned flight: {:.1} m/s of Δv{}",
-                sh.dv_m_s,
-                match sh.payload_kg {
-                    Some(x) => format!(" (about {x:.1} kg of payload on the vehicle as loaded)"),
-                    None => String::new(),
-                }
-            );
+            shortfall_line(&mut s, sh, &p.tuning);
         }
     }
     let _ = writeln!(s, "  search: {} {}, {} flights flown", p.tunes, words(p.method).1, p.flights_flown);

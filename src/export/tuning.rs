@@ -33,7 +33,7 @@ fn signed_m(x: f64) -> String {
 }
 
 /// A path constraint's name in the text.
-fn constraint_name(c: PathConstraint) -> &'static str {
+pub(super) fn constraint_name(c: PathConstraint) -> &'static str {
     match c {
         PathConstraint::MaxQ => "max q",
         PathConstraint::MaxQAlpha => "max q*alpha",

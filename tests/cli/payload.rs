@@ -98,6 +98,7 @@ fn a_vehicle_short_of_orbit_even_empty_is_answered_with_zero_and_the_shortfall()
     assert_eq!(p["payload_kg"].as_f64().unwrap(), 0.0);
     assert!(p["failed_kg"].is_null());
     assert!(p["shortfall"]["dv_m_s"].as_f64().unwrap() > 0.0, "{}", p["shortfall"]);
+    assert_eq!(p["shortfall"]["reason"], "delta-v");
     ascent()
         .arg("payload")
         .arg(&src)
@@ -160,4 +161,21 @@ fn a_payload_search_of_tiny_fixed_steps_is_estimated_before_it_flies() {
     // --quiet: no estimate before the run.
     let out = ascent().args(["payload", "--quiet", "--max-tunes", "2", "--max-flights", "8"]).output().unwrap();
     assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn a_target_missed_only_by_a_path_constraint_names_the_constraint_not_0_m_s() {
+    // 2 kPa of dynamic pressure: no ascent holds it, whatever its Δv
+    // (issue 18 item 7: never a bare 0.0 m/s shortfall).
+    let args = ["payload", "--ascent", "tune", "--path-max-q", "2kPa"];
+    let p = json(&[&args[..], &["--json"]].concat());
+    assert_eq!(p["reached"], false);
+    assert_eq!(p["shortfall"]["reason"], "constraints", "{}", p["shortfall"]);
+    assert_eq!(p["shortfall"]["dv_m_s"].as_f64().unwrap(), 0.0);
+    ascent()
+        .args(args)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("no Δv is missing, but its flight breaks max q"))
+        .stdout(predicate::str::contains("0.0 m/s of Δv").not());
 }

@@ -279,7 +279,15 @@ impl Judge<'_> {
             merit = merit.min(0.0) - self.weight_kg * (1.0 + over.min(1e3));
         }
         let reached = f.outcome == Outcome::Orbit && off == 0.0 && !violated;
-        let shortfall = Shortfall { dv_m_s: short_dv, payload_kg: payload_for_dv(self.vehicle, short_dv), basis };
+        let reason = if short_dv > 0.0 {
+            ShortfallReason::DeltaV
+        } else if violated {
+            ShortfallReason::Constraints
+        } else {
+            ShortfallReason::Tolerance
+        };
+        let payload_kg = payload_for_dv(self.vehicle, short_dv);
+        let shortfall = Shortfall { dv_m_s: short_dv, payload_kg, basis, reason };
         let bounds = Bounds {
             met: !violated,
             max_q_pa: f.max_q.map(|q| q.q_pa),

@@ -120,6 +120,21 @@ pub enum ShortfallBasis {
     EndState,
 }
 
+/// Why the best flight is short of the target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ShortfallReason {
+    /// The miss needs more Δv than the propellant left gives
+    /// ([`Shortfall::dv_m_s`] > 0).
+    DeltaV,
+    /// The propellant left would give the Δv still needed, but the flight
+    /// did not end within the tolerance (the sequence, not the vehicle).
+    Tolerance,
+    /// The flight breaks the mission's path constraints or a rejection
+    /// bound ([`Tuning::bounds`], the flight's `path` checks say which).
+    Constraints,
+}
+
 /// How far short of the target the best flight is.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Shortfall {
@@ -132,6 +147,8 @@ pub struct Shortfall {
     pub payload_kg: Option<f64>,
     /// What the miss Δv was computed from.
     pub basis: ShortfallBasis,
+    /// Why it is short: never a bare 0 m/s.
+    pub reason: ShortfallReason,
 }
 
 /// The chosen flight against the rejection bounds of [`TuneOptions`].
