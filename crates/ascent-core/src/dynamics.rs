@@ -169,7 +169,7 @@ impl EventKind {
 /// both dispatched statically; the flight's are [`CoRotating`] and
 /// [`InverseSquare`].
 #[derive(Debug, Clone)]
-pub struct Segment<'a, E = CoRotating, G = InverseSquare> {
+pub struct Segment<'a, E = CoRotating<'a>, G = InverseSquare> {
     /// The gravity field (its central term μ for the Keplerian events).
     pub gravity: G,
     /// Body radius, m.
@@ -227,7 +227,7 @@ pub struct Derived {
     pub r: Vec3,
     /// Inertial velocity, m/s.
     pub v: Vec3,
-    /// Velocity relative to the rotating atmosphere, m/s.
+    /// Velocity relative to the air (the rotating atmosphere and its wind), m/s.
     pub v_rel: Vec3,
     /// |r|, m.
     pub rn: f64,
@@ -727,7 +727,10 @@ impl<E: Environment, G: Gravity> System<STATE_LEN> for Segment<'_, E, G> {
             // integrands with it.
             Some(EventKind::Apoapsis) => true,
             // The atmosphere's top: density and pressure drop to zero.
-            Some(EventKind::AltitudeUp(h) | EventKind::AltitudeDown(h)) => self.environment.top() == Some(*h),
+            // And a wind profile's point: its slope changes there.
+            Some(EventKind::AltitudeUp(h) | EventKind::AltitudeDown(h)) => {
+                self.environment.top() == Some(*h) || self.environment.is_kink_altitude(*h)
+            }
             _ => false,
         }
     }

@@ -7,16 +7,19 @@
 //! the body's rotation. Every atmosphere model ([`Atmosphere`]: vacuum,
 //! exponential, U.S. 1976, KSP's Kerbin) is an environment of still air;
 //! [`CoRotating`] is the environment the flight uses today: one of those
-//! atmospheres carried round with the body, v_air = ω×r (S0-6).
+//! atmospheres carried round with the body, v_air = ω×r (S0-6), and a wind
+//! profile relative to the ground on top of it ([`crate::wind`]: calm by
+//! default).
 //!
-//! A new model (a wind, say) is a new type implementing [`Environment`]; the
-//! integrator and the right-hand side do not change.
+//! A new model is a new type implementing [`Environment`]; the integrator
+//! and the right-hand side do not change.
 //!
 //! **Units:** positions in m (body-centred inertial frame), times in s,
 //! densities in kg/m³, pressures in Pa, temperatures in K, speeds in m/s.
 
 use crate::atmosphere::{Air, Atmosphere};
 use crate::vector::Vec3;
+use crate::wind::WindTable;
 
 /// The air around a flight, as the equations of motion see it.
 ///
@@ -57,6 +60,13 @@ pub trait Environment {
     /// The altitude where the air ends with a jump (the model's top), m, if
     /// there is one: the flight treats it as an event and a kink.
     fn top(&self) -> Option<f64>;
+
+    /// Whether the air's velocity has a kink at `altitude_m` (a wind
+    /// profile's point): the flight steps onto it as onto the top. None by
+    /// default.
+    fn is_kink_altitude(&self, _altitude_m: f64) -> bool {
+        false
+    }
 
     /// The model for a segment that lives below the top and ends where the
     /// vehicle rises through it: the same air below the top, carried on
@@ -114,27 +124,40 @@ impl Environment for Atmosphere {
     }
 }
 
-/// An atmosphere turning with its body about +z at `rotation_rate_rad_s`:
-/// the air's velocity is ω×r (S0-6). The flight's environment.
+/// An atmosphere turning with its body about +z at `rotation_rate_rad_s`,
+/// and a wind relative to the turning ground: the air's velocity is
+/// ω×r (S0-6) plus the wind's east and north components at the vehicle's
+/// altitude along the local east and north (docs/equations.md, "Wind").
+/// The flight's environment.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CoRotating {
+pub struct CoRotating<'a> {
     /// The atmosphere's profile.
     pub atmosphere: Atmosphere,
     /// Rotation rate of the air about +z, rad/s (the body's).
     pub rotation_rate_rad_s: f64,
+    /// The wind relative to the ground ([`WindTable::CALM`]: none).
+    pub wind: WindTable<'a>,
 }
 
-impl CoRotating {
+impl CoRotating<'static> {
     /// No air, no rotation.
-    pub const VACUUM: CoRotating = CoRotating { atmosphere: Atmosphere::Vacuum, rotation_rate_rad_s: 0.0 };
+    pub const VACUUM: CoRotating<'static> =
+        CoRotating { atmosphere: Atmosphere::Vacuum, rotation_rate_rad_s: 0.0, wind: WindTable::CALM };
 
-    /// The atmosphere of `body`, turning with it.
-    pub fn of(body: &crate::body::Body) -> CoRotating {
-        CoRotating { atmosphere: body.atmosphere, rotation_rate_rad_s: body.rotation_rate_rad_s }
+    /// The atmosphere of `body`, turning with it, no wind.
+    pub fn of(body: &crate::body::Body) -> CoRotating<'static> {
+        CoRotating { atmosphere: body.atmosphere, rotation_rate_rad_s: body.rotation_rate_rad_s, wind: WindTable::CALM }
     }
 }
 
-impl Environment for CoRotating {
+impl CoRotating<'_> {
+    /// The same air with the wind `wind` blowing in it.
+    pub fn with_wind(self, wind: WindTable<'_>) -> CoRotating<'_> {
+        CoRotating { atmosphere: self.atmosphere, rotation_rate_rad_s: self.rotation_rate_rad_s, wind }
+    }
+}
+
+impl Environment for CoRotating<'_> {
     #[inline]
     fn air(&self, r: &Vec3, altitude_m: f64, t: f64) -> Air {
         Environment::air(&self.atmosphere, r, altitude_m, t)
@@ -145,20 +168,35 @@ impl Environment for CoRotating {
         self.atmosphere.density_rate(r, altitude_m, t, density, altitude_rate_m_s)
     }
 
+    /// ω×r, and the wind (none when calm: the same numbers as without one).
     #[inline]
     fn air_velocity(&self, r: &Vec3, _t: f64) -> Vec3 {
-        Vec3::new(-self.rotation_rate_rad_s * r.y, self.rotation_rate_rad_s * r.x, 0.0)
+        let turning = Vec3::new(-self.rotation_rate_rad_s * r.y, self.rotation_rate_rad_s * r.x, 0.0);
+        if self.wind.is_calm() {
+            turning
+        } else {
+            turning + self.wind.velocity(r)
+        }
     }
 
-    /// d(ω×r)/dt = ω×v.
+    /// d(ω×r)/dt = ω×v, and the wind's rate along the path.
     #[inline]
-    fn air_velocity_rate(&self, _r: &Vec3, v: &Vec3, _t: f64) -> Vec3 {
-        Vec3::new(0.0, 0.0, self.rotation_rate_rad_s).cross(v)
+    fn air_velocity_rate(&self, r: &Vec3, v: &Vec3, _t: f64) -> Vec3 {
+        let turning = Vec3::new(0.0, 0.0, self.rotation_rate_rad_s).cross(v);
+        if self.wind.is_calm() {
+            turning
+        } else {
+            turning + self.wind.rate(r, v)
+        }
     }
 
     #[inline]
     fn top(&self) -> Option<f64> {
         self.atmosphere.top()
+    }
+
+    fn is_kink_altitude(&self, altitude_m: f64) -> bool {
+        self.wind.is_knot(altitude_m)
     }
 
     fn continued_past_top(&self) -> Self {

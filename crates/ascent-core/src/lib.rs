@@ -43,6 +43,7 @@ mod staging;
 mod studies;
 mod vector;
 mod vehicle;
+mod wind;
 
 // The public surface: every module above is private, and what a user of
 // the crate reaches is listed here, by hand. A new public item is a line
@@ -76,6 +77,9 @@ pub use body::{MAX_SURFACE_PRESSURE_PA, MIN_ATMOSPHERE_TOP_M, MIN_MU_M3_S2, MIN_
 pub use constants::{G0, G_SEED_000};
 pub use environment::{CoRotating, Environment};
 pub use gravity::{Gravity, InverseSquare};
+pub use wind::{
+    parse_wind_text, Wind, WindKnot, WindPoint, WindTable, WindTextError, WindTextProblem, MAX_WIND_POINTS,
+};
 
 // The mission: target, site, guidance and the numerical options.
 pub use guidance::law::{self, Law};

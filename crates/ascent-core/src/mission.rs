@@ -12,6 +12,7 @@ use crate::guidance::law::LawError;
 pub use crate::guidance::{ClosedLoop, Timed, Upper};
 pub use crate::guidance::{Guidance, KickTrigger, TableAxis};
 use crate::integrate::Method;
+use crate::wind::Wind;
 use serde::Serialize;
 use thiserror::Error;
 
@@ -211,6 +212,10 @@ pub struct Mission {
     /// by default: left out of the JSON when empty).
     #[serde(skip_serializing_if = "Yaw::is_empty")]
     pub yaw: Yaw,
+    /// The wind relative to the ground, against altitude (none by default:
+    /// left out of the JSON when empty).
+    #[serde(skip_serializing_if = "Wind::is_empty")]
+    pub wind: Wind,
     /// The path constraints the flight is judged by (reported by
     /// `simulate`, honoured by `tune`).
     pub path: PathConstraints,
@@ -535,6 +540,7 @@ impl Mission {
             }
         }
         self.validate_yaw()?;
+        self.validate_wind()?;
         self.path.validate()?;
         self.launch_azimuth()?;
         Ok(())
@@ -568,6 +574,37 @@ impl Mission {
             }
         }
         Ok(())
+    }
+
+    /// The wind profile: finite points, altitudes increasing, speeds ≥ 0,
+    /// directions within [0°, 360°], at most [`crate::wind::MAX_WIND_POINTS`]
+    /// points; a finite scale ≥ 0.
+    fn validate_wind(&self) -> Result<(), MissionError> {
+        let field = "wind.points";
+        let points = self.wind.points();
+        let n = points.len();
+        let max = crate::wind::MAX_WIND_POINTS;
+        check(n <= max, field, n as f64, &format!("at most {max} points are accepted"))?;
+        for (i, p) in points.iter().enumerate() {
+            let deg = p.from_rad.to_degrees();
+            if !(p.altitude_m.is_finite() && p.speed_m_s.is_finite() && deg.is_finite()) {
+                let rule = format!("point {i} must be three finite numbers [altitude_m, speed_m_s, from_deg]");
+                return fail(field, i as f64, Problem::Rule(rule));
+            }
+            if p.speed_m_s < 0.0 {
+                return fail(field, p.speed_m_s, Problem::Rule(format!("point {i}: speed must not be negative")));
+            }
+            if !(0.0..=360.0 + 1e-9).contains(&deg) {
+                let rule = format!("point {i}: direction must be within 0 to 360 degrees");
+                return fail(field, round_deg(deg), Problem::Rule(rule));
+            }
+            if i > 0 && p.altitude_m <= points[i - 1].altitude_m {
+                return fail(field, p.altitude_m, Problem::Rule(format!("point {i}: altitude does not increase")));
+            }
+        }
+        let s = self.wind.scale;
+        finite("wind.scale", s)?;
+        non_negative("wind.scale", s)
     }
 
     /// The launch site's unit up at t = 0 and the launch plane's unit

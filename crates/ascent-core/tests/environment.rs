@@ -13,7 +13,7 @@ use ascent_core::{Propulsion, Segment, State, STATE_LEN};
 
 /// A test wind: the co-rotating air plus a uniform velocity.
 #[derive(Debug, Clone, Copy)]
-struct Wind(CoRotating, Vec3);
+struct Wind(CoRotating<'static>, Vec3);
 
 impl Environment for Wind {
     fn air(&self, r: &Vec3, altitude_m: f64, t: f64) -> Air {

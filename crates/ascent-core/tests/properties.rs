@@ -372,6 +372,7 @@ fn mission() -> impl Strategy<Value = Mission> {
                         periapsis_argument_rad: None,
                     },
                     yaw: Default::default(),
+                    wind: Default::default(),
                     path: Default::default(),
                 }
             },

@@ -49,6 +49,7 @@ fn mission(guidance: Guidance, altitude_m: f64) -> Mission {
         cutoff: Cutoff::Keplerian,
         targeting: Default::default(),
         yaw: Default::default(),
+        wind: Default::default(),
         path: Default::default(),
     }
 }
@@ -318,6 +319,7 @@ fn regress_segment_starting_below_ground_never_impacts() {
         cutoff: Cutoff::Keplerian,
         targeting: Default::default(),
         yaw: Default::default(),
+        wind: Default::default(),
         path: Default::default(),
     };
     let f = ascent_core::simulate(&v, &m, &Options { rtol: 1e-6, max_time_s: 1000.0, ..Options::default() }).unwrap();
@@ -384,6 +386,7 @@ fn regress_a_dip_below_the_ground_inside_one_step_is_an_impact_there() {
         cutoff: Cutoff::Keplerian,
         targeting: Default::default(),
         yaw: Default::default(),
+        wind: Default::default(),
         path: Default::default(),
     };
     let options =
@@ -491,6 +494,7 @@ fn regress_q_limiter_kink_is_stepped_over_at_loose_tolerance() {
         cutoff: Cutoff::Keplerian,
         targeting: Default::default(),
         yaw: Default::default(),
+        wind: Default::default(),
         path: Default::default(),
     };
     let fly = |rtol: f64| {
@@ -717,6 +721,7 @@ fn regress_throttle_limiter_chatter_at_both_limits() {
         cutoff: Cutoff::Keplerian,
         targeting: Default::default(),
         yaw: Default::default(),
+        wind: Default::default(),
         path: Default::default(),
     };
     let options = Options {
@@ -795,6 +800,7 @@ fn regress_a_sample_below_the_ground_before_a_late_impact() {
         cutoff: Cutoff::Keplerian,
         targeting: Default::default(),
         yaw: Default::default(),
+        wind: Default::default(),
         path: Default::default(),
     };
     let options = Options {
@@ -876,6 +882,7 @@ fn regress_a_kink_a_few_ulps_past_the_step_start_is_not_redone_into_an_underflow
         cutoff: Cutoff::FlatField,
         targeting: Default::default(),
         yaw: Default::default(),
+        wind: Default::default(),
         path: Default::default(),
     };
     for rtol in [1e-11, 1e-12, 1e-13] {
@@ -954,6 +961,7 @@ fn regress_rk4_step_longer_than_the_burn_puts_an_event_under_the_ground() {
             ..Default::default()
         },
         yaw: Default::default(),
+        wind: Default::default(),
         path: Default::default(),
     };
     let o = Options {

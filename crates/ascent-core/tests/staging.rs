@@ -82,6 +82,7 @@ fn earth_mission(drag: bool, throttle: ThrottleLimits) -> Mission {
         cutoff: Default::default(),
         targeting: Default::default(),
         yaw: Default::default(),
+        wind: Default::default(),
         path: Default::default(),
     }
 }

@@ -14,6 +14,7 @@ use crate::guidance::law::{Key, KeyError, KeyKind};
 use crate::mission::Yaw;
 use crate::mission::{AltitudeFloor, PathConstraints, Targeting, ThrottleLimits, Upper};
 use crate::mission::{Cutoff, Guidance, LaunchDirection, LaunchSite, Mission, Target};
+use crate::wind::{Wind, WindPoint};
 use std::ops::Range;
 use toml::Spanned;
 
@@ -243,8 +244,13 @@ pub(super) fn build_mission(ctx: &mut Ctx, m: &RawMission, body: Body) -> Result
         None => Yaw::default(),
         Some(y) => build_yaw(ctx, &y.points)?,
     };
+    let wind = match &m.wind {
+        None => Wind::default(),
+        Some(w) => build_wind(ctx, &w.points)?,
+    };
     let path = build_path(ctx, m.path.as_ref());
-    Ok(Mission { body, launch, target, guidance, throttle, drag: m.drag.unwrap_or(true), cutoff, targeting, yaw, path })
+    let drag = m.drag.unwrap_or(true);
+    Ok(Mission { body, launch, target, guidance, throttle, drag, cutoff, targeting, yaw, wind, path })
 }
 
 /// `[mission.yaw] points = [[t_s, yaw_deg], …]`: pairs (the values' ranges
@@ -261,6 +267,24 @@ fn build_yaw(ctx: &mut Ctx, points: &Spanned<Vec<Vec<f64>>>) -> Result<Yaw, Load
         out.push((t, y.to_radians()));
     }
     Ok(Yaw { points: out })
+}
+
+/// `[mission.wind] points = [[altitude_m, speed_m_s, from_deg], …]`:
+/// triples (the values' ranges are the mission's rules, checked by its
+/// validation).
+fn build_wind(ctx: &mut Ctx, points: &Spanned<Vec<Vec<f64>>>) -> Result<Wind, LoadError> {
+    ctx.note_table("mission.wind.points".into(), "points", points.span());
+    let mut out = Vec::with_capacity(points.get_ref().len().min(crate::wind::MAX_WIND_POINTS + 1));
+    for (k, p) in points.get_ref().iter().enumerate() {
+        let &[altitude_m, speed_m_s, from_deg] = p.as_slice() else {
+            let reason = format!("mission.wind: points[{k}] must be a triple [altitude_m, speed_m_s, from_deg]");
+            let mut e = ctx.at(Some(points.span()), reason);
+            e.field = Some("mission.wind.points".into());
+            return Err(e);
+        };
+        out.push(WindPoint { altitude_m, speed_m_s, from_rad: from_deg.to_radians() });
+    }
+    Ok(Wind::new(out))
 }
 
 /// `[mission.path]`: [`PathConstraints::PUBLISHED`] for every key the file

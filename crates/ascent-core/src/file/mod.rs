@@ -105,6 +105,7 @@ pub fn load_str(text: &str) -> Result<VehicleFile, LoadError> {
         throttle: None,
         upper: None,
         yaw: None,
+        wind: None,
         path: None,
     };
     let m = raw.mission.as_ref().unwrap_or(&default_mission);

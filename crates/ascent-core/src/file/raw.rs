@@ -109,12 +109,20 @@ pub(super) struct RawMission {
     pub(super) throttle: Option<RawThrottle>,
     pub(super) upper: Option<RawUpper>,
     pub(super) yaw: Option<RawYaw>,
+    pub(super) wind: Option<RawWind>,
     pub(super) path: Option<RawPath>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawYaw {
+    pub(super) points: Spanned<Vec<Vec<f64>>>,
+}
+
+/// `[mission.wind] points = [[altitude_m, speed_m_s, from_deg], …]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawWind {
     pub(super) points: Spanned<Vec<Vec<f64>>>,
 }
 

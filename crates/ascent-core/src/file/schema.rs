@@ -131,6 +131,8 @@ pub enum Access {
     Pressure,
     ScaleHeight,
     AtmosphereTop,
+    /// `mission.wind.scale`: a factor on the wind profile.
+    WindScale,
     Inclination,
     /// `mission.target.ascending_node_deg`.
     Node,
@@ -311,6 +313,15 @@ pub const KEYS: &[Key] = &[
         "Target argument of periapsis (optimize reaches it).",
     ),
     other("mission.yaw.points", Kind::Table, "Yaw out of the launch plane [t_s, yaw_deg], while the program steers."),
+    other(
+        "mission.wind.points",
+        Kind::Table,
+        "Wind against altitude [altitude_m, speed_m_s, from_deg] (blowing from, clockwise from north).",
+    ),
+    Key {
+        in_file: false,
+        ..num("mission.wind.scale", "1", NonNegative, A::WindScale, "Factor on the wind profile's speeds.")
+    },
     other("mission.launch.direction", Kind::Word(&["northerly", "southerly"]), "Direction of the launch."),
     other("mission.guidance.program", Kind::Word(&Guidance::ALL), "The guidance law."),
     other("mission.upper.mode", Kind::Word(&Upper::ALL), "Upper-stage guidance."),

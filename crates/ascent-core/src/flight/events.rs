@@ -145,6 +145,24 @@ impl Sequencer<'_> {
         }
     }
 
+    /// The wind profile's nearest points below and above (below the top):
+    /// the wind's slope changes there, so the flight steps onto each, a
+    /// kink (`Environment::is_kink_altitude`) as the top is.
+    fn arm_wind(&self, seg: &mut Segment, tags: &mut Vec<Tag>, top: f64) {
+        let wind = &self.mission.wind;
+        if wind.is_empty() {
+            return;
+        }
+        let altitude = position(&self.y).norm() - self.body.radius_m;
+        let (below, above) = wind.neighbours(altitude);
+        if let Some(h) = below {
+            push(seg, tags, EventKind::AltitudeDown(h), Tag::TableBreak);
+        }
+        if let Some(h) = above.filter(|&h| h < top) {
+            push(seg, tags, EventKind::AltitudeUp(h), Tag::TableBreak);
+        }
+    }
+
     /// The atmosphere's top, crossed up or down (and max-Q below it).
     fn arm_top(&self, seg: &mut Segment, tags: &mut Vec<Tag>) {
         let Some(top) = self.top() else {
@@ -161,6 +179,7 @@ impl Sequencer<'_> {
                 if !matches!(self.phase, Phase::Circularise | Phase::ClosedLoop) {
                     push(seg, tags, EventKind::MaxQ, Tag::MaxQ);
                 }
+                self.arm_wind(seg, tags, top);
                 seg.environment = seg.environment.continued_past_top();
             } else {
                 push(seg, tags, EventKind::AltitudeDown(top), Tag::AtmosphereEntry);

@@ -26,12 +26,12 @@ pub const BASE_SEGMENTS: usize = 20_000;
 pub const MAX_SEGMENTS: usize = BASE_SEGMENTS;
 
 /// The largest number of segments the flight of `vehicle` on `mission` may
-/// use: [`BASE_SEGMENTS`] plus 8 per stage and 2 per pitch- or yaw-table point, so a
-/// vehicle with many stages or a long table never runs into it.
+/// use: [`BASE_SEGMENTS`] plus 8 per stage and 2 per pitch- or yaw-table or
+/// wind-profile point, so a vehicle with many stages or a long table never runs into it.
 pub fn segment_limit(vehicle: &Vehicle, mission: &Mission) -> usize {
     let table = mission.guidance.law().breakpoints();
     BASE_SEGMENTS
         + 8 * vehicle.stages.len()
-        + 2 * (table + mission.yaw.points.len())
+        + 2 * (table + mission.yaw.points.len() + mission.wind.points().len())
         + vehicle.sequence.segment_allowance()
 }

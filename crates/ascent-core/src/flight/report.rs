@@ -143,10 +143,15 @@ pub struct MaxQ {
     pub q_pa: f64,
     /// Altitude, m.
     pub altitude_m: f64,
-    /// Surface-relative speed, m/s.
+    /// Surface-relative (ground-relative) speed, m/s.
     pub surface_speed_m_s: f64,
-    /// Mach number there (surface-relative speed over the speed of sound).
+    /// Mach number there (air-relative speed over the speed of sound; the
+    /// air moves with the surface when there is no wind).
     pub mach: f64,
+    /// Air-relative speed, m/s, with a wind (`None`, and left out of the
+    /// JSON, without one: it is the surface speed then).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub airspeed_m_s: Option<f64>,
 }
 
 /// The final orbit.

@@ -272,7 +272,7 @@ impl<'a> Sequencer<'a> {
             gravity: crate::gravity::InverseSquare { mu_m3_s2: body.mu_m3_s2 },
             radius_m: body.radius_m,
             omega: body.rotation_rate_rad_s,
-            environment: crate::environment::CoRotating::of(body),
+            environment: crate::environment::CoRotating::of(body).with_wind(self.mission.wind.table(body.radius_m)),
             p_sl: atm.surface_pressure(),
             cd_area_m2: if self.mission.drag {
                 self.vehicle.aero.drag_coefficient * self.vehicle.aero.reference_area_m2
@@ -326,14 +326,18 @@ impl<'a> Sequencer<'a> {
         }
     }
 
+    /// The highest q so far: where, how fast over the ground and (with a
+    /// wind) through the air.
     fn note_q(&mut self, d: &Derived) {
         if d.density > 0.0 && self.max_q.is_none_or(|m| d.q > m.q_pa) {
+            let w = self.body.rotation_rate_rad_s;
             self.max_q = Some(MaxQ {
                 t_s: self.t,
                 q_pa: d.q,
                 altitude_m: d.altitude_m,
-                surface_speed_m_s: d.v_rel.norm(),
+                surface_speed_m_s: (d.v - Vec3::new(-w * d.r.y, w * d.r.x, 0.0)).norm(),
                 mach: d.mach,
+                airspeed_m_s: (!self.mission.wind.is_empty()).then(|| d.v_rel.norm()),
             });
         }
     }

@@ -165,8 +165,8 @@ pub struct Sample {
     pub dv_residual_m_s: f64,
     /// Inertial speed gained since the start, m/s.
     pub speed_change_m_s: f64,
-    /// Mach number: surface-relative speed over the local speed of sound
-    /// (0 outside the atmosphere).
+    /// Mach number: air-relative speed (the surface-relative one without a
+    /// wind) over the local speed of sound (0 outside the atmosphere).
     pub mach: f64,
     /// Speed of sound of the atmosphere model here, m/s (0 outside the atmosphere).
     pub speed_of_sound_m_s: f64,
@@ -424,7 +424,7 @@ pub(super) fn make_sample(
         altitude_m: d.altitude_m,
         downrange_m: g.downrange_m,
         speed_m_s: speed,
-        surface_speed_m_s: d.v_rel.norm(),
+        surface_speed_m_s: (d.v - seg.surface_velocity(&d.r)).norm(),
         vertical_speed_m_s: d.v.dot(&up),
         flight_path_angle_deg: flight_path_angle(&d.r, &d.v).to_degrees(),
         pitch_deg: pitch,

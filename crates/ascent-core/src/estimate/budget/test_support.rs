@@ -36,6 +36,7 @@ pub(super) fn mission(body: Body, altitude_m: f64) -> Mission {
         cutoff: Cutoff::default(),
         targeting: Default::default(),
         yaw: Default::default(),
+        wind: Default::default(),
         path: Default::default(),
     }
 }
