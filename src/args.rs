@@ -142,6 +142,13 @@ pub struct MissionArgs {
     /// ... or off (seed 000's final model). Default: the file's mission.
     #[arg(long)]
     pub no_drag: bool,
+
+    /// Wind against altitude from FILE (replaces the file's
+    /// [mission.wind]): a line per point, `altitude_m speed_m_s from_deg`
+    /// (the direction it blows from, clockwise from north; `#` comments),
+    /// or a University of Wyoming sounding's text list (HGHT, DRCT, SKNT).
+    #[arg(long, value_name = "FILE")]
+    pub wind: Option<PathBuf>,
 }
 
 /// The vacuum-phase guidance flags (of every flying command, in [`FlightArgs`]).

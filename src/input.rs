@@ -70,6 +70,47 @@ pub const MAX_DISPERSIONS_BYTES: u64 = 1024 * 1024;
 pub const DISPERSIONS_FILE: InputKind =
     InputKind { what: "dispersions file", flag: Some("--dispersions"), max_bytes: MAX_DISPERSIONS_BYTES };
 
+/// The most a wind file may hold, bytes.
+pub const MAX_WIND_BYTES: u64 = 4 * 1024 * 1024;
+
+/// The wind profile of `--wind`, read as the vehicle file is (`-`: standard input).
+pub const WIND_FILE: InputKind = InputKind { what: "wind file", flag: Some("--wind"), max_bytes: MAX_WIND_BYTES };
+
+/// The wind profile of `--wind FILE` in place of `mission`'s, its rules
+/// checked here (the message names the file, not the vehicle's).
+pub fn wind(p: &Path, mission: &mut ascent_core::Mission) -> Result<()> {
+    use ascent_core::WindTextProblem as P;
+    let (text, shown) = read_input(p, &WIND_FILE)?;
+    let points = match ascent_core::parse_wind_text(&text) {
+        Ok(points) => points,
+        Err(e) => {
+            let what = match e.problem {
+                P::NotThreeNumbers => "not a wind point: a line holds three numbers, altitude_m speed_m_s from_deg",
+                P::BadSoundingColumn => "the sounding's HGHT, DRCT or SKNT is not a number",
+                P::Empty => {
+                    "no wind points (a line per point, altitude_m speed_m_s from_deg; or a University of Wyoming \
+                     sounding's text list)"
+                }
+            };
+            let at = if e.line > 0 { format!("{shown}:{}", e.line) } else { shown.clone() };
+            return Err(BadInput {
+                message: format!("{at}: {what}"),
+                file: Some(shown),
+                line: (e.line > 0).then_some(e.line),
+                field: Some("--wind".into()),
+                ..BadInput::default()
+            }
+            .into());
+        }
+    };
+    let flown = ascent_core::Mission { wind: ascent_core::Wind::new(points), ..mission.clone() };
+    if let Err(e) = flown.validate() {
+        return bad_flag("--wind", &shown, format!("--wind {shown}: {e}"));
+    }
+    *mission = flown;
+    Ok(())
+}
+
 /// The text of an input file (`-`: standard input) and the name to show for
 /// it. Only a regular file is read, and at most `kind.max_bytes` of it: a
 /// directory, device or FIFO is refused before anything is read from it

@@ -361,11 +361,12 @@ fn flight_reports(s: &mut String, f: &Flight) {
     if let Some(q) = &f.max_q {
         let _ = writeln!(
             s,
-            "Max-Q: {:.2} kPa at t = {:.2} s, altitude {}, surface speed {:.1} m/s",
+            "Max-Q: {:.2} kPa at t = {:.2} s, altitude {}, surface speed {:.1} m/s{}",
             q.q_pa / 1000.0,
             q.t_s,
             km(q.altitude_m),
-            q.surface_speed_m_s
+            q.surface_speed_m_s,
+            q.airspeed_m_s.map_or(String::new(), |a| format!(", airspeed {a:.1} m/s"))
         );
     }
     path_block(s, &f.path);

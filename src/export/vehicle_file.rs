@@ -118,6 +118,19 @@ fn angle_table(points: &[(f64, f64)]) -> Value {
     Value::Array(pts)
 }
 
+/// A wind profile as `[[altitude_m, speed_m_s, from_deg], …]`.
+fn wind_table(points: &[ascent_core::WindPoint]) -> Value {
+    let mut pts = Array::new();
+    for p in points {
+        let mut triple = Array::new();
+        triple.push(p.altitude_m);
+        triple.push(p.speed_m_s);
+        triple.push(degrees_for(p.from_rad));
+        pts.push(triple);
+    }
+    Value::Array(pts)
+}
+
 /// The declared key the payload is written to (`[payload] mass_kg`).
 const PAYLOAD: &str = "payload.mass_kg";
 
@@ -193,6 +206,11 @@ pub fn tuned(
         m.remove("yaw");
     } else {
         m.insert("yaw", inline(&[("points", angle_table(&mission.yaw.points))]));
+    }
+    if mission.wind.is_empty() {
+        m.remove("wind");
+    } else {
+        m.insert("wind", inline(&[("points", wind_table(mission.wind.points()))]));
     }
     let throttle = numbers(mission, "mission.throttle");
     if throttle.is_empty() {

@@ -234,6 +234,10 @@ fn load(m: &MissionArgs, source: Source<'_>) -> Result<Loaded> {
         Some(given) => given()?,
         None => input::load(m.vehicle.as_deref())?,
     };
+    // A wind file is read only for a run ([`check`] reads no file).
+    if let (Some(p), None) = (&m.wind, source) {
+        input::wind(p, &mut loaded.file.mission)?;
+    }
     if let Some(p) = m.payload {
         loaded.file.vehicle.payload_kg = p;
         if let Err(e) = loaded.file.vehicle.validate() {
