@@ -202,7 +202,7 @@ impl WindTable<'_> {
 
     /// The wind's velocity at `r` relative to the ground, inertial
     /// components, m/s (0 on the body's axis, where east is undefined).
-    #[inline(never)]
+    #[inline]
     pub fn velocity(&self, r: &Vec3) -> Vec3 {
         let Some((east, north, _, rn)) = Self::frame(r) else { return Vec3::zeros() };
         let (e, n) = self.components(rn - self.radius_m);

@@ -159,7 +159,10 @@ impl Atmosphere {
     /// assert!(Atmosphere::US1976.air(11_000.0).density_kg_m3 < 0.4 * sea.density_kg_m3);
     /// assert_eq!(Atmosphere::Vacuum.air(0.0).density_kg_m3, 0.0);
     /// ```
-    #[inline]
+    // Always inlined: the right-hand side's call of it is the hot path (kept
+    // out of line once the wind's calm test grew `derive`, a Z-MAP flight
+    // took 2 % more instructions).
+    #[inline(always)]
     pub fn air(&self, altitude_m: f64) -> Air {
         match *self {
             Atmosphere::Vacuum => Air::default(),

@@ -204,7 +204,8 @@ impl Access {
             Access::Gm => mission.body.mu_m3_s2,
             Access::Radius => mission.body.radius_m,
             Access::RotationPeriod => 2.0 * std::f64::consts::PI / mission.body.rotation_rate_rad_s,
-            Access::DensityFactor | Access::WindScale => 1.0,
+            Access::DensityFactor => 1.0,
+            Access::WindScale => mission.wind.scale,
             Access::Density => atm.map_or(f64::NAN, |a| a.0),
             Access::Pressure => atm.map_or(f64::NAN, |a| a.1),
             Access::ScaleHeight => atm.map_or(f64::NAN, |a| a.2),
@@ -379,7 +380,7 @@ impl Access {
             | Access::Pressure
             | Access::ScaleHeight
             | Access::AtmosphereTop => self.set_atmosphere(mission, base, value),
-            Access::WindScale => mission.wind.scale = base.wind.scale * value,
+            Access::WindScale => mission.wind.scale = value,
         }
     }
 }
