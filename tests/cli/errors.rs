@@ -310,3 +310,39 @@ fn a_long_output_path_is_cut() {
     std::fs::copy(crate::repo("vehicles/zmap.toml"), dir.path().join(&vehicle)).unwrap();
     assert!(run(&["simulate", &vehicle, "-o", &vehicle]).contains("this is the vehicle file"));
 }
+
+/// `--wind FILE`: a bad file is exit 2 at its line, a bad point names the
+/// flag and the file; a good one (plain or a Wyoming sounding) flies, and
+/// the max-Q line adds the airspeed.
+#[test]
+fn wind_files_are_read_or_refused_at_their_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let short = write("short.txt", "0 5 270\n1000 8\n");
+    let back = write("back.txt", "0 5 270\n1000 8 270\n500 9 270\n");
+    let empty = write("empty.txt", "# nothing\n");
+    for (file, want) in [
+        (&short, format!("{}:2: not a wind point", short.display())),
+        (&back, format!("--wind {}: wind.points = 500: point 2: altitude does not increase", back.display())),
+        (&empty, format!("{}: no wind points", empty.display())),
+    ] {
+        ascent()
+            .arg("simulate")
+            .arg("--wind")
+            .arg(file)
+            .assert()
+            .code(2)
+            .stdout(predicate::str::is_empty())
+            .stderr(predicate::str::contains(want));
+    }
+    let plain = write("plain.txt", "# altitude_m speed_m_s from_deg\n0 5 270\n10000, 40, 280\n");
+    let out = ascent().arg("simulate").arg("--wind").arg(&plain).assert().success();
+    let text = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    assert!(text.lines().any(|l| l.starts_with("Max-Q:") && l.contains("airspeed")), "{text}");
+    let calm = ascent().arg("simulate").assert().success();
+    assert!(!String::from_utf8(calm.get_output().stdout.clone()).unwrap().contains("airspeed"));
+}

@@ -99,7 +99,11 @@ fn rhs(c: &mut Criterion) {
     let body = Body::kerbin_seed();
     let propulsion = Propulsion { thrust_vac_n: 454_000.0, thrust_pressure_n: -58_000.0, mass_flow_kg_s: 305.9 };
     let mut seg = Segment::point_mass(body.mu_m3_s2, body.radius_m, propulsion, 20_980.0, Steer::Exponential(170.0));
-    seg.environment = ascent_core::CoRotating { atmosphere: body.atmosphere, rotation_rate_rad_s: 0.0 };
+    seg.environment = ascent_core::CoRotating {
+        atmosphere: body.atmosphere,
+        rotation_rate_rad_s: 0.0,
+        wind: ascent_core::WindTable::CALM,
+    };
     seg.p_sl = 101_325.0;
     seg.cd_area_m2 = 0.3 * 2.0;
     seg.mass_floor_kg = 5_000.0;

@@ -167,7 +167,7 @@ impl WindTable<'_> {
         };
         let s = self.scale;
         // NaN falls here too: the end's wind, never a NaN from the table.
-        if !(altitude_m > first.altitude_m) {
+        if altitude_m <= first.altitude_m || altitude_m.is_nan() {
             return (s * first.east_m_s, s * first.north_m_s, 0.0, 0.0);
         }
         if altitude_m >= last.altitude_m {
@@ -192,7 +192,7 @@ impl WindTable<'_> {
     fn frame(r: &Vec3) -> Option<(Vec3, Vec3, f64, f64)> {
         let rho = (r.x * r.x + r.y * r.y).sqrt();
         let rn = r.norm();
-        if !(rho > 1e-9 * rn) {
+        if rho <= 1e-9 * rn || rho.is_nan() {
             return None;
         }
         let east = Vec3::new(-r.y / rho, r.x / rho, 0.0);

@@ -1,3 +1,7 @@
+//! The wind profile: the meteorological convention, the interpolation and
+//! its ends, the velocity and its rate (against a finite difference), the
+//! neighbouring points, and the two file forms.
+
 use super::*;
 
 const R: f64 = 6_371_000.0;
