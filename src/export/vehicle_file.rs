@@ -304,6 +304,10 @@ mod tests {
         let mut written = 0;
         for (path, access) in schema::fixed_numbers() {
             let Some(rest) = path.strip_prefix("mission.") else { continue };
+            // A field path only (`mission.wind.scale`): no key to write.
+            if schema::key(&path).is_some_and(|k| !k.in_file) {
+                continue;
+            }
             let guidance = match rest {
                 "guidance.kick_altitude_m" => {
                     "{ program = \"gravity-turn\", kick_altitude_m = 900.0, kick_angle_deg = 4.0 }"
