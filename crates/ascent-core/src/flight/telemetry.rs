@@ -187,6 +187,11 @@ pub struct Sample {
     pub iip_longitude_deg: f64,
     /// Great-circle distance from the launch site to the vacuum impact point, m (NaN likewise).
     pub iip_range_m: f64,
+    /// The angle of attack α between the thrust and the air-relative
+    /// velocity (the wind's too), rad: what the path constraints' q·α
+    /// measures; NaN without thrust, without air or below
+    /// [`super::ALPHA_MIN_SPEED_M_S`] (not a CSV column).
+    pub alpha_rad: f64,
 }
 
 /// Number of telemetry columns.
@@ -457,6 +462,11 @@ pub(super) fn make_sample(
         iip_latitude_deg: iip.map_or(f64::NAN, |p| p.latitude_deg),
         iip_longitude_deg: iip.map_or(f64::NAN, |p| p.longitude_deg),
         iip_range_m: iip.map_or(f64::NAN, |p| p.range_m),
+        alpha_rad: if d.thrust_n > 0.0 && d.density > 0.0 && d.v_rel.norm() > super::ALPHA_MIN_SPEED_M_S {
+            d.direction.cross(&d.v_rel).norm().atan2(d.direction.dot(&d.v_rel))
+        } else {
+            f64::NAN
+        },
     }
 }
 

@@ -13,15 +13,13 @@
 //! taken [`MARGIN`] tighter, so that the peak the flight reports (over
 //! every step, between the samples too) stays within it.
 //!
-//! α is the angle between the thrust and the air-relative velocity, the
-//! thrust the pitch law's direction in the launch plane (the sequencer's:
-//! up·sin p + horizontal·cos p, the horizontal n × up), measured while the
-//! engines burn and the air-relative speed is above [`MIN_SPEED_M_S`]; the
-//! yaw of a node target is not counted (it flies the last stage, in vacuum).
+//! α is each sample's own ([`Sample::alpha_rad`]): the angle between the
+//! thrust as flown (pitch and yaw) and the velocity relative to the air
+//! (the rotating atmosphere and its wind), as the flight's path check
+//! measures it, while the engines burn in air.
 
 use crate::flight::{Sample, TelemetrySink};
 use crate::mission::Mission;
-use crate::vector::Vec3;
 use std::ops::ControlFlow;
 
 /// The telemetry interval the aggregates read, s.
@@ -33,33 +31,21 @@ pub const RHO: f64 = 200.0;
 /// The fraction by which each limit is tightened.
 pub const MARGIN: f64 = 2e-3;
 
-/// Air-relative speed below which α is not measured, m/s (the path
-/// report's floor).
-pub const MIN_SPEED_M_S: f64 = 1.0;
-
-/// The limits a mission declares and what α needs.
+/// The limits a mission declares.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PathLimits {
     /// Largest q, Pa.
     pub max_q_pa: Option<f64>,
     /// Largest q·α, Pa·rad.
     pub max_q_alpha_pa_rad: Option<f64>,
-    normal: Vec3,
-    omega: f64,
 }
 
 impl PathLimits {
     /// The mission's limits (none on an airless body or when switched off).
     pub fn of(mission: &Mission) -> PathLimits {
         let air = !matches!(mission.body.atmosphere, crate::atmosphere::Atmosphere::Vacuum);
-        let (_, normal) = mission.launch_frame();
         let keep = |x: Option<f64>| x.filter(|v| air && v.is_finite() && *v > 0.0);
-        PathLimits {
-            max_q_pa: keep(mission.path.max_q_pa),
-            max_q_alpha_pa_rad: keep(mission.path.max_q_alpha_pa_rad),
-            normal,
-            omega: mission.body.rotation_rate_rad_s,
-        }
+        PathLimits { max_q_pa: keep(mission.path.max_q_pa), max_q_alpha_pa_rad: keep(mission.path.max_q_alpha_pa_rad) }
     }
 
     /// How many inequalities they make.
@@ -122,23 +108,6 @@ impl Aggregate {
         }
         out
     }
-
-    /// α of a sample, rad (`None` where it is not measured).
-    fn alpha(&self, s: &Sample) -> Option<f64> {
-        let r = Vec3::new(s.x_m, s.y_m, s.z_m);
-        let v = Vec3::new(s.vx_m_s, s.vy_m_s, s.vz_m_s);
-        let v_rel = v - Vec3::new(-self.limits.omega * r.y, self.limits.omega * r.x, 0.0);
-        let speed = v_rel.norm();
-        if s.thrust_n <= 0.0 || speed <= MIN_SPEED_M_S {
-            return None;
-        }
-        let up = r / r.norm();
-        let h = self.limits.normal.cross(&up);
-        let h = h / h.norm().max(f64::MIN_POSITIVE);
-        let (sp, cp) = s.pitch_deg.to_radians().sin_cos();
-        let d = up * sp + h * cp;
-        Some((d.dot(&v_rel) / speed).clamp(-1.0, 1.0).acos())
-    }
 }
 
 impl TelemetrySink for Aggregate {
@@ -147,8 +116,10 @@ impl TelemetrySink for Aggregate {
         if let Some(limit) = self.limits.max_q_pa {
             self.q.add(q / (limit * (1.0 - MARGIN)) - 1.0);
         }
-        if let (Some(limit), Some(alpha)) = (self.limits.max_q_alpha_pa_rad, self.alpha(s)) {
-            self.q_alpha.add(q * alpha / (limit * (1.0 - MARGIN)) - 1.0);
+        // α as the flight's own path check measures it: against the air
+        // (the wind's too), the thrust as flown (the yaw's too).
+        if let Some(limit) = self.limits.max_q_alpha_pa_rad.filter(|_| s.alpha_rad.is_finite()) {
+            self.q_alpha.add(q * s.alpha_rad / (limit * (1.0 - MARGIN)) - 1.0);
         }
         ControlFlow::Continue(())
     }
