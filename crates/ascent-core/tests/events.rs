@@ -330,15 +330,15 @@ fn a_plan_is_checked_by_the_vehicle_rules() {
     let v = ascent_core::load_str(&zmap("", "", "")).unwrap().vehicle;
     let bad_stage = Sequence {
         jettisons: vec![Jettison { name: "f".into(), mass_kg: 10.0, stage: 9, at: JettisonAt::Time(1.0) }],
-        stages: vec![],
+        ..Default::default()
     };
     let e = v.clone().with_sequence(bad_stage).unwrap_err();
     assert!(matches!(e, VehicleError::Value { .. }), "{e}");
     assert_eq!(e.field().as_deref(), Some("jettison[0].stage"));
     // A coast before the core, which ignites with the boosters on the pad.
     let coast = Sequence {
-        jettisons: vec![],
         stages: vec![StageEvents::default(), StageEvents { coast_before_s: 3.0, ..Default::default() }],
+        ..Default::default()
     };
     let e = v.clone().with_sequence(coast).unwrap_err();
     assert_eq!(e.field().as_deref(), Some("stage[1].coast_before_s"));

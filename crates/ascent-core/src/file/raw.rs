@@ -24,6 +24,7 @@ pub(super) struct RawJettison {
     pub(super) mass_kg: Option<Spanned<f64>>,
     pub(super) stage: Option<Spanned<String>>,
     pub(super) at: Option<Spanned<RawAt>>,
+    pub(super) ballistic_coefficient_kg_m2: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -81,6 +82,7 @@ pub(super) struct RawStage {
     pub(super) throttle: Option<Spanned<Vec<Vec<f64>>>>,
     pub(super) throttle_bucket: Option<Spanned<RawBucket>>,
     pub(super) ignitions: Option<Spanned<i64>>,
+    pub(super) ballistic_coefficient_kg_m2: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]

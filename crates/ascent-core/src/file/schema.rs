@@ -141,6 +141,8 @@ pub enum Access {
     UpperCutoff,
     WetMass,
     CoastBefore,
+    /// A stage's `ballistic_coefficient_kg_m2` (its default when the file gives none).
+    StageBallistic,
     /// A number of a stage's `throttle_bucket`.
     Bucket(BucketKey),
     /// A number of an engine group's `cutoff`.
@@ -178,6 +180,8 @@ pub enum JettisonKey {
     Time,
     Altitude,
     DynamicPressure,
+    /// `ballistic_coefficient_kg_m2` (its default when the file gives none).
+    Ballistic,
 }
 
 /// One declared key.
@@ -330,6 +334,13 @@ pub const KEYS: &[Key] = &[
     excl(num("stage[].propellant_kg", "kg", Positive, A::Propellant, "Propellant of the stage."), &["wet_mass_kg"]),
     excl(num("stage[].wet_mass_kg", "kg", Positive, A::WetMass, "Dry mass plus propellant."), &["propellant_kg"]),
     num("stage[].coast_before_s", "s", NonNegative, A::CoastBefore, "Coast before the stage ignites."),
+    num(
+        "stage[].ballistic_coefficient_kg_m2",
+        "kg/m2",
+        Positive,
+        A::StageBallistic,
+        "Ballistic coefficient m/(C_d·A) of the separated stage (drop zones); default dry mass over the aero's C_d·A.",
+    ),
     other("stage[].throttle", Kind::Table, "Throttle schedule [t_s, level]."),
     other("stage[].ignitions", Kind::Whole { min: 1, max: crate::file::MAX_IGNITIONS as i64 }, "Ignitions."),
     num("stage[].throttle_bucket.level", "1", Level, A::Bucket(BK::Level), "Throttle level of the bucket."),
@@ -432,6 +443,13 @@ pub const KEYS: &[Key] = &[
             "Jettisoned below this q.",
         ),
         &["time_s", "altitude_m"],
+    ),
+    num(
+        "jettison[].ballistic_coefficient_kg_m2",
+        "kg/m2",
+        Positive,
+        A::Jettison(JettisonKey::Ballistic),
+        "Ballistic coefficient m/(C_d·A) of the dropped part (drop zones); default mass over 1.28 times the aero's area.",
     ),
 ];
 

@@ -69,6 +69,7 @@ pub(super) fn build_vehicle(ctx: &mut Ctx, raw: &RawFile) -> Result<Vehicle, Loa
         stage_events.push(events);
     }
     let jettisons = build_jettisons(ctx, raw, &stages)?;
+    let jettison_ballistic_kg_m2 = jettison_ballistic(ctx, raw, jettisons.len());
     if stage_events.iter().all(StageEvents::is_default) {
         stage_events.clear();
     }
@@ -77,7 +78,7 @@ pub(super) fn build_vehicle(ctx: &mut Ctx, raw: &RawFile) -> Result<Vehicle, Loa
         stages,
         payload_kg: payload,
         aero: Aero { drag_coefficient, reference_area_m2: area, drag_coefficient_table: drag_table },
-        sequence: Sequence { jettisons, stages: stage_events },
+        sequence: Sequence { jettisons, stages: stage_events, jettison_ballistic_kg_m2 },
     })
 }
 
@@ -220,6 +221,10 @@ pub(super) fn build_stage_events(ctx: &mut Ctx, i: usize, s: &RawStage) -> Resul
     if let Some(c) = &s.coast_before_s {
         ctx.note(format!("{path}.coast_before_s"), "coast_before_s", c);
         ev.coast_before_s = *c.get_ref();
+    }
+    if let Some(b) = &s.ballistic_coefficient_kg_m2 {
+        ctx.note(format!("{path}.ballistic_coefficient_kg_m2"), "ballistic_coefficient_kg_m2", b);
+        ev.ballistic_coefficient_kg_m2 = Some(*b.get_ref());
     }
     if let Some(t) = &s.throttle {
         ctx.note_table(format!("{path}.throttle"), "throttle", t.span());
@@ -386,6 +391,24 @@ pub(super) fn build_jettisons(ctx: &mut Ctx, raw: &RawFile, stages: &[Stage]) ->
         }
     }
     Ok(out)
+}
+
+/// The jettisons' `ballistic_coefficient_kg_m2` (of the first `n`, the ones
+/// built), noted for their messages; empty when none gives one.
+fn jettison_ballistic(ctx: &mut Ctx, raw: &RawFile, n: usize) -> Vec<Option<f64>> {
+    let raw_j = raw.jettison.as_deref().unwrap_or(&[]);
+    let mut out = Vec::with_capacity(n);
+    for (k, jp) in raw_j.iter().take(n).enumerate() {
+        let b = jp.get_ref().ballistic_coefficient_kg_m2.as_ref();
+        if let Some(b) = b {
+            ctx.note(format!("jettison[{k}].ballistic_coefficient_kg_m2"), "ballistic_coefficient_kg_m2", b);
+        }
+        out.push(b.map(|b| *b.get_ref()));
+    }
+    if out.iter().all(Option::is_none) {
+        out.clear();
+    }
+    out
 }
 
 /// The `[aero]` drag: `drag_coefficient` (one number) or

@@ -220,6 +220,8 @@ pub enum Field {
     CutoffAcceleration,
     /// A stage's `ignitions`.
     Ignitions,
+    /// A stage's or a jettison's `ballistic_coefficient_kg_m2`.
+    BallisticCoefficient,
 }
 
 impl Field {
@@ -250,6 +252,7 @@ impl Field {
             Field::CutoffTime => "time_s",
             Field::CutoffAcceleration => "acceleration_g",
             Field::Ignitions => "ignitions",
+            Field::BallisticCoefficient => "ballistic_coefficient_kg_m2",
         }
     }
 }

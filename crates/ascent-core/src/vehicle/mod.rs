@@ -39,6 +39,11 @@ pub struct Vehicle {
     pub sequence: Sequence,
 }
 
+/// The drag coefficient of a flat plate broadside to the flow, 1.28 (NASA
+/// Glenn Research Center, "Shape Effects on Drag", Beginner's Guide to
+/// Aeronautics): the default of a jettisoned part's ballistic coefficient.
+pub const FLAT_PLATE_DRAG_COEFFICIENT: f64 = 1.28;
+
 impl Vehicle {
     /// Build a vehicle, checking every invariant.
     pub fn new(
@@ -50,6 +55,29 @@ impl Vehicle {
         let v = Vehicle { name: name.into(), stages, payload_kg, aero, sequence: Sequence::default() };
         v.validate()?;
         Ok(v)
+    }
+
+    /// The ballistic coefficient β = m/(C_d·A) of stage `i` once separated,
+    /// kg/m² (what its fall to the ground flies, `flight/drop.rs`): the
+    /// file's `ballistic_coefficient_kg_m2`, else its dry mass over the
+    /// vehicle's C_d·A (the stage flying end-on with the vehicle's drag
+    /// coefficient and reference area; infinite, no drag, when the area is 0).
+    /// NaN for a stage the vehicle does not have.
+    pub fn stage_ballistic_coefficient(&self, i: usize) -> f64 {
+        let given = self.sequence.stage(i).and_then(|e| e.ballistic_coefficient_kg_m2);
+        let dry = self.stages.get(i).map_or(f64::NAN, |s| s.dry_mass_kg);
+        given.unwrap_or_else(|| dry / (self.aero.drag_coefficient * self.aero.reference_area_m2))
+    }
+
+    /// The ballistic coefficient of jettison `k` once dropped, kg/m²: the
+    /// file's `ballistic_coefficient_kg_m2`, else its mass over
+    /// [`FLAT_PLATE_DRAG_COEFFICIENT`] times the vehicle's reference area (a
+    /// fairing half or a tower tumbling broadside, about as large as the
+    /// vehicle's cross-section). NaN for a jettison the vehicle does not have.
+    pub fn jettison_ballistic_coefficient(&self, k: usize) -> f64 {
+        let given = self.sequence.jettison_ballistic_kg_m2.get(k).copied().flatten();
+        let mass = self.sequence.jettisons.get(k).map_or(f64::NAN, |j| j.mass_kg);
+        given.unwrap_or_else(|| mass / (FLAT_PLATE_DRAG_COEFFICIENT * self.aero.reference_area_m2))
     }
 
     /// Check the invariants (also useful after editing a vehicle's fields in a

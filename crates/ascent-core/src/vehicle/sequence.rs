@@ -109,6 +109,10 @@ pub struct StageEvents {
     pub bucket: Option<ThrottleBucket>,
     /// Engine groups that shut down early.
     pub cutoffs: Vec<EngineCutoff>,
+    /// The stage's ballistic coefficient once separated, kg/m² (`None`: the
+    /// default, [`crate::vehicle::Vehicle::stage_ballistic_coefficient`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ballistic_coefficient_kg_m2: Option<f64>,
 }
 
 impl StageEvents {
@@ -127,12 +131,19 @@ pub struct Sequence {
     /// Per stage (same order as the vehicle's stages); empty, or shorter than
     /// the stage list, for stages without events.
     pub stages: Vec<StageEvents>,
+    /// Per jettison (same order as `jettisons`): its ballistic coefficient
+    /// once dropped, kg/m²; empty, shorter or `None` for the default
+    /// ([`crate::vehicle::Vehicle::jettison_ballistic_coefficient`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub jettison_ballistic_kg_m2: Vec<Option<f64>>,
 }
 
 impl Sequence {
     /// No events at all.
     pub fn is_empty(&self) -> bool {
-        self.jettisons.is_empty() && self.stages.iter().all(StageEvents::is_default)
+        self.jettisons.is_empty()
+            && self.stages.iter().all(StageEvents::is_default)
+            && self.jettison_ballistic_kg_m2.iter().all(Option::is_none)
     }
 
     /// The events of stage `i` (the defaults when none are given).
@@ -169,6 +180,9 @@ impl Sequence {
                     Problem::Rule(format!("the vehicle has {n} stages")),
                 ));
             }
+            if let Some(&Some(b)) = self.jettison_ballistic_kg_m2.get(k) {
+                range(&place, Field::BallisticCoefficient, b, false)?;
+            }
             let at = Place::JettisonAt { index: k, name: j.name.clone() };
             match j.at {
                 JettisonAt::Time(t) => range(&at, Field::AtTime, t, true)?,
@@ -194,6 +208,18 @@ impl Sequence {
                 Problem::Rule(format!("at most {MAX_JETTISONS} jettisons are accepted")),
             ));
         }
+        if self.jettison_ballistic_kg_m2.len() > self.jettisons.len() {
+            return Err(VehicleError::Value {
+                place: Place::Vehicle,
+                field: Field::BallisticCoefficient,
+                value: self.jettison_ballistic_kg_m2.len() as f64,
+                problem: Problem::Rule(format!(
+                    "ballistic coefficients for {} jettisons, but the vehicle has {}",
+                    self.jettison_ballistic_kg_m2.len(),
+                    self.jettisons.len()
+                )),
+            });
+        }
         self.check_jettisons(n)?;
         if self.stages.len() > n {
             return Err(VehicleError::Value {
@@ -207,6 +233,9 @@ impl Sequence {
             let st = &stages[i];
             let place = Place::Stage { index: i, name: st.name.clone() };
             range(&place, Field::CoastBefore, ev.coast_before_s, true)?;
+            if let Some(b) = ev.ballistic_coefficient_kg_m2 {
+                range(&place, Field::BallisticCoefficient, b, false)?;
+            }
             if ev.coast_before_s > 0.0 {
                 let first_of_group = i > 0 && !stages[i - 1].burns_with_next;
                 if !first_of_group {

@@ -52,6 +52,8 @@ impl Access {
             Access::CoastBefore | Access::Bucket(_) | Access::Cutoff(_) | Access::Jettison(_) => {
                 self.sequence_number(at, vehicle)
             }
+            Access::StageBallistic if at.stage < vehicle.stages.len() => vehicle.stage_ballistic_coefficient(at.stage),
+            Access::StageBallistic => f64::NAN,
             _ => self.mission_number(mission),
         }
     }
@@ -85,6 +87,7 @@ impl Access {
                 (JettisonKey::Time, Some((_, JettisonAt::Time(t)))) => t,
                 (JettisonKey::Altitude, Some((_, JettisonAt::Altitude(h)))) => h,
                 (JettisonKey::DynamicPressure, Some((_, JettisonAt::DynamicPressureBelow(q)))) => q,
+                (JettisonKey::Ballistic, Some(_)) => vehicle.jettison_ballistic_coefficient(at.jettison),
                 _ => nan,
             },
             _ => nan,
@@ -95,6 +98,16 @@ impl Access {
     /// nothing where the plan has no such number.
     fn set_sequence(self, at: Slot, vehicle: &mut Vehicle, value: f64) {
         if let Access::Jettison(k) = self {
+            if k == JettisonKey::Ballistic {
+                let s = &mut vehicle.sequence;
+                if at.jettison < s.jettisons.len() {
+                    if s.jettison_ballistic_kg_m2.len() <= at.jettison {
+                        s.jettison_ballistic_kg_m2.resize(at.jettison + 1, None);
+                    }
+                    s.jettison_ballistic_kg_m2[at.jettison] = Some(value);
+                }
+                return;
+            }
             let Some(j) = vehicle.sequence.jettisons.get_mut(at.jettison) else { return };
             match (k, &mut j.at) {
                 (JettisonKey::Mass, _) => j.mass_kg = value,
@@ -109,12 +122,13 @@ impl Access {
             return;
         }
         let stages = &mut vehicle.sequence.stages;
-        if self == Access::CoastBefore && stages.len() <= at.stage {
+        if matches!(self, Access::CoastBefore | Access::StageBallistic) && stages.len() <= at.stage {
             stages.resize(at.stage + 1, StageEvents::default());
         }
         let Some(events) = stages.get_mut(at.stage) else { return };
         match self {
             Access::CoastBefore => events.coast_before_s = value,
+            Access::StageBallistic => events.ballistic_coefficient_kg_m2 = Some(value),
             Access::Bucket(k) => {
                 let Some(b) = &mut events.bucket else { return };
                 match (k, &mut b.window) {
@@ -218,6 +232,7 @@ impl Access {
             | Access::Propellant
             | Access::WetMass
             | Access::CoastBefore
+            | Access::StageBallistic
             | Access::Bucket(_)
             | Access::Cutoff(_)
             | Access::Jettison(_)
@@ -341,7 +356,7 @@ impl Access {
                     s.propellant_kg = value - s.dry_mass_kg;
                 }
             }
-            Access::CoastBefore | Access::Bucket(_) | Access::Cutoff(_) | Access::Jettison(_) => {
+            Access::CoastBefore | Access::StageBallistic | Access::Bucket(_) | Access::Cutoff(_) | Access::Jettison(_) => {
                 self.set_sequence(at, vehicle, value)
             }
             Access::Inclination | Access::Node | Access::PeriapsisArgument => {
