@@ -54,6 +54,7 @@ impl Sequencer<'_> {
                     push(seg, tags, EventKind::Time(t), Tag::GuidanceCycle);
                 }
             }
+            Phase::Done if self.falling => push(seg, tags, EventKind::AltitudeDown(GROUND_M), Tag::Impact),
             Phase::Done => {}
         }
         self.arm_top(seg, tags);
@@ -150,7 +151,7 @@ impl Sequencer<'_> {
         let Some(top) = self.top() else {
             return;
         };
-        if matches!(self.phase, Phase::Ascent | Phase::Coast | Phase::Circularise | Phase::ClosedLoop) {
+        if self.falling || matches!(self.phase, Phase::Ascent | Phase::Coast | Phase::Circularise | Phase::ClosedLoop) {
             // The segment ends at the top, so each side's model may go on
             // smoothly past it for the trial steps that reach across (a
             // cut there fails every such step's error test): below, the

@@ -78,7 +78,7 @@ impl Track {
 }
 
 /// The body-fixed unit vector of inertial `r` at `t`: turned by −ω·t about z.
-fn body_fixed(omega: f64, t: f64, r: &Vec3) -> Vec3 {
+pub(super) fn body_fixed(omega: f64, t: f64, r: &Vec3) -> Vec3 {
     let turn = omega * t;
     if turn == 0.0 {
         return r / r.norm();
@@ -89,7 +89,7 @@ fn body_fixed(omega: f64, t: f64, r: &Vec3) -> Vec3 {
 
 /// The angle between two unit vectors, rad (atan2 of the sine and cosine:
 /// accurate at small and large angles alike).
-fn angle(a: &Vec3, b: &Vec3) -> f64 {
+pub(super) fn angle(a: &Vec3, b: &Vec3) -> f64 {
     a.cross(b).norm().atan2(a.dot(b))
 }
 
@@ -115,7 +115,7 @@ pub(super) fn wrap_deg(x: f64) -> f64 {
 
 /// Latitude and east longitude (deg) on the rotating body of inertial `r`
 /// at `t`, the site at `longitude0_rad`.
-fn lat_lon(omega: f64, longitude0_rad: f64, t: f64, r: &Vec3) -> (f64, f64) {
+pub(super) fn lat_lon(omega: f64, longitude0_rad: f64, t: f64, r: &Vec3) -> (f64, f64) {
     let lat = (r.z / r.norm()).clamp(-1.0, 1.0).asin().to_degrees();
     let lon = (longitude0_rad + r.y.atan2(r.x) - omega * t).to_degrees();
     (lat, wrap_deg(lon))

@@ -58,24 +58,66 @@ pub fn drag_impact(
         Some(beta) => (mass_kg / beta, &DragTable::NONE),
         None => (aero.drag_coefficient * aero.reference_area_m2, &aero.drag_coefficient_table),
     };
+    let mut seg = coast_segment(mission, mass_kg, cd_area, table);
+    seg.reference_area_m2 = aero.reference_area_m2;
+    // Three vacuum flight times and ten minutes more: drag only shortens a
+    // fall from above the air, and a lofted one within the air is slower
+    // than the vacuum's by far less.
+    let t_end = t + 3.0 * vacuum.time_of_flight_s + 600.0;
+    let Some((t_hit, ri, vi)) = fall(mission, &mut seg, t, (r, v), t_end)?.ground else { return Ok(None) };
+    // At the ground: the point itself (time of flight 0), timed from t.
+    Ok(impact_point(numbers, place, t_hit, (&ri, &vi)).map(|p| ImpactPoint { time_of_flight_s: t_hit - t, ..p }))
+}
+
+/// The engines-off segment of a coast on `mission`'s body: mass `mass_kg`,
+/// drag area C_d·A `cd_area_m2` (0: none) and its table by Mach (the
+/// caller sets the reference area a table needs).
+pub(super) fn coast_segment<'a>(
+    mission: &Mission,
+    mass_kg: f64,
+    cd_area_m2: f64,
+    table: &'a DragTable,
+) -> Segment<'a> {
+    let body = &mission.body;
     let mut seg = Segment::point_mass(body.mu_m3_s2, body.radius_m, Propulsion::default(), mass_kg, Steer::Prograde);
     seg.omega = body.rotation_rate_rad_s;
-    seg.cd_area_m2 = cd_area;
+    seg.cd_area_m2 = cd_area_m2;
     seg.drag_table = table;
-    seg.reference_area_m2 = aero.reference_area_m2;
+    seg
+}
+
+/// A state (time, position, velocity) on a coast.
+pub(super) type Point = (f64, Vec3, Vec3);
+
+/// Where a coast flown out went: the ground (`None`: not by the end time),
+/// and where it came down through the top of the atmosphere on the way
+/// (`None`: it started below the top, or never reached it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Fall {
+    pub(super) entry: Option<Point>,
+    pub(super) ground: Option<Point>,
+}
+
+/// Fly the coast `seg` from (`r`, `v`) at `t` down to the ground, or to
+/// `t_end`: above the top of the atmosphere vacuum to the top; below it,
+/// the air continued past it, to the ground (the flight's segments).
+pub(super) fn fall(
+    mission: &Mission,
+    seg: &mut Segment,
+    t: f64,
+    (r, v): (&Vec3, &Vec3),
+    t_end: f64,
+) -> Result<Fall, IntegrateError> {
+    let body = &mission.body;
     let air = CoRotating::of(body);
     let mut y: State = [0.0; STATE_LEN];
     y[..3].copy_from_slice(r.as_slice());
     y[3..6].copy_from_slice(v.as_slice());
     let settings = settings(mission);
     let mut stats = Stats::default();
-    // Three vacuum flight times and ten minutes more: drag only shortens a
-    // fall from above the air, and a lofted one within the air is slower
-    // than the vacuum's by far less.
-    let t_end = t + 3.0 * vacuum.time_of_flight_s + 600.0;
     let mut now = (t, y);
-    // Above the top, vacuum to the top; below it, the air continued past
-    // it, to the ground (the flight's segments).
+    let point = |(t, y): (f64, State)| (t, Vec3::new(y[0], y[1], y[2]), Vec3::new(y[3], y[4], y[5]));
+    let mut out = Fall { entry: None, ground: None };
     for _ in 0..8 {
         let altitude = Vec3::new(now.1[0], now.1[1], now.1[2]).norm() - body.radius_m;
         let top = air.top();
@@ -87,20 +129,18 @@ pub fn drag_impact(
             seg.push_event(EventKind::AltitudeDown(h));
         }
         let stop =
-            integrate::solve_observed(&seg, now.0, &now.1, t_end, &settings, &mut stats, &mut integrate::Unobserved)?;
+            integrate::solve_observed(&*seg, now.0, &now.1, t_end, &settings, &mut stats, &mut integrate::Unobserved)?;
         now = (stop.t, stop.y);
         match stop.event {
             Some(0) => {
-                let (ri, vi) = (Vec3::new(now.1[0], now.1[1], now.1[2]), Vec3::new(now.1[3], now.1[4], now.1[5]));
-                // At the ground: the point itself (time of flight 0), timed from t.
-                return Ok(impact_point(numbers, place, now.0, (&ri, &vi))
-                    .map(|p| ImpactPoint { time_of_flight_s: now.0 - t, ..p }));
+                out.ground = Some(point(now));
+                return Ok(out);
             }
-            Some(_) => continue,
-            None => return Ok(None),
+            Some(_) => out.entry = Some(point(now)),
+            None => return Ok(out),
         }
     }
-    Ok(None)
+    Ok(out)
 }
 
 /// The flight's tolerances at rtol 1e-9 (positions against the radius,

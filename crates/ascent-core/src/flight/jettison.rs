@@ -7,8 +7,15 @@
 //! bookkeeping: at the event the state's u is folded into the table, the
 //! mass is removed, and the next segment starts from the lighter vehicle.
 //! If the carrying stage separates first the mass goes with it.
+//!
+//! Every dropped item, a jettisoned mass or a separated stage, is kept at
+//! its separation for the drop zones (`drop.rs`), when they are asked for;
+//! and a flight that ends short of orbit coasts on to the ground when that
+//! is asked for (`to_ground`).
 
+use super::drop::{drop_of, Drop, DropKind, DropPoint, Separated};
 use super::names::{EventName, Phase, Tag};
+use super::report::{FlightError, Outcome};
 use super::plan::JettisonState;
 use super::profile::push;
 use super::sequencer::Sequencer;
@@ -77,7 +84,60 @@ impl Sequencer<'_> {
                 if let Some(e) = self.events.last_mut() {
                     e.item = Some(name);
                 }
+                self.note_drop(DropKind::Jettison, k);
             }
         }
+    }
+
+    /// Keep the state of the item just dropped (stage or jettison `index`),
+    /// with `drop_zones`.
+    pub(super) fn note_drop(&mut self, kind: DropKind, index: usize) {
+        if !self.options.drop_zones {
+            return;
+        }
+        let v = self.vehicle;
+        let (name, beta) = match kind {
+            DropKind::Stage => (v.stages[index].name.clone(), v.stage_ballistic_coefficient(index)),
+            DropKind::Jettison => (v.sequence.jettisons[index].name.clone(), v.jettison_ballistic_coefficient(index)),
+        };
+        self.separated.push(Separated { name, kind, index, t_s: self.t, y: self.y, ballistic_coefficient_kg_m2: beta });
+    }
+
+    /// The drop zones of the items dropped, with `drop_zones` (`None` without).
+    pub(super) fn drops(&self) -> Result<Option<Vec<Drop>>, FlightError> {
+        if !self.options.drop_zones {
+            return Ok(None);
+        }
+        let trace = self.frame.trace.as_deref().unwrap_or(&[]);
+        let limit = self.options.max_time_s;
+        let drops: Result<Vec<Drop>, _> = self.separated.iter().map(|s| drop_of(self.mission, s, limit, trace)).collect();
+        Ok(Some(drops?))
+    }
+
+    /// With `to_ground`, a flight that has just ended short of orbit
+    /// (suborbital, out of propellant) coasts on: the engines off, to the
+    /// ground or the time limit. Whether it goes on.
+    pub(super) fn fall_to_ground(&mut self) -> bool {
+        let short = matches!(self.outcome, Some(Outcome::Suborbital | Outcome::OutOfPropellant));
+        if !(self.options.to_ground && short && !self.falling) {
+            return false;
+        }
+        self.rebase();
+        self.falling = true;
+        self.engines_on = false;
+        self.phase = Phase::Done;
+        self.outcome = None;
+        true
+    }
+
+    /// Where a flight that coasted on to the ground landed (`None` otherwise).
+    pub(super) fn landing(&self, outcome: Outcome) -> Option<DropPoint> {
+        if !(self.falling && outcome == Outcome::Impact) {
+            return None;
+        }
+        let (r, v) = (crate::dynamics::position(&self.y), crate::dynamics::velocity(&self.y));
+        let mut p = super::drop::point(self.mission, (self.t, r, v), &[]);
+        p.cross_range_m = 0.0;
+        Some(p)
     }
 }

@@ -22,6 +22,7 @@
 //! | `closed_loop.rs` | flying the closed-loop guidance (`guidance/peg.rs`): engage, cycles, cut-off |
 //! | `ground.rs` | where the flight is over the rotating ground: latitude, longitude, heading, the distance flown, the vacuum impact point ([`Ground`], [`ImpactPoint`]) |
 //! | `impact.rs` | the impact point with drag: the ballistic coast flown out ([`drag_impact`]) |
+//! | `drop.rs` | drop zones: each separated stage and jettisoned part flown to the ground ([`Drop`]) |
 //! | `telemetry.rs` | the telemetry schema ([`Sample`], [`COLUMNS`]) and sinks |
 //! | `report.rs` | what a flight produces ([`Flight`] and its parts) |
 //! | `path.rs` | the path quantities measured on every step and the constraints' checks ([`PathReport`]) |
@@ -31,6 +32,7 @@
 
 mod circularise;
 mod closed_loop;
+mod drop;
 mod events;
 mod ground;
 mod handlers;
@@ -47,6 +49,7 @@ mod sequencer;
 mod summary;
 mod telemetry;
 
+pub use drop::{Drop, DropFate, DropKind, DropPoint, BURN_UP_FRACTION};
 pub use ground::{Ground, ImpactPoint};
 pub use impact::drag_impact;
 pub use limits::{segment_limit, BASE_SEGMENTS, GROUND_M, MAX_SAMPLES, MAX_SEGMENTS};

@@ -225,6 +225,15 @@ pub struct Flight {
     /// The closed-loop guidance, when it flew (absent from the JSON otherwise).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub guidance: Option<GuidanceReport>,
+    /// Where each separated stage and jettisoned part comes down, with
+    /// [`crate::Options::drop_zones`] (absent from the JSON otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub drops: Option<Vec<super::drop::Drop>>,
+    /// Where a flight that ended short of orbit landed, having coasted on to
+    /// the ground with [`crate::Options::to_ground`] (the outcome is then
+    /// `impact`; absent from the JSON otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub landing: Option<super::drop::DropPoint>,
     /// Telemetry (not part of the JSON summary): filled by [`super::simulate`]
     /// when a sample interval is set; empty from [`super::simulate_with`],
     /// which hands every sample to its sink instead.

@@ -81,6 +81,10 @@ pub(super) struct Sequencer<'a> {
     /// Time of the last guidance cycle, s (the next is `cycle_s` later, also
     /// when the last one found no solution).
     pub last_cycle_t: f64,
+    /// The items dropped so far, at separation (with `drop_zones`).
+    pub separated: Vec<super::drop::Separated>,
+    /// Coasting on to the ground after an end short of orbit (`to_ground`).
+    pub falling: bool,
 }
 
 impl<'a> Sequencer<'a> {
@@ -99,6 +103,10 @@ impl<'a> Sequencer<'a> {
         y[..3].copy_from_slice(r0.as_slice());
         y[3..6].copy_from_slice(v0.as_slice());
         let fuel = pad_state(vehicle);
+        let mut frame = Frame::new(up, v0.norm(), mission.launch.longitude_rad);
+        if options.drop_zones {
+            frame.keep_trace();
+        }
         let times = vec![StageTimes::default(); fuel.len()];
         Sequencer {
             vehicle,
@@ -116,7 +124,7 @@ impl<'a> Sequencer<'a> {
             t_liftoff: 0.0,
             circ_start: None,
             plane_normal: normal,
-            frame: Frame::new(up, v0.norm(), mission.launch.longitude_rad),
+            frame,
             events: Vec::new(),
             sink,
             record_samples: options.sample_interval_s.is_some(),
@@ -139,6 +147,8 @@ impl<'a> Sequencer<'a> {
             guidance: None,
             transfer_periapsis_m: None,
             last_cycle_t: 0.0,
+            separated: Vec::new(),
+            falling: false,
         }
     }
 
@@ -430,6 +440,7 @@ impl<'a> Sequencer<'a> {
             self.times[i].separation = Some(self.t);
             self.rebase();
             self.record(EventName::Separation, Some(i));
+            self.note_drop(super::drop::DropKind::Stage, i);
         }
         self.rebase();
         let any_active = (0..self.fuel.len()).any(|k| self.active(k));
@@ -542,7 +553,7 @@ impl<'a> Sequencer<'a> {
                 self.record(EventName::Impact, None);
                 self.outcome = Some(Outcome::Impact);
             }
-            if self.outcome.is_some() {
+            if self.outcome.is_some() && !self.fall_to_ground() {
                 return Ok(());
             }
             let mut seg = self.base_segment();
@@ -696,6 +707,7 @@ impl<'a> Sequencer<'a> {
         if self.telemetry_stopped {
             return Err(self.stopped_why());
         }
+        let (drops, landing) = (self.drops()?, self.landing(outcome));
         Ok(Flight {
             outcome,
             end_t_s: self.t,
@@ -718,6 +730,8 @@ impl<'a> Sequencer<'a> {
             delta_v,
             solver: self.stats,
             guidance: self.guidance,
+            drops,
+            landing,
             samples,
         })
     }

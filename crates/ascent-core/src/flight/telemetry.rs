@@ -3,7 +3,7 @@
 //! samples as the flight makes them, so a front end can stream rows to a
 //! file with memory flat in flight length.
 
-use super::ground::{ground, impact_point, Track};
+use super::ground::{body_fixed, ground, impact_point, Track};
 use super::names::{EventName, Phase};
 use crate::dynamics::{flight_path_angle, Derived, Segment, State, DRAG, GRAVITY, IDEAL, STEERING};
 use crate::orbit::apsides;
@@ -351,7 +351,7 @@ impl TelemetrySink for Discard {
 }
 
 /// What a sample needs beyond the state: the flight's fixed frame of reference.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub(super) struct Frame {
     /// Launch site's unit up vector at t = 0 (it turns with the body).
     pub site0: Vec3,
@@ -361,18 +361,32 @@ pub(super) struct Frame {
     pub longitude0_rad: f64,
     /// The ground track so far (moved on at every accepted step's end).
     pub track: Track,
+    /// The body-fixed unit vectors below the vehicle at the site and every
+    /// accepted step's end, when kept (drop zones: their cross-range).
+    pub trace: Option<Vec<Vec3>>,
 }
 
 impl Frame {
     /// The frame of a flight from the site `site0` (its up vector at t = 0).
     pub(super) fn new(site0: Vec3, v_start: f64, longitude0_rad: f64) -> Frame {
-        Frame { site0, v_start, longitude0_rad, track: Track::new(site0) }
+        Frame { site0, v_start, longitude0_rad, track: Track::new(site0), trace: None }
+    }
+
+    /// Keep the ground track's points from now on (the site first).
+    pub(super) fn keep_trace(&mut self) {
+        self.trace = Some(vec![self.site0]);
     }
 
     /// Move the ground track on to the state `y` at `t` (an accepted step's end).
     pub(super) fn step_end(&mut self, seg: &Segment, t: f64, y: &State) {
         let r = Vec3::new(y[0], y[1], y[2]);
         self.track.advance(seg.omega, seg.radius_m, t, &r);
+        if let Some(trace) = &mut self.trace {
+            let u = body_fixed(seg.omega, t, &r);
+            if u.iter().all(|x| x.is_finite()) && trace.len() < 1_000_000 {
+                trace.push(u);
+            }
+        }
     }
 
     /// Where the state `y` is over the ground at `t`.
