@@ -312,6 +312,19 @@ pub struct SimulateArgs {
     /// (`end_iip_drag`) beside the vacuum one.
     #[arg(long)]
     pub iip_drag: bool,
+
+    /// Fly every separated stage and jettisoned part (fairing) to the
+    /// ground with its own ballistic coefficient: where each comes down
+    /// (time, place, speed, distance from the site and from the ground
+    /// track), in the summary (`drops`) and the maps.
+    #[arg(long)]
+    pub drop_zones: bool,
+
+    /// A flight that ends short of orbit (suborbital, out of propellant)
+    /// coasts on to the ground, or to --max-time: the outcome says where it
+    /// landed (`landing`).
+    #[arg(long)]
+    pub to_ground: bool,
 }
 
 /// The map outputs of `simulate` and `optimize`.

@@ -41,7 +41,7 @@ pub fn run(r: &Flying) -> Result<()> {
         }
         ControlFlow::Continue(())
     };
-    let result = ascent_core::simulate_with(vehicle, mission, &r.solver.sampled, &mut sink);
+    let result = ascent_core::simulate_extended(vehicle, mission, &r.solver.sampled, r.extras, &mut sink);
     if let Some(e) = write_error {
         return Err(cannot_write(e));
     }

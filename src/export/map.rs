@@ -119,17 +119,27 @@ impl MapTrack {
 }
 
 /// The named points of the map: the site, the end, the end's impact point.
-fn placemarks(flight: &Flight, mission: &Mission) -> Vec<(&'static str, Point)> {
+fn placemarks(flight: &Flight, mission: &Mission) -> Vec<(String, Point)> {
     let lon0 = ((mission.launch.longitude_rad.to_degrees() + 180.0).rem_euclid(360.0)) - 180.0;
     let site = [lon0, mission.launch.latitude_rad.to_degrees(), mission.launch.altitude_m];
     let g = &flight.end_ground;
-    let mut v =
-        vec![("launch site", site), ("end of flight", [g.longitude_deg, g.latitude_deg, flight.end_altitude_m])];
+    let end = [g.longitude_deg, g.latitude_deg, flight.end_altitude_m];
+    let mut v = vec![("launch site".to_string(), site), ("end of flight".to_string(), end)];
     if let Some(p) = &flight.end_iip {
-        v.push(("impact point (vacuum IIP at the end)", [p.longitude_deg, p.latitude_deg, 0.0]));
+        v.push(("impact point (vacuum IIP at the end)".into(), [p.longitude_deg, p.latitude_deg, 0.0]));
     }
     if let Some(p) = &flight.end_iip_drag {
-        v.push(("impact point with drag (--iip-drag)", [p.longitude_deg, p.latitude_deg, 0.0]));
+        v.push(("impact point with drag (--iip-drag)".into(), [p.longitude_deg, p.latitude_deg, 0.0]));
+    }
+    // With --drop-zones: each item's impact (or re-entry) point.
+    for d in flight.drops.iter().flatten() {
+        if let Some(p) = &d.point {
+            let what = super::text::drop_words(d);
+            v.push((format!("{} {what} point", d.name), [p.longitude_deg, p.latitude_deg, p.altitude_m]));
+        }
+    }
+    if let Some(p) = &flight.landing {
+        v.push(("landing (--to-ground)".into(), [p.longitude_deg, p.latitude_deg, 0.0]));
     }
     v
 }
@@ -176,7 +186,7 @@ impl MapTrack {
         }
         for (what, p) in placemarks(flight, mission) {
             let (x, y, z) = round(&p);
-            features.push(feature(json!({ "type": "Point", "coordinates": [x, y, z] }), what));
+            features.push(feature(json!({ "type": "Point", "coordinates": [x, y, z] }), &what));
         }
         let doc = json!({ "type": "FeatureCollection", "features": features });
         let mut s = serde_json::to_string_pretty(&doc).unwrap_or_default();
@@ -218,7 +228,7 @@ impl MapTrack {
             let _ = writeln!(
                 s,
                 "<Placemark>\n<name>{}</name>\n<Point>\n<altitudeMode>absolute</altitudeMode>\n<coordinates>{x},{y},{z}</coordinates>\n</Point>\n</Placemark>",
-                escape(what)
+                escape(&what)
             );
         }
         s.push_str("</Document>\n</kml>\n");

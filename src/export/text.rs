@@ -301,9 +301,63 @@ fn outcome_section(s: &mut String, f: &Flight, summary: &Summary) {
             );
         }
     }
+    if let Some(l) = &f.landing {
+        let _ = writeln!(
+            s,
+            "  landed at t = {:.1} s: {:.4} deg, {:.4} deg (latitude, longitude), {:.1} m/s, {} from the site",
+            l.t_s,
+            l.latitude_deg,
+            l.longitude_deg,
+            l.speed_m_s,
+            km(l.range_m)
+        );
+    }
     if f.outcome != ascent_core::Outcome::Orbit {
         for r in &summary.reasons {
             let _ = writeln!(s, "  {}", reason_text(r));
+        }
+    }
+    let _ = writeln!(s);
+    drops(s, f);
+}
+
+/// What a drop's point is, in words: `impact`, `re-entry`.
+pub fn drop_words(d: &ascent_core::Drop) -> &'static str {
+    match d.fate {
+        ascent_core::DropFate::Impact => "impact",
+        ascent_core::DropFate::ReEntry => "re-entry",
+        ascent_core::DropFate::Orbiting => "orbiting",
+        ascent_core::DropFate::Aloft => "still aloft at the time limit",
+    }
+}
+
+/// The "Drop zones" block (with --drop-zones only).
+fn drops(s: &mut String, f: &Flight) {
+    let Some(drops) = &f.drops else { return };
+    let _ = writeln!(s, "Drop zones");
+    if drops.is_empty() {
+        let _ = writeln!(s, "  nothing separated");
+    }
+    for d in drops {
+        let head = format!("{} (separated at {:.1} s, beta {:.0} kg/m2)", user_name(&d.name), d.separation_t_s, d.ballistic_coefficient_kg_m2);
+        match &d.point {
+            Some(p) => {
+                let _ = writeln!(
+                    s,
+                    "  {head}: {} at t = {:.1} s, {:.4} deg, {:.4} deg, {}{:.1} m/s, {} from the site, {} off the ground track",
+                    drop_words(d),
+                    p.t_s,
+                    p.latitude_deg,
+                    p.longitude_deg,
+                    if p.altitude_m > 0.0 { format!("altitude {}, ", km(p.altitude_m)) } else { String::new() },
+                    p.speed_m_s,
+                    km(p.range_m),
+                    km(p.cross_range_m)
+                );
+            }
+            None => {
+                let _ = writeln!(s, "  {head}: {}", drop_words(d));
+            }
         }
     }
     let _ = writeln!(s);

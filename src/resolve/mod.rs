@@ -104,6 +104,8 @@ pub struct Flying {
     pub body_name: String,
     /// `--payload`, kg.
     pub payload_kg: Option<f64>,
+    /// `simulate --drop-zones`, `--to-ground` (none elsewhere).
+    pub extras: ascent_core::Extras,
 }
 
 /// `tune` (with [`TuneOptions`]) or `payload` (with [`PayloadOptions`]).
@@ -191,6 +193,7 @@ pub fn resolve(command: &Command) -> Result<Option<Resolved>> {
         Command::Simulate(a) => {
             let mut f = maps(flying(&a.flight, &SIMULATE, None)?, &a.maps);
             f.setup.plan.iip_drag = a.iip_drag;
+            f.extras = ascent_core::Extras { drop_zones: a.drop_zones, to_ground: a.to_ground };
             Resolved::Simulate(f)
         }
         Command::Budget(a) => Resolved::Budget(budget(a, None)?),
@@ -300,7 +303,7 @@ fn flying(a: &FlightArgs, formats: &Formats, source: Source<'_>) -> Result<Flyin
     let mission = validated(mission, &loaded)?;
     let solver = solver(a)?;
     let body_name = m.body.clone().unwrap_or_else(|| loaded.file.body_name.clone());
-    Ok(Flying { setup: Setup { loaded, mission, plan }, solver, body_name, payload_kg: m.payload })
+    Ok(Flying { setup: Setup { loaded, mission, plan }, solver, body_name, payload_kg: m.payload, extras: Default::default() })
 }
 
 /// The map outputs, `--kml` and `--geojson` (`simulate`, `optimize`), in

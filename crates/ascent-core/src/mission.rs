@@ -289,14 +289,6 @@ pub struct Options {
     /// Telemetry sample interval, s; `None` records no periodic samples
     /// (events are still recorded).
     pub sample_interval_s: Option<f64>,
-    /// Fly every separated stage and jettisoned part to the ground
-    /// ([`crate::Flight::drops`]); off by default (a flight costs no more).
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
-    pub drop_zones: bool,
-    /// A flight that ends short of orbit (suborbital, out of propellant)
-    /// coasts on to the ground, or to the time limit; off by default.
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
-    pub to_ground: bool,
 }
 
 impl Default for Options {
@@ -307,8 +299,6 @@ impl Default for Options {
             max_step_s: 100.0,
             max_time_s: 86_400.0,
             sample_interval_s: Some(1.0),
-            drop_zones: false,
-            to_ground: false,
         }
     }
 }

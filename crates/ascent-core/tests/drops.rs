@@ -3,9 +3,10 @@
 //! numbers: without drag the fall lands where the vacuum IIP at separation
 //! says (within 100 m); a Falcon 9 first stage and fairing from the Cape
 //! land in the Atlantic where published recovery and hazard areas put them.
-//! And a suborbital flight coasting on to the ground (`Options::to_ground`).
+//! And a suborbital flight coasting on to the ground (`Extras::to_ground`).
 
-use ascent_core::{load_str, simulate, DropFate, DropKind, EventName, Options, Outcome, Vec3};
+use ascent_core::{load_str, simulate, DropFate, DropKind, EventName, Extras, Flight, Options, Outcome, Vec3};
+use ascent_core::{Mission, Vehicle};
 
 const FALCON9: &str = include_str!("data/falcon9.toml");
 
@@ -19,9 +20,15 @@ fn arc(lat1: f64, lon1: f64, lat2: f64, lon2: f64) -> f64 {
     a.cross(&b).norm().atan2(a.dot(&b))
 }
 
-fn dropping() -> Options {
-    Options { drop_zones: true, ..Options::default() }
+/// The flight with `extras`, its telemetry kept.
+fn fly(v: &Vehicle, m: &Mission, extras: Extras) -> Flight {
+    let mut samples = Vec::new();
+    let mut f = ascent_core::simulate_extended(v, m, &Options::default(), extras, &mut samples).expect("flies");
+    f.samples = samples;
+    f
 }
+
+const DROPS: Extras = Extras { drop_zones: true, to_ground: false };
 
 #[test]
 fn without_drag_each_item_lands_at_its_vacuum_iip() {
@@ -29,7 +36,7 @@ fn without_drag_each_item_lands_at_its_vacuum_iip() {
         let mut f = load_str(text).unwrap();
         f.mission.drag = false;
         f.mission.launch.longitude_rad = f64::to_radians(lon);
-        let flight = simulate(&f.vehicle, &f.mission, &dropping()).unwrap();
+        let flight = fly(&f.vehicle, &f.mission, DROPS);
         let drops = flight.drops.as_ref().expect("asked for");
         assert!(!drops.is_empty());
         for d in drops {
@@ -57,7 +64,7 @@ fn without_drag_each_item_lands_at_its_vacuum_iip() {
 fn a_falcon9_first_stage_and_fairing_from_the_cape_fall_in_the_atlantic() {
     let mut f = load_str(FALCON9).unwrap();
     f.mission.launch.longitude_rad = f64::to_radians(-80.6);
-    let flight = simulate(&f.vehicle, &f.mission, &dropping()).unwrap();
+    let flight = fly(&f.vehicle, &f.mission, DROPS);
     let drops = flight.drops.unwrap();
     for d in &drops {
         eprintln!("{d:?}");
@@ -84,7 +91,7 @@ fn a_falcon9_first_stage_and_fairing_from_the_cape_fall_in_the_atlantic() {
 fn drop_zones_change_nothing_else_and_are_off_by_default() {
     let f = load_str(FALCON9).unwrap();
     let plain = simulate(&f.vehicle, &f.mission, &Options::default()).unwrap();
-    let mut with = simulate(&f.vehicle, &f.mission, &dropping()).unwrap();
+    let mut with = fly(&f.vehicle, &f.mission, DROPS);
     assert!(plain.drops.is_none() && with.drops.is_some());
     with.drops = None;
     // (Debug, not ==: the telemetry holds NaNs.)
@@ -101,8 +108,7 @@ fn a_flight_short_of_orbit_coasts_on_to_the_ground_when_asked() {
     let plain = simulate(&f.vehicle, &f.mission, &Options::default()).unwrap();
     assert!(matches!(plain.outcome, Outcome::Suborbital | Outcome::OutOfPropellant), "{:?}", plain.outcome);
     assert!(plain.landing.is_none());
-    let options = Options { to_ground: true, ..Options::default() };
-    let down = simulate(&f.vehicle, &f.mission, &options).unwrap();
+    let down = fly(&f.vehicle, &f.mission, Extras { to_ground: true, ..Extras::default() });
     assert_eq!(down.outcome, Outcome::Impact);
     let l = down.landing.expect("landed");
     eprintln!("{l:?}");

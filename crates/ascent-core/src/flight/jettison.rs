@@ -92,7 +92,7 @@ impl Sequencer<'_> {
     /// Keep the state of the item just dropped (stage or jettison `index`),
     /// with `drop_zones`.
     pub(super) fn note_drop(&mut self, kind: DropKind, index: usize) {
-        if !self.options.drop_zones {
+        if !self.extras.drop_zones {
             return;
         }
         let v = self.vehicle;
@@ -105,7 +105,7 @@ impl Sequencer<'_> {
 
     /// The drop zones of the items dropped, with `drop_zones` (`None` without).
     pub(super) fn drops(&self) -> Result<Option<Vec<Drop>>, FlightError> {
-        if !self.options.drop_zones {
+        if !self.extras.drop_zones {
             return Ok(None);
         }
         let trace = self.frame.trace.as_deref().unwrap_or(&[]);
@@ -119,7 +119,7 @@ impl Sequencer<'_> {
     /// ground or the time limit. Whether it goes on.
     pub(super) fn fall_to_ground(&mut self) -> bool {
         let short = matches!(self.outcome, Some(Outcome::Suborbital | Outcome::OutOfPropellant));
-        if !(self.options.to_ground && short && !self.falling) {
+        if !(self.extras.to_ground && short && !self.falling) {
             return false;
         }
         self.rebase();

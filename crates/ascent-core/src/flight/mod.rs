@@ -115,10 +115,48 @@ pub fn simulate_with(
     options: &Options,
     sink: &mut dyn TelemetrySink,
 ) -> Result<Flight, FlightError> {
+    simulate_extended(vehicle, mission, options, Extras::default(), sink)
+}
+
+/// What a flight may do beyond the ascent, when asked: both off by default
+/// (a flight then costs nothing more and is unchanged).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Extras {
+    /// Fly every separated stage and jettisoned part to the ground
+    /// ([`Flight::drops`]).
+    pub drop_zones: bool,
+    /// A flight that ends short of orbit (suborbital, out of propellant)
+    /// coasts on to the ground, or to the time limit ([`Flight::landing`];
+    /// the outcome is then `impact` or `time-limit`).
+    pub to_ground: bool,
+}
+
+/// [`simulate_with`] with the [`Extras`] asked for.
+///
+/// ```
+/// use std::ops::ControlFlow;
+/// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
+/// let extras = ascent_core::Extras { drop_zones: true, ..Default::default() };
+/// let mut sink = |_: &ascent_core::Sample| ControlFlow::Continue(());
+/// let f = ascent_core::simulate_extended(&z.vehicle, &z.mission, &Default::default(), extras, &mut sink)?;
+/// assert!(!f.drops.unwrap().is_empty());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn simulate_extended(
+    vehicle: &Vehicle,
+    mission: &Mission,
+    options: &Options,
+    extras: Extras,
+    sink: &mut dyn TelemetrySink,
+) -> Result<Flight, FlightError> {
     vehicle.validate()?;
     mission.validate()?;
     options.validate()?;
     let mut s = Sequencer::new(vehicle, mission, options, sink);
+    s.extras = extras;
+    if extras.drop_zones {
+        s.frame.keep_trace();
+    }
     s.run()?;
     s.finish(Vec::new())
 }

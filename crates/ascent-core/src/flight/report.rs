@@ -226,11 +226,11 @@ pub struct Flight {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub guidance: Option<GuidanceReport>,
     /// Where each separated stage and jettisoned part comes down, with
-    /// [`crate::Options::drop_zones`] (absent from the JSON otherwise).
+    /// [`crate::Extras::drop_zones`] (absent from the JSON otherwise).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub drops: Option<Vec<super::drop::Drop>>,
     /// Where a flight that ended short of orbit landed, having coasted on to
-    /// the ground with [`crate::Options::to_ground`] (the outcome is then
+    /// the ground with [`crate::Extras::to_ground`] (the outcome is then
     /// `impact`; absent from the JSON otherwise).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub landing: Option<super::drop::DropPoint>,

@@ -81,6 +81,8 @@ pub(super) struct Sequencer<'a> {
     /// Time of the last guidance cycle, s (the next is `cycle_s` later, also
     /// when the last one found no solution).
     pub last_cycle_t: f64,
+    /// What the flight does beyond the ascent (`simulate_extended`).
+    pub extras: super::Extras,
     /// The items dropped so far, at separation (with `drop_zones`).
     pub separated: Vec<super::drop::Separated>,
     /// Coasting on to the ground after an end short of orbit (`to_ground`).
@@ -103,10 +105,7 @@ impl<'a> Sequencer<'a> {
         y[..3].copy_from_slice(r0.as_slice());
         y[3..6].copy_from_slice(v0.as_slice());
         let fuel = pad_state(vehicle);
-        let mut frame = Frame::new(up, v0.norm(), mission.launch.longitude_rad);
-        if options.drop_zones {
-            frame.keep_trace();
-        }
+        let frame = Frame::new(up, v0.norm(), mission.launch.longitude_rad);
         let times = vec![StageTimes::default(); fuel.len()];
         Sequencer {
             vehicle,
@@ -147,6 +146,7 @@ impl<'a> Sequencer<'a> {
             guidance: None,
             transfer_periapsis_m: None,
             last_cycle_t: 0.0,
+            extras: super::Extras::default(),
             separated: Vec::new(),
             falling: false,
         }
