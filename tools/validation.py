@@ -61,6 +61,19 @@ def worst(rows):
     return max((abs(float(r[4])) for r in rows), default=float("nan"))
 
 
+# The drop-zone checks (issue 20): what the tests assert, and the sources.
+DROP_ZONES = """## 6. Drop zones and flights to the ground
+
+Every separated stage and jettisoned part flown from its separation state to the ground (`flight/drop.rs`, `simulate --drop-zones`) and a flight short of orbit coasting on to the ground (`simulate --to-ground`), in `crates/ascent-core/tests/drops.rs` and `tests/cli/maps.rs`:
+
+- **Without drag, the flown-out impact is the vacuum IIP** (`without_drag_each_item_lands_at_its_vacuum_iip`): each item of the Z-MAP (boosters, core) and of the Falcon 9 (first stage, fairing) lands within 100 m (measured: under 1 mm) of the closed-form vacuum IIP (`orbit/iip.rs`) of the telemetry sample at its separation, and at the same range from the site.
+- **A Falcon 9 first stage from the Cape falls in the Atlantic** (`a_falcon9_first_stage_and_fairing_from_the_cape_fall_in_the_atlantic`): `vehicles/falcon9.toml` from 28.5 N, 80.6 W, its first stage (beta 4,129 kg/m2, the default) lands 797 km downrange at 28.14 N, 72.47 W, 2.2 km off the ground track; the fairing (beta 70 kg/m2) 846 km downrange, further on and slower (33 m/s). Compared with the published positions of the drone ship for recovered Cape boosters, "some 400 miles off the east coast of Florida" (Universe Today, 2016-05-09, JCSAT-14) and "about 650 kilometers (~400 mi) downrange" (Teslarati, 2022-06, Starlink 4-19): an expended booster, with no boostback or entry burn, comes down a little beyond; the test asks 400 to 900 km, east of 80 W. (An FAA or NOTMAR hazard area for an expendable Falcon 9 mission was not found among the sources searched.)
+- **Drop zones change nothing else** (`drop_zones_change_nothing_else_and_are_off_by_default`): the flight with them is the flight without them, field for field; `compare_flights` at rtol 0 against the binary before them agrees on every case.
+- **To the ground** (`a_flight_short_of_orbit_coasts_on_to_the_ground_when_asked`, `a_sounding_rocket_flown_to_the_ground_says_where_it_landed`): a Falcon 9 with a third of its second stage's propellant, and `tests/sounding.toml`, end out of propellant; with `to_ground` the outcome is `impact`, after the end of the powered flight, short of the end's vacuum IIP (drag) and more than half of it.
+- **Bad input**: `ballistic_coefficient_kg_m2` zero, NaN, a string (a stage's) and negative (a jettison's): `tests/bad/ballistic-*.toml`, `jettison-ballistic-negative.toml`, the located message and exit 2.
+"""
+
+
 def main():
     versions, _ = run("rustc", "--version")
     table41 = example("table_4_1")
@@ -167,6 +180,7 @@ def main():
     md.append("")
     md.append("### Fuzzing (recorded in fuzz/RESULTS.md)\n")
     md.append(fuzz_text + "\n")
+    md.append(DROP_ZONES)
 
     text = "\n".join(md).rstrip() + "\n"
     if "--stdout" in sys.argv:

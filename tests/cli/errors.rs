@@ -164,12 +164,13 @@ fn assert_cut(args: &[String], flag: &str) {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{flag}: {}", &err[..err.len().min(300)]);
     assert!(out.stdout.is_empty(), "{flag}: stdout");
-    assert!(err.len() < 2_000, "{flag}: a message of {} bytes", err.len());
+    // (2.5 kB: the list of known field paths alone is about 1.9 kB.)
+    assert!(err.len() < 2_500, "{flag}: a message of {} bytes", err.len());
     assert!(err.contains(flag), "{flag}: {err}");
     assert!(err.contains(" bytes)") || err.contains(" bytes cut)"), "{flag}: the length is not noted: {err}");
     let out = ascent().args(args).arg("--json").output().unwrap();
     assert_eq!(out.status.code(), Some(2), "{flag} --json");
-    assert!(out.stdout.len() < 2_000, "{flag} --json: {} bytes", out.stdout.len());
+    assert!(out.stdout.len() < 2_500, "{flag} --json: {} bytes", out.stdout.len());
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON error object");
     let message = json["message"].as_str().unwrap();
     assert!(message.contains(flag) || json["field"] == flag, "{flag} --json: {json}");

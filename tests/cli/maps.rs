@@ -167,3 +167,56 @@ fn optimize_writes_the_optimal_flights_maps() {
         String::from_utf8_lossy(&out.stderr).contains("--kml ./v.toml: is also the optimal vehicle file output (-o)")
     );
 }
+
+#[test]
+fn drop_zones_are_in_the_summary_the_json_and_the_maps_only_when_asked() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let f9 = repo("vehicles/falcon9.toml");
+    let run = |extra: &[&str]| {
+        let out = ascent().current_dir(d).args(["simulate", f9.to_str().unwrap(), "--longitude", "-80.6"]).args(extra).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        out.stdout
+    };
+    let plain: serde_json::Value = serde_json::from_slice(&run(&["--json"])).unwrap();
+    assert!(plain.get("drops").is_none() && plain.get("landing").is_none(), "only when asked");
+    let with: serde_json::Value = serde_json::from_slice(&run(&["--json", "--drop-zones"])).unwrap();
+    let drops = with["drops"].as_array().unwrap();
+    let names: Vec<&str> = drops.iter().map(|x| x["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["first stage", "fairing"]);
+    for x in drops {
+        assert_eq!(x["fate"], "impact");
+        assert!(x["range_m"].as_f64().unwrap() > 400e3 && x["cross_range_m"].as_f64().unwrap() < 20e3, "{x}");
+    }
+    let text = String::from_utf8(run(&["--drop-zones", "--kml", "a.kml", "--geojson", "a.geojson"])).unwrap();
+    assert!(text.contains("Drop zones\n  first stage (separated at ") && text.contains("off the ground track"), "{text}");
+    let kml = fs::read_to_string(d.join("a.kml")).unwrap();
+    let doc = roxmltree::Document::parse(&kml).unwrap();
+    for name in ["first stage impact point", "fairing impact point"] {
+        assert_eq!(coordinates(&doc, name).len(), 1, "{name}");
+    }
+    let geo = geojson_ok(&d.join("a.geojson"));
+    let features = geo["features"].as_array().unwrap();
+    assert!(features.iter().any(|f| f["properties"]["name"] == "fairing impact point"));
+}
+
+#[test]
+fn a_sounding_rocket_flown_to_the_ground_says_where_it_landed() {
+    let file = repo("tests/sounding.toml");
+    let json = |extra: &[&str]| -> serde_json::Value {
+        let out = ascent().args(["simulate", file.to_str().unwrap(), "--json"]).args(extra).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let plain = json(&[]);
+    assert_eq!(plain["outcome"], "out-of-propellant");
+    assert!(plain.get("landing").is_none());
+    let down = json(&["--to-ground"]);
+    assert_eq!(down["outcome"], "impact");
+    let l = &down["landing"];
+    assert!(l["t_s"].as_f64().unwrap() > plain["end_t_s"].as_f64().unwrap(), "{l}");
+    // Downrange of the site (37.84 N, 75.48 W), east: short of the vacuum IIP at the end of the powered flight.
+    let iip = plain["end_iip"]["range_m"].as_f64().unwrap();
+    let range = l["range_m"].as_f64().unwrap();
+    assert!(range > 0.5 * iip && range < iip + 1e3 && l["longitude_deg"].as_f64().unwrap() > -75.48, "{l} {iip}");
+}
