@@ -339,7 +339,12 @@ fn drops(s: &mut String, f: &Flight) {
         let _ = writeln!(s, "  nothing separated");
     }
     for d in drops {
-        let head = format!("{} (separated at {:.1} s, beta {:.0} kg/m2)", user_name(&d.name), d.separation_t_s, d.ballistic_coefficient_kg_m2);
+        let head = format!(
+            "{} (separated at {:.1} s, beta {:.0} kg/m2)",
+            user_name(&d.name),
+            d.separation_t_s,
+            d.ballistic_coefficient_kg_m2
+        );
         match &d.point {
             Some(p) => {
                 let _ = writeln!(

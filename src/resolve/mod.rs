@@ -303,7 +303,13 @@ fn flying(a: &FlightArgs, formats: &Formats, source: Source<'_>) -> Result<Flyin
     let mission = validated(mission, &loaded)?;
     let solver = solver(a)?;
     let body_name = m.body.clone().unwrap_or_else(|| loaded.file.body_name.clone());
-    Ok(Flying { setup: Setup { loaded, mission, plan }, solver, body_name, payload_kg: m.payload, extras: Default::default() })
+    Ok(Flying {
+        setup: Setup { loaded, mission, plan },
+        solver,
+        body_name,
+        payload_kg: m.payload,
+        extras: Default::default(),
+    })
 }
 
 /// The map outputs, `--kml` and `--geojson` (`simulate`, `optimize`), in

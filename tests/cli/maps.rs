@@ -174,7 +174,12 @@ fn drop_zones_are_in_the_summary_the_json_and_the_maps_only_when_asked() {
     let d = dir.path();
     let f9 = repo("vehicles/falcon9.toml");
     let run = |extra: &[&str]| {
-        let out = ascent().current_dir(d).args(["simulate", f9.to_str().unwrap(), "--longitude", "-80.6"]).args(extra).output().unwrap();
+        let out = ascent()
+            .current_dir(d)
+            .args(["simulate", f9.to_str().unwrap(), "--longitude", "-80.6"])
+            .args(extra)
+            .output()
+            .unwrap();
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         out.stdout
     };
@@ -189,7 +194,10 @@ fn drop_zones_are_in_the_summary_the_json_and_the_maps_only_when_asked() {
         assert!(x["range_m"].as_f64().unwrap() > 400e3 && x["cross_range_m"].as_f64().unwrap() < 20e3, "{x}");
     }
     let text = String::from_utf8(run(&["--drop-zones", "--kml", "a.kml", "--geojson", "a.geojson"])).unwrap();
-    assert!(text.contains("Drop zones\n  first stage (separated at ") && text.contains("off the ground track"), "{text}");
+    assert!(
+        text.contains("Drop zones\n  first stage (separated at ") && text.contains("off the ground track"),
+        "{text}"
+    );
     let kml = fs::read_to_string(d.join("a.kml")).unwrap();
     let doc = roxmltree::Document::parse(&kml).unwrap();
     for name in ["first stage impact point", "fairing impact point"] {

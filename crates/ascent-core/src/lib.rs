@@ -93,7 +93,8 @@ pub use flight::{
 };
 pub use flight::{drag_impact, Drop, DropFate, DropKind, DropPoint, Ground, ImpactPoint, BURN_UP_FRACTION};
 pub use flight::{
-    method_by_name, segment_limit, simulate, simulate_extended, simulate_with, Extras, BASE_SEGMENTS, GROUND_M, MAX_SAMPLES, MAX_SEGMENTS,
+    method_by_name, segment_limit, simulate, simulate_extended, simulate_with, Extras, BASE_SEGMENTS, GROUND_M,
+    MAX_SAMPLES, MAX_SEGMENTS,
 };
 pub use flight::{
     Cell, Discard, Sample, SampleEvent, StageSet, TelemetrySink, COLUMNS, COLUMN_COUNT, LEADING_COLUMNS,

@@ -51,8 +51,8 @@ fn without_drag_each_item_lands_at_its_vacuum_iip() {
                 .expect("a sample at the separation");
             let p = d.point.expect("comes down");
             assert_eq!(d.fate, DropFate::Impact, "{d:?}");
-            let miss = f.mission.body.radius_m
-                * arc(p.latitude_deg, p.longitude_deg, s.iip_latitude_deg, s.iip_longitude_deg);
+            let miss =
+                f.mission.body.radius_m * arc(p.latitude_deg, p.longitude_deg, s.iip_latitude_deg, s.iip_longitude_deg);
             eprintln!("{}: {:.3} m from the vacuum IIP", d.name, miss);
             assert!(miss < 100.0, "{}: {miss} m from the vacuum IIP", d.name);
             assert!((p.range_m - s.iip_range_m).abs() < 100.0, "{d:?}");

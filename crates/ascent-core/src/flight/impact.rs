@@ -72,12 +72,7 @@ pub fn drag_impact(
 /// The engines-off segment of a coast on `mission`'s body: mass `mass_kg`,
 /// drag area C_d·A `cd_area_m2` (0: none) and its table by Mach (the
 /// caller sets the reference area a table needs).
-pub(super) fn coast_segment<'a>(
-    mission: &Mission,
-    mass_kg: f64,
-    cd_area_m2: f64,
-    table: &'a DragTable,
-) -> Segment<'a> {
+pub(super) fn coast_segment<'a>(mission: &Mission, mass_kg: f64, cd_area_m2: f64, table: &'a DragTable) -> Segment<'a> {
     let body = &mission.body;
     let mut seg = Segment::point_mass(body.mu_m3_s2, body.radius_m, Propulsion::default(), mass_kg, Steer::Prograde);
     seg.omega = body.rotation_rate_rad_s;

@@ -15,9 +15,9 @@
 
 use super::drop::{drop_of, Drop, DropKind, DropPoint, Separated};
 use super::names::{EventName, Phase, Tag};
-use super::report::{FlightError, Outcome};
 use super::plan::JettisonState;
 use super::profile::push;
+use super::report::{FlightError, Outcome};
 use super::sequencer::Sequencer;
 use crate::dynamics::{EventKind, Segment};
 use crate::vehicle::sequence::JettisonAt;
@@ -110,7 +110,8 @@ impl Sequencer<'_> {
         }
         let trace = self.frame.trace.as_deref().unwrap_or(&[]);
         let limit = self.options.max_time_s;
-        let drops: Result<Vec<Drop>, _> = self.separated.iter().map(|s| drop_of(self.mission, s, limit, trace)).collect();
+        let drops: Result<Vec<Drop>, _> =
+            self.separated.iter().map(|s| drop_of(self.mission, s, limit, trace)).collect();
         Ok(Some(drops?))
     }
 

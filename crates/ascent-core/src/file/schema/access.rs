@@ -356,9 +356,11 @@ impl Access {
                     s.propellant_kg = value - s.dry_mass_kg;
                 }
             }
-            Access::CoastBefore | Access::StageBallistic | Access::Bucket(_) | Access::Cutoff(_) | Access::Jettison(_) => {
-                self.set_sequence(at, vehicle, value)
-            }
+            Access::CoastBefore
+            | Access::StageBallistic
+            | Access::Bucket(_)
+            | Access::Cutoff(_)
+            | Access::Jettison(_) => self.set_sequence(at, vehicle, value),
             Access::Inclination | Access::Node | Access::PeriapsisArgument => {
                 if let Some(a) = self.target_angle(mission) {
                     *a = Some(value.to_radians());
