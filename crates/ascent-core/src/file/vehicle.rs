@@ -151,7 +151,11 @@ fn build_stage(ctx: &mut Ctx, i: usize, sp: &Spanned<RawStage>) -> Result<(Stage
         let eplace = Place::Engine { stage: i, name: stage_name(i, s), engine: j };
         engines.push(build_engine(ctx, ep, &eplace)?);
     }
-    let events = build_stage_events(ctx, i, s)?;
+    let mut events = build_stage_events(ctx, i, s)?;
+    if let Some(b) = &s.ballistic_coefficient_kg_m2 {
+        ctx.note(format!("{path}.ballistic_coefficient_kg_m2"), "ballistic_coefficient_kg_m2", b);
+        events.ballistic_coefficient_kg_m2 = Some(*b.get_ref());
+    }
     let ignitions = stage_ignitions(ctx, &place, &path, s)?;
     let stage = Stage {
         name: stage_name(i, s),
@@ -221,10 +225,6 @@ pub(super) fn build_stage_events(ctx: &mut Ctx, i: usize, s: &RawStage) -> Resul
     if let Some(c) = &s.coast_before_s {
         ctx.note(format!("{path}.coast_before_s"), "coast_before_s", c);
         ev.coast_before_s = *c.get_ref();
-    }
-    if let Some(b) = &s.ballistic_coefficient_kg_m2 {
-        ctx.note(format!("{path}.ballistic_coefficient_kg_m2"), "ballistic_coefficient_kg_m2", b);
-        ev.ballistic_coefficient_kg_m2 = Some(*b.get_ref());
     }
     if let Some(t) = &s.throttle {
         ctx.note_table(format!("{path}.throttle"), "throttle", t.span());
