@@ -95,16 +95,17 @@ pub(super) struct Fall {
 
 /// Fly the coast `seg` from (`r`, `v`) at `t` down to the ground, or to
 /// `t_end`: above the top of the atmosphere vacuum to the top; below it,
-/// the air continued past it, to the ground (the flight's segments).
-pub(super) fn fall(
-    mission: &Mission,
-    seg: &mut Segment,
+/// the air continued past it, to the ground (the flight's segments), with
+/// the mission's wind.
+pub(super) fn fall<'m>(
+    mission: &'m Mission,
+    seg: &mut Segment<'m>,
     t: f64,
     (r, v): (&Vec3, &Vec3),
     t_end: f64,
 ) -> Result<Fall, IntegrateError> {
     let body = &mission.body;
-    let air = CoRotating::of(body);
+    let air = CoRotating::of(body).with_wind(mission.wind.table(body.radius_m));
     let mut y: State = [0.0; STATE_LEN];
     y[..3].copy_from_slice(r.as_slice());
     y[3..6].copy_from_slice(v.as_slice());
