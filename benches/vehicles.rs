@@ -5,12 +5,27 @@
 //! `cargo bench --bench vehicles` — prints, once per vehicle, the
 //! right-hand-side evaluations and steps its flight costs, then times it.
 //! `cargo bench --bench vehicles -- falcon9` times one.
+//!
+//! The heterogeneous sweep (`-- heterogeneous`): the Falcon 9's payload ×
+//! target apoapsis grid, 6 × 6 flights from 2 t to LEO (cheap) to 22 t
+//! aimed at 40 000 km (every stage burnt out, the longest closed loop), on
+//! one thread and on every core: flights that differ in cost, as users
+//! sweep them (issue 22). Criterion's "thrpt" line is in flights/s.
 
-use ascent_core::simulate;
 use ascent_core::Options;
-use criterion::{criterion_group, criterion_main, Criterion};
+use ascent_core::{batch, batch::Axis, batch::FieldPath, batch::Grid};
+use ascent_core::{simulate, VehicleFile};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
+use std::ops::ControlFlow;
 use std::path::Path;
+use std::time::Duration;
+
+fn load(name: &str) -> VehicleFile {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles").join(name);
+    let text = std::fs::read_to_string(&path).expect("the vehicle file is readable");
+    ascent_core::load_str(&text).expect("every library vehicle loads")
+}
 
 fn library_vehicles(c: &mut Criterion) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("vehicles");
@@ -36,5 +51,35 @@ fn library_vehicles(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, library_vehicles);
+fn heterogeneous_sweep(c: &mut Criterion) {
+    let f = load("falcon9.toml");
+    let field = |p: &str| FieldPath::resolve(p, &f.vehicle, &f.mission).expect("a Falcon 9 field");
+    let grid = Grid::new(
+        vec![field("payload.mass_kg"), field("mission.target.apoapsis_m")],
+        vec![Axis { start: 2000.0, stop: 22000.0, n: 6 }, Axis { start: 200e3, stop: 40e6, n: 6 }],
+    )
+    .expect("a 6 × 6 grid");
+    let flights = batch::Variants::len(&grid);
+    let options = Options::default();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut group = c.benchmark_group("heterogeneous sweep");
+    group.throughput(Throughput::Elements(flights));
+    group.sample_size(10).measurement_time(Duration::from_secs(10)).warm_up_time(Duration::from_secs(1));
+    for threads in [1, cores] {
+        group.bench_function(format!("falcon9 payload x apoapsis, {flights} flights, {threads} thread(s)"), |b| {
+            b.iter(|| {
+                let mut orbits = 0u64;
+                batch::run(&f.vehicle, &f.mission, &options, &grid, 0..flights, threads, &mut |row| {
+                    orbits += u64::from(row.outcome.name() == "orbit");
+                    ControlFlow::Continue(())
+                })
+                .expect("the sweep runs");
+                orbits
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, library_vehicles, heterogeneous_sweep);
 criterion_main!(benches);
