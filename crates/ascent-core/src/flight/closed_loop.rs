@@ -10,7 +10,7 @@ use super::names::{EventName, Phase};
 use super::report::{CutoffReport, GuidanceEnd, GuidanceReport};
 use super::sequencer::Sequencer;
 use crate::dynamics::{flat_field_apoapsis, position, velocity};
-use crate::guidance::peg::{self, Insertion, Start, Stretch, Timeline};
+use crate::guidance::peg::{self, Insertion, Start, Stretch, Timeline, Warm};
 use crate::mission::Upper;
 use crate::orbit::Elements;
 use crate::staging::burns;
@@ -123,12 +123,15 @@ impl Sequencer<'_> {
         };
         let start = Start { t_s: self.t - self.t_liftoff, r, v, mu: self.body.mu_m3_s2, normal };
         let tl = self.planned_burns();
-        let guess = self.peg.as_ref().map_or(0.0, |p| p.t_go_s - (start.t_s - p.command.t0_s));
+        let warm = self.peg.as_ref().map_or(Warm { t_go_s: 0.0, slope: f64::NAN }, |p| Warm {
+            t_go_s: p.t_go_s - (start.t_s - p.command.t0_s),
+            slope: p.slope,
+        });
         self.last_cycle_t = self.t;
         if let Some(report) = &mut self.guidance {
             report.cycles += 1;
         }
-        let solved = peg::solve(&start, &self.insertion(), &tl, guess);
+        let solved = peg::solve(&start, &self.insertion(), &tl, warm);
         match solved {
             Some(sol) => {
                 if let Some(report) = &mut self.guidance {

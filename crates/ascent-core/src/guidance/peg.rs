@@ -248,6 +248,20 @@ pub struct Solution {
     pub converged: bool,
     /// Δv still to go, estimated beyond the burns left, m/s (0 when reachable).
     pub shortfall_m_s: f64,
+    /// The slope of the angular-momentum miss against the time to go at the
+    /// solution, by its last secant, m²/s² (NaN when none was taken): the
+    /// next cycle's first secant step starts from it.
+    pub slope: f64,
+}
+
+/// Where a cycle's search for the time to go starts: the last cycle's time
+/// to go, carried to now, and its slope ([`Solution::slope`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Warm {
+    /// Time to go, s (≤ 0 for none).
+    pub t_go_s: f64,
+    /// Slope of the miss, m²/s² (NaN for none).
+    pub slope: f64,
 }
 
 /// Unit normal of the plane of inclination `i` (rad) through position `r`
@@ -336,6 +350,7 @@ pub struct Start {
     pub normal: Vec3,
 }
 
+#[derive(Clone, Copy)]
 struct Linear {
     a: f64,
     b: f64,
@@ -387,10 +402,55 @@ fn evaluate(s: &Start, ins: &Insertion, tl: &Timeline, t_go: f64, nodes: &mut Ve
     ok.then_some(Linear { a, b, e, f, hgain })
 }
 
+/// What the warm start of a cycle found: the solution (time to go, its
+/// linear solution, the slope), or the evaluations it made, for the cold
+/// search to go on from (the guess's, and the first secant step's).
+enum WarmStart {
+    Solved(f64, Linear, f64),
+    Tried(Option<(f64, Linear)>, Option<(f64, (f64, Linear))>),
+}
+
+/// The warm start's evaluations: `g` at the guess, then one secant step
+/// from it along the last cycle's slope, while inside (0, T_max).
+fn warm_steps(
+    g: &impl Fn(f64, &mut Vec<(f64, f64)>) -> Option<(f64, Linear)>,
+    nodes: &mut Vec<(f64, f64)>,
+    warm: Warm,
+    guess: f64,
+    t_max: f64,
+    tol: f64,
+) -> Option<WarmStart> {
+    if !(warm.slope.is_finite() && warm.slope > 0.0 && warm.t_go_s > 0.0 && warm.t_go_s < t_max) {
+        return Some(WarmStart::Tried(None, None));
+    }
+    let (g0, l0) = g(guess, nodes)?;
+    if g0.abs() <= tol {
+        return Some(WarmStart::Solved(guess, l0, warm.slope));
+    }
+    let t = guess - g0 / warm.slope;
+    let mut second = None;
+    if t > 0.0 && t < t_max && t != guess {
+        let (g1, l1) = g(t, nodes)?;
+        if g1.abs() <= tol {
+            return Some(WarmStart::Solved(t, l1, (g1 - g0) / (t - guess)));
+        }
+        second = Some((t, (g1, l1)));
+    }
+    Some(WarmStart::Tried(Some((g0, l0)), second))
+}
+
 /// One cycle: the time to go and the coefficients from `start` to `ins`
-/// over the burns of `tl`, starting the search at `t_guess_s` (≤ 0 for none).
-/// `None` when no finite solution exists (the caller keeps its last one).
-pub fn solve(start: &Start, ins: &Insertion, tl: &Timeline, t_guess_s: f64) -> Option<Solution> {
+/// over the burns of `tl`, starting the search from `warm` (a time to go
+/// ≤ 0 for none). `None` when no finite solution exists (the caller keeps
+/// its last one).
+///
+/// Warm-started from the last cycle, the first secant step takes
+/// the last cycle's slope instead of a second trial 5 % away, and a guess or
+/// first step that already meets the tolerance is the solution, without the
+/// evaluation at the end of the burns (the insertion is reached before it,
+/// so it is reachable). In flight this takes about 2 evaluations a cycle
+/// instead of 5 (BENCHMARKS.md, "issue 22").
+pub fn solve(start: &Start, ins: &Insertion, tl: &Timeline, warm: Warm) -> Option<Solution> {
     if tl.total_s.is_nan() || tl.total_s <= 0.0 {
         return None;
     }
@@ -400,8 +460,8 @@ pub fn solve(start: &Start, ins: &Insertion, tl: &Timeline, t_guess_s: f64) -> O
     let dh = ins.radius_m * ins.speed_m_s - h_now;
     let mut nodes = Vec::with_capacity(64);
     let t_max = tl.total_s;
-    let guess = if t_guess_s > 0.0 && t_guess_s.is_finite() {
-        t_guess_s.min(t_max)
+    let guess = if warm.t_go_s > 0.0 && warm.t_go_s.is_finite() {
+        warm.t_go_s.min(t_max)
     } else {
         let vr = start.v.dot(&up);
         let vn = start.v.dot(&n);
@@ -411,6 +471,15 @@ pub fn solve(start: &Start, ins: &Insertion, tl: &Timeline, t_guess_s: f64) -> O
     };
     let g = |t: f64, nodes: &mut Vec<(f64, f64)>| evaluate(start, ins, tl, t, nodes).map(|l| (l.hgain - dh, l));
     let command = |l: &Linear| Command { t0_s: start.t_s, a: l.a, b: l.b, e: l.e, f: l.f, normal: start.normal };
+    let tol = 1e-7 * (ins.radius_m * ins.speed_m_s).abs().max(1.0);
+    // Warm: the guess, one secant step; either within tolerance is the solution.
+    let (first, second) = match warm_steps(&g, &mut nodes, warm, guess, t_max, tol)? {
+        WarmStart::Solved(t_go_s, l, slope) => {
+            let (reachable, converged, shortfall_m_s) = (true, true, 0.0);
+            return Some(Solution { command: command(&l), t_go_s, reachable, converged, shortfall_m_s, slope });
+        }
+        WarmStart::Tried(first, second) => (first, second),
+    };
     // All the burns left are not enough: fly them all, report the rest.
     let (g_max, l_max) = g(t_max, &mut nodes)?;
     if g_max < 0.0 {
@@ -420,12 +489,17 @@ pub fn solve(start: &Start, ins: &Insertion, tl: &Timeline, t_guess_s: f64) -> O
             reachable: false,
             converged: true,
             shortfall_m_s: -g_max / ins.radius_m,
+            slope: f64::NAN,
         });
     }
-    let tol = 1e-7 * (ins.radius_m * ins.speed_m_s).abs().max(1.0);
-    let (mut t0, (mut g0, mut l0)) = (guess, g(guess, &mut nodes)?);
-    let mut t1 = if g0 < 0.0 { (guess * 1.05).min(t_max) } else { guess * 0.95 };
-    let (mut g1, mut l1) = g(t1, &mut nodes)?;
+    let (mut t0, (mut g0, mut l0)) = (guess, first.map_or_else(|| g(guess, &mut nodes), Some)?);
+    let (mut t1, (mut g1, mut l1)) = match second {
+        Some(s) => s,
+        None => {
+            let t1 = if g0 < 0.0 { (guess * 1.05).min(t_max) } else { guess * 0.95 };
+            (t1, g(t1, &mut nodes)?)
+        }
+    };
     // Bracket kept when found: [lo, hi] with g(lo) < 0 ≤ g(hi).
     let (mut lo, mut hi) = (0.0, t_max);
     for (t, gv) in [(t0, g0), (t1, g1)] {
@@ -436,6 +510,7 @@ pub fn solve(start: &Start, ins: &Insertion, tl: &Timeline, t_guess_s: f64) -> O
         }
     }
     for _ in 0..MAX_ITERATIONS {
+        let slope = (g1 - g0) / (t1 - t0);
         if g1.abs() <= tol {
             return Some(Solution {
                 command: command(&l1),
@@ -443,9 +518,9 @@ pub fn solve(start: &Start, ins: &Insertion, tl: &Timeline, t_guess_s: f64) -> O
                 reachable: true,
                 converged: true,
                 shortfall_m_s: 0.0,
+                slope,
             });
         }
-        let slope = (g1 - g0) / (t1 - t0);
         let mut t2 = if slope.is_finite() && slope > 0.0 { t1 - g1 / slope } else { f64::NAN };
         if !(t2 > lo && t2 < hi) {
             t2 = 0.5 * (lo + hi);
@@ -466,6 +541,7 @@ pub fn solve(start: &Start, ins: &Insertion, tl: &Timeline, t_guess_s: f64) -> O
         reachable: true,
         converged: g1.abs() <= 1e3 * tol,
         shortfall_m_s: 0.0,
+        slope: (g1 - g0) / (t1 - t0),
     })
 }
 
@@ -473,6 +549,8 @@ pub fn solve(start: &Start, ins: &Insertion, tl: &Timeline, t_guess_s: f64) -> O
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    const COLD: Warm = Warm { t_go_s: 0.0, slope: f64::NAN };
 
     #[test]
     fn timeline_matches_tsiolkovsky_and_the_limit() {
@@ -503,6 +581,36 @@ mod tests {
     }
 
     #[test]
+    fn a_warm_start_finds_the_cold_solution() {
+        let mu: f64 = 3.5316e12;
+        let r0: f64 = 680e3;
+        let v_c = (mu / r0).sqrt();
+        let start =
+            Start { t_s: 0.0, r: Vec3::new(r0, 0.0, 0.0), v: Vec3::new(0.0, v_c - 500.0, 10.0), mu, normal: Vec3::z() };
+        let piece = Stretch { thrust_n: 20_000.0, mass_flow_kg_s: 6.0, mass_start_kg: 2000.0, propellant_kg: 1000.0 };
+        let tl = Timeline::new(&[piece], f64::INFINITY);
+        let ins = Insertion::at_periapsis(mu, r0, r0);
+        let cold = solve(&start, &ins, &tl, COLD).expect("a solution");
+        assert!(cold.reachable && cold.converged && cold.slope > 0.0, "{cold:?}");
+        // From the solution itself, from guesses 10 % off, with the slope
+        // right, halved and doubled: the same time to go within the
+        // tolerance of the miss (1e-7 of h, over the slope), the same plane.
+        let h_tol = 1e-7 * ins.radius_m * ins.speed_m_s / cold.slope;
+        for (dt, k) in [(0.0, 1.0), (0.1, 1.0), (-0.1, 1.0), (0.1, 0.5), (-0.1, 2.0)] {
+            let warm = Warm { t_go_s: cold.t_go_s * (1.0 + dt), slope: cold.slope * k };
+            let sol = solve(&start, &ins, &tl, warm).expect("a solution");
+            assert!(sol.reachable && sol.converged && sol.slope > 0.0, "{sol:?}");
+            assert!((sol.t_go_s - cold.t_go_s).abs() <= 2.0 * h_tol, "{dt} {k}: {} vs {}", sol.t_go_s, cold.t_go_s);
+            assert_relative_eq!(sol.command.e, cold.command.e, max_relative = 1e-4, epsilon = 1e-9);
+        }
+        // Out of reach, a warm start still finds the shortfall.
+        let short = Timeline::new(&[Stretch { propellant_kg: 50.0, ..piece }], f64::INFINITY);
+        let sol = solve(&start, &ins, &short, Warm { t_go_s: 0.5 * short.total_s, slope: cold.slope }).expect("one");
+        assert!(!sol.reachable && sol.slope.is_nan());
+        assert_relative_eq!(sol.t_go_s, short.total_s);
+    }
+
+    #[test]
     fn solve_finds_the_time_to_go_and_the_shortfall() {
         let mu: f64 = 3.5316e12;
         let r0: f64 = 680e3;
@@ -512,7 +620,7 @@ mod tests {
         let piece = Stretch { thrust_n: 20_000.0, mass_flow_kg_s: 6.0, mass_start_kg: 2000.0, propellant_kg: 1000.0 };
         let tl = Timeline::new(&[piece], f64::INFINITY);
         let ins = Insertion::at_periapsis(mu, r0, r0);
-        let sol = solve(&start, &ins, &tl, 0.0).expect("a solution");
+        let sol = solve(&start, &ins, &tl, COLD).expect("a solution");
         assert!(sol.reachable && sol.converged);
         // A little above the rocket-equation time of 500 m/s: some thrust holds the altitude.
         let t_ideal = tl.time_for_dv(500.0);
@@ -521,18 +629,18 @@ mod tests {
         assert!(sol.command.e.abs() < 1e-12 && sol.command.f.abs() < 1e-12);
         // With 50 kg of propellant (~80 m/s) it is out of reach: all the burn, and the rest reported.
         let short = Timeline::new(&[Stretch { propellant_kg: 50.0, ..piece }], f64::INFINITY);
-        let sol = solve(&start, &ins, &short, 0.0).expect("a solution");
+        let sol = solve(&start, &ins, &short, COLD).expect("a solution");
         assert!(!sol.reachable);
         assert_relative_eq!(sol.t_go_s, short.total_s);
         assert!(sol.shortfall_m_s > 350.0 && sol.shortfall_m_s < 450.0, "{}", sol.shortfall_m_s);
         // No burns: no solution (the caller keeps its last one).
-        assert!(solve(&start, &ins, &Timeline::new(&[], f64::INFINITY), 0.0).is_none());
+        assert!(solve(&start, &ins, &Timeline::new(&[], f64::INFINITY), COLD).is_none());
         // A burn shorter than the guess's 1 ms floor (a stage engaged with
         // 2 g of propellant left; found by flying random vehicles, where the
         // floor above the end panicked): all of it, and the rest reported.
         let crumb = Timeline::new(&[Stretch { propellant_kg: 0.002, ..piece }], f64::INFINITY);
         assert!(crumb.total_s > 0.0 && crumb.total_s < 1e-3);
-        let sol = solve(&start, &ins, &crumb, 0.0).expect("a solution");
+        let sol = solve(&start, &ins, &crumb, COLD).expect("a solution");
         assert!(!sol.reachable);
         assert_relative_eq!(sol.t_go_s, crumb.total_s);
     }
