@@ -15,7 +15,7 @@ use crate::units;
 use ascent_core::batch::MAX_FLIGHTS;
 use ascent_core::payload::PayloadOptions;
 use ascent_core::tune::TuneOptions;
-use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
+use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum, ValueHint};
 use std::path::PathBuf;
 
 /// Rocket-ascent simulator: fly a staged launch vehicle from the pad of a
@@ -52,13 +52,19 @@ pub enum Command {
         shell: clap_complete::Shell,
     },
     /// Print the manual page (roff), e.g. `ascent man | man -l -`.
-    Man,
+    Man {
+        /// Write every page instead, one per command (ascent.1,
+        /// ascent-simulate.1, …), into this existing directory.
+        #[arg(long, value_name = "DIR", value_hint = ValueHint::DirPath)]
+        all: Option<PathBuf>,
+    },
 }
 
 /// The command line: the derived one, with `tune`'s `-o` described as the
-/// tuned vehicle file it writes (the flag is `simulate`'s, flattened).
+/// tuned vehicle file it writes (the flag is `simulate`'s, flattened), and
+/// every value's completion hint ([`completion_hints`]).
 pub fn command() -> clap::Command {
-    Cli::command()
+    completion_hints(Cli::command())
         .mut_subcommand("tune", |c| c.mut_arg("output", |a| a.help(TUNE_OUTPUT_HELP).value_name("FILE")))
         .mut_subcommand("payload", |c| c.mut_arg("output", |a| a.help(PAYLOAD_OUTPUT_HELP).value_name("FILE")))
         .mut_subcommand("optimize", |c| c.mut_arg("output", |a| a.help(OPTIMIZE_OUTPUT_HELP).value_name("FILE")))
@@ -66,15 +72,68 @@ pub fn command() -> clap::Command {
         .mut_subcommand("montecarlo", |c| c.mut_arg("json", |a| a.help(MONTECARLO_JSON_HELP)))
 }
 
+/// What a shell completes for each value of `cmd` and its subcommands: a
+/// path (`PathBuf`) a file name; a value clap knows the possible values of
+/// (the `ValueEnum`s, `--upper`, `--body`) those; any other value (a number,
+/// a quantity, `--vary`'s FIELD=START:STOP:N) nothing, where clap's scripts
+/// would otherwise offer file names.
+fn completion_hints(cmd: clap::Command) -> clap::Command {
+    let subcommands: Vec<String> = cmd.get_subcommands().map(|c| c.get_name().to_string()).collect();
+    let mut cmd = cmd;
+    for name in subcommands {
+        cmd = cmd.mut_subcommand(name, completion_hints);
+    }
+    let ids: Vec<String> = cmd.get_arguments().map(|a| a.get_id().to_string()).collect();
+    for id in ids {
+        cmd = cmd.mut_arg(id, |a| {
+            if !a.get_action().takes_values() || a.get_value_hint() != ValueHint::Unknown {
+                return a;
+            }
+            if a.get_value_parser().type_id() == std::any::TypeId::of::<PathBuf>() {
+                a.value_hint(ValueHint::FilePath)
+            } else if a.get_possible_values().is_empty() {
+                a.value_hint(ValueHint::Other)
+            } else {
+                a
+            }
+        });
+    }
+    cmd
+}
+
+/// `--body`'s values: any name (a preset, or the file's own `[body]`, which
+/// only the file knows), with the core's presets ([`ascent_core::PRESETS`])
+/// as the possible values a shell completes.
+#[derive(Debug, Clone, Copy)]
+pub struct BodyName;
+
+impl clap::builder::TypedValueParser for BodyName {
+    type Value = String;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<String, clap::Error> {
+        clap::builder::StringValueParser::new().parse_ref(cmd, arg, value)
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
+        Some(Box::new(ascent_core::PRESETS.iter().map(clap::builder::PossibleValue::new)))
+    }
+}
+
 /// The vehicle and the mission flags every command has.
 #[derive(Debug, Clone, Args)]
 pub struct MissionArgs {
     /// Vehicle file (TOML). Without it, the seed's Z-MAP Satellite Launch Kit
     /// embedded in the binary (vehicles/zmap.toml).
+    #[arg(value_hint = ValueHint::FilePath)]
     pub vehicle: Option<PathBuf>,
 
     /// Central body: kerbin, kerbin-seed, earth, kerbin-exponential, earth-exponential, or the name of the file's own [body].
-    #[arg(long)]
+    #[arg(long, value_parser = BodyName, value_name = "BODY", hide_possible_values = true)]
     pub body: Option<String>,
 
     /// Switch the body's rotation on (its own rate) ...

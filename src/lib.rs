@@ -22,6 +22,7 @@ mod command;
 mod export;
 mod fly;
 mod input;
+mod manual;
 mod message;
 mod output;
 mod resolve;
@@ -76,18 +77,8 @@ pub fn main() -> ExitCode {
     };
     let json = resolve::json_errors(&cli.command);
     let result = match &cli.command {
-        Command::Completions { shell } => {
-            let mut buf = Vec::new();
-            clap_complete::generate(*shell, &mut command(), "ascent", &mut buf);
-            output::write_stdout(&buf)
-        }
-        Command::Man => {
-            let mut buf = Vec::new();
-            match clap_mangen::Man::new(command()).render(&mut buf) {
-                Ok(()) => output::write_stdout(&buf),
-                Err(e) => Err(anyhow::Error::from(e).context("cannot render the manual page")),
-            }
-        }
+        Command::Completions { shell } => manual::completions(*shell),
+        Command::Man { all } => manual::man(all.as_deref()),
         other => resolve::resolve(other).and_then(|r| r.as_ref().map_or(Ok(()), command::run)),
     };
     match result {

@@ -106,6 +106,8 @@ pub const PLOT: Role = Role { flag: "--plot", shown: "--plot", what: "page" };
 pub const KML: Role = Role { flag: "--kml", shown: "--kml", what: "KML map" };
 /// `--geojson` of `simulate`.
 pub const GEOJSON: Role = Role { flag: "--geojson", shown: "--geojson", what: "GeoJSON map" };
+/// A page of `man --all DIR`.
+pub const MAN_PAGE: Role = Role { flag: "--all", shown: "--all", what: "manual page" };
 /// `--summary-json` of `montecarlo`.
 pub const SUMMARY_JSON: Role = Role { flag: "--summary-json", shown: "--summary-json", what: "JSON summary" };
 

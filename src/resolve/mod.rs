@@ -199,7 +199,7 @@ pub fn resolve(command: &Command) -> Result<Option<Resolved>> {
         Command::Tune(a) => Resolved::Tune(tune(&a.flight, &a.search, None)?),
         Command::Payload(a) => Resolved::Payload(payload(a, None)?),
         Command::Optimize(a) => Resolved::Optimize(optimizing(a, None)?),
-        Command::Completions { .. } | Command::Man => return Ok(None),
+        Command::Completions { .. } | Command::Man { .. } => return Ok(None),
     }))
 }
 
@@ -220,7 +220,7 @@ pub fn check(command: &Command, embedded: &Loaded) -> Result<()> {
         Command::Tune(a) => tune(&a.flight, &a.search, Some(&given)).map(drop),
         Command::Payload(a) => payload(a, Some(&given)).map(drop),
         Command::Optimize(a) => optimizing(a, Some(&given)).map(drop),
-        Command::Completions { .. } | Command::Man => Ok(()),
+        Command::Completions { .. } | Command::Man { .. } => Ok(()),
     }
 }
 

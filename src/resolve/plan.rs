@@ -86,7 +86,7 @@ pub fn json_errors(command: &Command) -> bool {
         Command::Tune(a) => &a.flight.mission,
         Command::Payload(a) => &a.flight.mission,
         Command::Optimize(a) => &a.flight.mission,
-        Command::Completions { .. } | Command::Man => return false,
+        Command::Completions { .. } | Command::Man { .. } => return false,
     };
     m.json || m.format == Some(FormatArg::Json)
 }

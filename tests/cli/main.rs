@@ -7,6 +7,7 @@ mod errors;
 mod events;
 mod format;
 mod guidance;
+mod manual;
 mod maps;
 mod montecarlo;
 mod optimize;
