@@ -58,6 +58,8 @@ impl Solver {
 /// `outcome` is here).
 #[derive(Serialize)]
 struct FlightSummary<'a> {
+    /// The layout's version, as the binary's documents carry it.
+    schema_version: u32,
     vehicle: &'a str,
     source: &'a str,
     body: &'a str,
@@ -84,6 +86,7 @@ pub fn document(
 ) -> PyResult<String> {
     let summary = Summary::new(flight, &Highlights::of(&flight.samples));
     let doc = FlightSummary {
+        schema_version: ascent_core::JSON_SCHEMA_VERSION,
         vehicle: &v.file.vehicle.name,
         source: &v.source,
         body: &mission.body.name,

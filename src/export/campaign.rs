@@ -262,9 +262,7 @@ impl CampaignSummary {
             percentile_method: "nearest-rank, sparse logarithmic histogram",
             percentile_relative_accuracy: self.accuracy(),
         };
-        let mut s = serde_json::to_string_pretty(&doc)?;
-        s.push('\n');
-        Ok(s)
+        super::json::pretty(&doc)
     }
 }
 
@@ -336,9 +334,7 @@ impl CampaignSummary {
             outcomes: OUTCOME_NAMES.iter().copied().zip(self.counts).collect(),
             rows: sweep.rows,
         };
-        let mut s = serde_json::to_string_pretty(&doc)?;
-        s.push('\n');
-        Ok(s)
+        super::json::pretty(&doc)
     }
 }
 

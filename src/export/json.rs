@@ -1,5 +1,7 @@
-//! The JSON documents: a flight summary, a budget, a Δv split, and an error.
-//! Field names carry their units and are a contract: add, never rename.
+//! The JSON documents: a flight summary, a budget, a Δv split, and an error;
+//! [`pretty`], through which every JSON document is written, with its
+//! `schema_version`. Field names carry their units and are a contract: add,
+//! never rename.
 
 use ascent_core::tune::Tuning;
 use ascent_core::Mission;
@@ -264,8 +266,24 @@ pub struct ErrorObject {
     pub message: String,
 }
 
-fn pretty<T: Serialize>(v: &T) -> serde_json::Result<String> {
-    let mut t = serde_json::to_string_pretty(v)?;
+/// The version of the JSON documents' layout, each document's first field
+/// `schema_version` (their schemas: `schemas/*.schema.json`): the core's
+/// (the layout of its serialised types), one number for the binary and
+/// the Python package.
+pub const SCHEMA_VERSION: u32 = ascent_core::JSON_SCHEMA_VERSION;
+
+/// A document with its `schema_version` first, its own fields after.
+#[derive(Serialize)]
+struct Versioned<'a, T: Serialize> {
+    schema_version: u32,
+    #[serde(flatten)]
+    doc: &'a T,
+}
+
+/// Every JSON document the binary writes, pretty, with its
+/// `schema_version`, and a final newline.
+pub fn pretty<T: Serialize>(v: &T) -> serde_json::Result<String> {
+    let mut t = serde_json::to_string_pretty(&Versioned { schema_version: SCHEMA_VERSION, doc: v })?;
     t.push('\n');
     Ok(t)
 }
@@ -360,6 +378,7 @@ mod tests {
         );
         assert_eq!(words[3], "transfer burn 2, circularise");
         ours.as_object_mut().unwrap().remove("source");
+        assert_eq!(ours.as_object_mut().unwrap().remove("schema_version"), Some(SCHEMA_VERSION.into()));
         // The notes are the binary's words of the core's typed reasons (not serialised by the core).
         let top = ours.as_object_mut().unwrap();
         assert_eq!(top.remove("margin_note").unwrap(), super::super::text::margin_note_text(b.margin_note).as_str());

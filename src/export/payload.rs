@@ -127,7 +127,7 @@ impl<'a> SearchWords<'a> {
 
 /// The JSON of a payload search (`payload_kg` at the top level).
 pub fn json(source: &str, vehicle: &str, mission: &Mission, search: &PayloadSearch) -> serde_json::Result<String> {
-    let mut t = serde_json::to_string_pretty(&JsonPayload {
+    super::json::pretty(&JsonPayload {
         source,
         vehicle,
         body: &mission.body.name,
@@ -137,9 +137,7 @@ pub fn json(source: &str, vehicle: &str, mission: &Mission, search: &PayloadSear
         target_apoapsis_altitude_m: mission.target.apoapsis_altitude_m,
         search: SearchWords::of(search),
         mission: &search.tuning.mission,
-    })?;
-    t.push('\n');
-    Ok(t)
+    })
 }
 
 /// The text of a payload search.

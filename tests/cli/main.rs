@@ -17,6 +17,7 @@ mod payload;
 mod plot;
 mod plot_off;
 mod safety;
+mod schemas;
 mod shard;
 mod simulate;
 mod structure;

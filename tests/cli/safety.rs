@@ -524,7 +524,7 @@ fn json_errors_are_one_object_on_stdout() {
         assert!(out.stderr.is_empty(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
         let obj: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         let keys: Vec<&String> = obj.as_object().unwrap().keys().collect();
-        assert_eq!(keys, ["column", "field", "file", "kind", "line", "message", "value"]);
+        assert_eq!(keys, ["column", "field", "file", "kind", "line", "message", "schema_version", "value"]);
         obj
     };
     let os = |v: &[&str]| -> Vec<std::ffi::OsString> { v.iter().map(|s| s.into()).collect() };

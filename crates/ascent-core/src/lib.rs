@@ -91,7 +91,7 @@ pub use flight::{
     checked_constraints, PathCheck, PathConstraint, PathPeak, PathReport, PathStatus, ACTIVE_FRACTION,
     ALPHA_MIN_SPEED_M_S,
 };
-pub use flight::{drag_impact, Ground, ImpactPoint};
+pub use flight::{drag_impact, Ground, ImpactPoint, JSON_SCHEMA_VERSION};
 pub use flight::{
     method_by_name, segment_limit, simulate, simulate_with, BASE_SEGMENTS, GROUND_M, MAX_SAMPLES, MAX_SEGMENTS,
 };

@@ -8,6 +8,7 @@ use crate::atmosphere::Atmosphere;
 use crate::body::Body;
 pub use crate::check::Problem;
 use crate::check::{fmt_num, round_deg};
+use crate::guidance::file_degrees;
 use crate::guidance::law::LawError;
 pub use crate::guidance::{ClosedLoop, Timed, Upper};
 pub use crate::guidance::{Guidance, KickTrigger, TableAxis};
@@ -31,8 +32,10 @@ impl Target {
     }
 }
 
-/// Where the vehicle stands at t = 0.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// Where the vehicle stands at t = 0. Serialised with each angle in
+/// radians and, beside it, in the file's degrees (`latitude_deg`, …: the
+/// file's keys, so a JSON mission can be written back as a file).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LaunchSite {
     /// Geocentric latitude, rad.
     pub latitude_rad: f64,
@@ -44,6 +47,31 @@ pub struct LaunchSite {
     pub altitude_m: f64,
     /// Launch azimuth, rad clockwise from north (π/2 = due east).
     pub azimuth_rad: f64,
+}
+
+impl Serialize for LaunchSite {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct Wire {
+            latitude_rad: f64,
+            latitude_deg: f64,
+            longitude_rad: f64,
+            longitude_deg: f64,
+            altitude_m: f64,
+            azimuth_rad: f64,
+            azimuth_deg: f64,
+        }
+        Wire {
+            latitude_rad: self.latitude_rad,
+            latitude_deg: file_degrees(self.latitude_rad),
+            longitude_rad: self.longitude_rad,
+            longitude_deg: file_degrees(self.longitude_rad),
+            altitude_m: self.altitude_m,
+            azimuth_rad: self.azimuth_rad,
+            azimuth_deg: file_degrees(self.azimuth_rad),
+        }
+        .serialize(s)
+    }
 }
 
 impl Default for LaunchSite {
@@ -82,8 +110,10 @@ pub enum AltitudeFloor {
 /// ([`ThrottleLimits`]) are what throttles the engines to hold a q or an
 /// acceleration; a path constraint on the same quantity is the check that
 /// the flight, throttled or not, stayed within it. `None` (or
-/// [`AltitudeFloor::Off`]): switched off.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// [`AltitudeFloor::Off`]): switched off. Serialised with `min_altitude_m`
+/// (the file's key: the floor's altitude, null for `off` and the
+/// atmosphere's top) beside `min_altitude`.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PathConstraints {
     /// Largest dynamic pressure ½ρ|v_rel|², Pa.
     pub max_q_pa: Option<f64>,
@@ -101,6 +131,32 @@ pub struct PathConstraints {
 /// Largest tilt of the thrust from the local vertical that counts as rising
 /// straight up during [`PathConstraints::vertical_rise_s`], deg.
 pub const RISE_TILT_TOLERANCE_DEG: f64 = 0.5;
+
+impl Serialize for PathConstraints {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct Wire {
+            max_q_pa: Option<f64>,
+            max_q_alpha_pa_rad: Option<f64>,
+            max_acceleration_g: Option<f64>,
+            min_altitude: AltitudeFloor,
+            min_altitude_m: Option<f64>,
+            vertical_rise_s: Option<f64>,
+        }
+        Wire {
+            max_q_pa: self.max_q_pa,
+            max_q_alpha_pa_rad: self.max_q_alpha_pa_rad,
+            max_acceleration_g: self.max_acceleration_g,
+            min_altitude: self.min_altitude,
+            min_altitude_m: match self.min_altitude {
+                AltitudeFloor::Altitude(m) => Some(m),
+                AltitudeFloor::Off | AltitudeFloor::AtmosphereTop => None,
+            },
+            vertical_rise_s: self.vertical_rise_s,
+        }
+        .serialize(s)
+    }
+}
 
 impl PathConstraints {
     /// Every constraint off (the default of a mission built in code, and
@@ -224,10 +280,24 @@ pub struct Mission {
 /// (not in the closed loop's or the circularisation's phases, which steer
 /// the whole direction themselves). A dog-leg, or the plane change an
 /// optimal ascent makes to reach a target node.
-#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+///
+/// Serialised as `points` (yaw in radians) and `points_deg` (in the file's
+/// degrees: `[mission.yaw] points`).
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Yaw {
     /// (time after lift-off s, yaw rad), times strictly increasing.
     pub points: Vec<(f64, f64)>,
+}
+
+impl Serialize for Yaw {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct Wire<'a> {
+            points: &'a [(f64, f64)],
+            points_deg: Vec<(f64, f64)>,
+        }
+        Wire { points: &self.points, points_deg: crate::guidance::degrees_of(&self.points) }.serialize(s)
+    }
 }
 
 impl Yaw {
@@ -248,8 +318,10 @@ pub enum LaunchDirection {
     Southerly,
 }
 
-/// The orbit plane and the vacuum phase.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+/// The orbit plane and the vacuum phase. Serialised with each angle in
+/// radians and, beside it, in the file's degrees under the file's key
+/// (`inclination_deg`, `ascending_node_deg`, `argument_of_periapsis_deg`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Targeting {
     /// Target inclination, rad (`None`: the plane the launch azimuth gives).
     /// When given, the launch azimuth is solved from it
@@ -265,6 +337,33 @@ pub struct Targeting {
     pub node_rad: Option<f64>,
     /// Target argument of periapsis, rad (`None`: free).
     pub periapsis_argument_rad: Option<f64>,
+}
+
+impl Serialize for Targeting {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct Wire<'a> {
+            inclination_rad: Option<f64>,
+            inclination_deg: Option<f64>,
+            direction: LaunchDirection,
+            upper: &'a Upper,
+            node_rad: Option<f64>,
+            ascending_node_deg: Option<f64>,
+            periapsis_argument_rad: Option<f64>,
+            argument_of_periapsis_deg: Option<f64>,
+        }
+        Wire {
+            inclination_rad: self.inclination_rad,
+            inclination_deg: self.inclination_rad.map(file_degrees),
+            direction: self.direction,
+            upper: &self.upper,
+            node_rad: self.node_rad,
+            ascending_node_deg: self.node_rad.map(file_degrees),
+            periapsis_argument_rad: self.periapsis_argument_rad,
+            argument_of_periapsis_deg: self.periapsis_argument_rad.map(file_degrees),
+        }
+        .serialize(s)
+    }
 }
 
 impl Targeting {

@@ -14,6 +14,18 @@ use crate::vehicle::VehicleError;
 use serde::Serialize;
 use thiserror::Error;
 
+/// The version of the JSON layout of the crate's serialised results (a
+/// [`Flight`], a `Mission`, a budget, a tuning, …) and so of the documents
+/// the `ascent` binary and the Python package build from them: their
+/// `schema_version` field (the binary's `schemas/*.schema.json`). Fields
+/// are only ever added, which keeps the version; one removed, renamed or
+/// changing its meaning or unit would raise it.
+///
+/// ```
+/// assert_eq!(ascent_core::JSON_SCHEMA_VERSION, 1);
+/// ```
+pub const JSON_SCHEMA_VERSION: u32 = 1;
+
 /// How a flight ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]

@@ -11,13 +11,42 @@ use super::{KickTrigger, Steer, TurnMode};
 use serde::Serialize;
 use std::f64::consts::FRAC_PI_2;
 
-/// The gravity turn.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// The gravity turn. Serialised with the file's keys beside the older
+/// fields: `kick_speed_m_s` or `kick_altitude_m` beside `trigger`,
+/// `kick_angle_deg` beside `kick_angle_rad`.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GravityTurn {
     /// When the pitch-over starts.
     pub trigger: KickTrigger,
     /// Tilt from the vertical held until the velocity has turned as far, rad.
     pub kick_angle_rad: f64,
+}
+
+impl Serialize for GravityTurn {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct Wire {
+            trigger: KickTrigger,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            kick_speed_m_s: Option<f64>,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            kick_altitude_m: Option<f64>,
+            kick_angle_rad: f64,
+            kick_angle_deg: f64,
+        }
+        let (kick_speed_m_s, kick_altitude_m) = match self.trigger {
+            KickTrigger::Speed(v) => (Some(v), None),
+            KickTrigger::Altitude(h) => (None, Some(h)),
+        };
+        Wire {
+            trigger: self.trigger,
+            kick_speed_m_s,
+            kick_altitude_m,
+            kick_angle_rad: self.kick_angle_rad,
+            kick_angle_deg: super::file_degrees(self.kick_angle_rad),
+        }
+        .serialize(s)
+    }
 }
 
 impl Default for GravityTurn {

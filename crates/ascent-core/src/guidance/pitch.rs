@@ -34,8 +34,54 @@ pub fn interpolate(points: &[(f64, f64)], x: f64) -> f64 {
     }
 }
 
+/// `(x, angle rad)` pairs as `(x, angle deg)`, for the JSON's `points_deg`
+/// (a pitch table's, a yaw schedule's): the file's unit ([`file_degrees`]).
+pub(crate) fn degrees_of(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    points.iter().map(|&(x, a)| (x, file_degrees(a))).collect()
+}
+
+/// An angle in radians as the degrees a vehicle file would give it: of the
+/// doubles within a few ulps of `rad.to_degrees()`, the one with the
+/// shortest decimal form whose `to_radians()` is `rad` exactly (the file's
+/// 28.5° reads back 28.5, not 28.500000000000004, and the file written
+/// from it flies the same radians); `rad.to_degrees()` when none is.
+pub(crate) fn file_degrees(rad: f64) -> f64 {
+    let first = rad.to_degrees();
+    if !first.is_finite() {
+        return first;
+    }
+    let (mut below, mut above) = (first, first);
+    let mut best: Option<f64> = None;
+    let mut consider = |d: f64| {
+        if d.to_radians() == rad && best.is_none_or(|b| d.to_string().len() < b.to_string().len()) {
+            best = Some(d);
+        }
+    };
+    consider(first);
+    for _ in 0..4 {
+        below = below.next_down();
+        above = above.next_up();
+        consider(below);
+        consider(above);
+    }
+    best.unwrap_or(first)
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn file_degrees_read_back_as_the_file_wrote_them() {
+        use super::file_degrees;
+        for deg in [28.5, 59.2, 19.3, 90.0, 0.0, -5.25, 45.5, 200.0, 79.0, 51.6, 1e-3] {
+            let rad = f64::to_radians(deg);
+            assert_eq!(file_degrees(rad), deg, "{deg}");
+        }
+        // An angle no file wrote: still its degrees, within an ulp or two.
+        let rad = 0.123_456_789_f64;
+        assert!((file_degrees(rad) - rad.to_degrees()).abs() <= 4.0 * f64::EPSILON * rad.to_degrees());
+        assert_eq!(file_degrees(rad).to_radians(), rad);
+    }
+
     use super::*;
     use approx::assert_relative_eq;
 

@@ -12,13 +12,26 @@ use serde::Serialize;
 /// flight steps to, so the table sizes the flight's segment limit.
 pub const MAX_PITCH_TABLE_POINTS: usize = 10_000;
 
-/// The pitch table.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// The pitch table. Serialised as `axis`, `points` (pitch in radians) and
+/// `points_deg` (in the file's degrees: `[mission.guidance] points`).
+#[derive(Debug, Clone, PartialEq)]
 pub struct PitchTable {
     /// The table's abscissa.
     pub axis: TableAxis,
     /// (abscissa, pitch rad), abscissae strictly increasing.
     pub points: Vec<(f64, f64)>,
+}
+
+impl Serialize for PitchTable {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct Wire<'a> {
+            axis: TableAxis,
+            points: &'a [(f64, f64)],
+            points_deg: Vec<(f64, f64)>,
+        }
+        Wire { axis: self.axis, points: &self.points, points_deg: super::degrees_of(&self.points) }.serialize(s)
+    }
 }
 
 /// The index of a `points[i].pitch_deg` parameter.
