@@ -3,7 +3,8 @@
 //! the summary; the timing of the first flights for the work estimate;
 //! `--dry-run`; and the campaign page.
 
-use crate::export::campaign::{CampaignWriter, Progress, WorkEstimate};
+use crate::export::campaign::{CampaignWriter, WorkEstimate};
+use crate::export::progress::FLIGHTS;
 use crate::message::{bad_flag, BadInput};
 use crate::output;
 use crate::resolve::{Campaign, Plan};
@@ -46,7 +47,7 @@ pub fn fly<V: Variants>(
             w.write_header(&names).map_err(cannot_write)?;
         }
     }
-    let mut progress = Progress::new(range.end - range.start);
+    let mut progress = work::progress(&c.work, &setup.plan, range.end - range.start, FLIGHTS);
     let mut write_error = None;
     let failed = Cell::new(false);
     let mut handle = |row: &CampaignRow<'_>| {

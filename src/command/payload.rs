@@ -2,6 +2,7 @@
 //! into the target orbit (core `studies::payload`), beside the budget's
 //! estimate; `-o` writes the tuned vehicle file carrying that payload.
 
+use crate::export::progress;
 use crate::export::report::{self, PayloadReport, Style};
 use crate::export::vehicle_file;
 use crate::fly::{self, Outputs};
@@ -9,6 +10,7 @@ use crate::message::bad;
 use crate::output;
 use crate::resolve::Search;
 use crate::search::{estimate_search, step_limit_error};
+use crate::work;
 use anyhow::{Context, Result};
 use ascent_core::tune::TuneError;
 use ascent_core::{payload, payload::PayloadError, payload::PayloadOptions};
@@ -34,7 +36,11 @@ pub fn run(r: &Search<PayloadOptions>) -> Result<()> {
     // Refused before any work when it cannot be written or is the input.
     let Outputs { file: out, plot, .. } = fly::open_outputs(f, mission, output::TUNED_VEHICLE)?;
     estimate();
-    let search = match payload::payload(vehicle, mission, options) {
+    // The probes as they are made, on a terminal's stderr.
+    let mut progress = work::progress(&r.work, &f.setup.plan, options.max_tunes as u64, progress::PROBES);
+    let searched = payload::payload_observed(vehicle, mission, options, &mut |n| progress.set(n as u64));
+    progress.finish();
+    let search = match searched {
         Ok(s) => s,
         Err(PayloadError::Tune(TuneError::Flight(FlightError::Mission(e)))) => {
             return bad(format!("{}: mission: {e}", loaded.source))

@@ -2,12 +2,14 @@
 //! print the tuned flight as `simulate` does plus the tuning, and write the
 //! tuned vehicle file with `-o`.
 
+use crate::export::progress;
 use crate::export::vehicle_file;
 use crate::fly::{self, Outputs};
 use crate::message::bad;
 use crate::output;
 use crate::resolve::Search;
 use crate::search::{estimate_search, step_limit_error};
+use crate::work;
 use anyhow::{Context, Result};
 use ascent_core::FlightError;
 use ascent_core::{tune, tune::TuneError, tune::TuneOptions};
@@ -31,7 +33,11 @@ pub fn run(r: &Search<TuneOptions>) -> Result<()> {
     // when they cannot be written or are the input.
     let Outputs { file: out, plot, .. } = fly::open_outputs(f, mission, output::TUNED_VEHICLE)?;
     estimate();
-    let tuning = match tune::tune(vehicle, mission, options) {
+    // The flights as they are flown, on a terminal's stderr.
+    let mut progress = work::progress(&r.work, &f.setup.plan, options.max_flights as u64, progress::SEARCH_FLIGHTS);
+    let tuned = tune::tune_observed(vehicle, mission, options, &mut |n| progress.set(n as u64));
+    progress.finish();
+    let tuning = match tuned {
         Ok(t) => t,
         Err(TuneError::Flight(FlightError::Mission(e))) => return bad(format!("{}: mission: {e}", loaded.source)),
         Err(TuneError::Flight(FlightError::Vehicle(e))) => return bad(format!("{}: {e}", loaded.source)),

@@ -12,8 +12,7 @@
 use ascent_core::{batch::CampaignRow, batch::Statistics, batch::OUTCOME_NAMES};
 use serde::Serialize;
 use std::fmt::Write as _;
-use std::io::{self, IsTerminal, Write};
-use std::time::{Duration, Instant};
+use std::io::{self, Write};
 
 /// The result columns after `index`, the inputs, `outcome` and `reason`.
 pub const RESULT_COLUMNS: [&str; 10] = [
@@ -370,56 +369,6 @@ impl CampaignSummary {
             None => t.push_str("rows: not written (give -o FILE for the per-flight CSV)\n"),
         }
         t
-    }
-}
-
-/// A progress bar on stderr, drawn only when stderr is a terminal, at most
-/// five times a second.
-pub struct Progress {
-    total: u64,
-    done: u64,
-    started: Instant,
-    last: Option<Instant>,
-    on: bool,
-}
-
-impl Progress {
-    /// A bar for `total` flights (off when stderr is not a terminal).
-    pub fn new(total: u64) -> Progress {
-        Progress { total, done: 0, started: Instant::now(), last: None, on: io::stderr().is_terminal() }
-    }
-
-    /// One more flight done.
-    pub fn tick(&mut self) {
-        self.done += 1;
-        if !self.on {
-            return;
-        }
-        let now = Instant::now();
-        if self.last.is_some_and(|l| now - l < Duration::from_millis(200)) && self.done < self.total {
-            return;
-        }
-        self.last = Some(now);
-        let frac = if self.total == 0 { 1.0 } else { self.done as f64 / self.total as f64 };
-        let width = 30;
-        let filled = ((frac * width as f64) as usize).min(width);
-        let rate = self.done as f64 / (now - self.started).as_secs_f64().max(1e-9);
-        let line = format!(
-            "\r[{}{}] {}/{} flights, {:.0}/s ",
-            "#".repeat(filled),
-            " ".repeat(width - filled),
-            self.done,
-            self.total,
-            rate
-        );
-        crate::output::write_stderr(line.as_bytes());
-    }
-
-    /// End the bar's line.
-    pub fn finish(&self) {
-        if self.on && self.last.is_some() {
-            crate::output::write_stderr(b"\n");
-        }
     }
 }
 

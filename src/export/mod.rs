@@ -12,6 +12,7 @@ pub mod optimum;
 pub mod payload;
 #[cfg(feature = "plot")]
 pub mod plot;
+pub mod progress;
 pub mod report;
 pub mod text;
 pub mod tuning;

@@ -16,6 +16,7 @@ mod path;
 mod payload;
 mod plot;
 mod plot_off;
+mod progress;
 mod safety;
 mod schemas;
 mod shard;

@@ -350,6 +350,8 @@ struct Search<'a> {
     fly: tune::Fly,
     /// The last reached optimum, where the next optimisation starts.
     warm: Option<WarmStart>,
+    /// Told the probes made after each ([`payload_observed`]).
+    observe: &'a mut dyn FnMut(usize),
 }
 
 impl Search<'_> {
@@ -385,6 +387,7 @@ impl Search<'_> {
             Err(e) => return Err(e.into()),
         };
         self.probes.push(probe);
+        (self.observe)(self.probes.len());
         Ok(Tuned { probe, tuning })
     }
 
@@ -432,6 +435,7 @@ impl Search<'_> {
             Err(e) => return Err(e.into()),
         };
         self.probes.push(probe);
+        (self.observe)(self.probes.len());
         Ok(Tuned { probe, tuning })
     }
 }
@@ -455,7 +459,28 @@ const EDGE: f64 = 0.05;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn payload(vehicle: &Vehicle, mission: &Mission, options: &PayloadOptions) -> Result<PayloadSearch, PayloadError> {
-    payload_by(vehicle, mission, options, crate::flight::simulate_with)
+    payload_observed(vehicle, mission, options, &mut |_| {})
+}
+
+/// [`payload`], calling `observe` with the number of probes (tunes or
+/// optimisations) made after each (at most `options.max_tunes`): a
+/// caller's progress report. The search is the same, probe for probe.
+///
+/// ```no_run
+/// use ascent_core::payload;
+/// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
+/// let mut probes = 0;
+/// let p = payload::payload_observed(&z.vehicle, &z.mission, &payload::PayloadOptions::default(), &mut |n| probes = n)?;
+/// assert_eq!(probes, p.probes.len());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn payload_observed(
+    vehicle: &Vehicle,
+    mission: &Mission,
+    options: &PayloadOptions,
+    observe: &mut dyn FnMut(usize),
+) -> Result<PayloadSearch, PayloadError> {
+    payload_by(vehicle, mission, options, crate::flight::simulate_with, observe)
 }
 
 /// A payload that reached the target: its mass, its margin (kg, the guide
@@ -479,6 +504,7 @@ fn payload_by(
     mission: &Mission,
     options: &PayloadOptions,
     fly: tune::Fly,
+    observe: &mut dyn FnMut(usize),
 ) -> Result<PayloadSearch, PayloadError> {
     options.validate().map_err(PayloadError::Options)?;
     vehicle.validate().map_err(|e| PayloadError::Tune(TuneError::Flight(FlightError::from(e))))?;
@@ -493,7 +519,7 @@ fn payload_by(
         .into_iter()
         .find(|p| p.is_finite() && *p > 0.0)
         .unwrap_or(1.0);
-    let mut s = Search { vehicle, mission, options, probes: Vec::new(), flights: 0, fly, warm: None };
+    let mut s = Search { vehicle, mission, options, probes: Vec::new(), flights: 0, fly, warm: None, observe };
     let Bracketed { lo, hi, empty_fail } = bracket(&mut s, start)?;
     let (lo, hi) = refine(&mut s, lo, hi)?;
     conclude(s, (lo, hi, empty_fail), estimate_kg, &estimated)
@@ -743,7 +769,7 @@ mod tests {
         // optimisations fly the real flight).
         let z = file::load_str(file::ZMAP_TOML).unwrap();
         let options = PayloadOptions { method: PayloadMethod::Tune, ..PayloadOptions::default() };
-        let e = payload_by(&z.vehicle, &z.mission, &options, tune::tests::at_the_step_limit).unwrap_err();
+        let e = payload_by(&z.vehicle, &z.mission, &options, tune::tests::at_the_step_limit, &mut |_| {}).unwrap_err();
         assert!(matches!(e, PayloadError::Tune(TuneError::StepLimit { flights: tune::STEP_LIMIT_RUN, .. })), "{e:?}");
     }
 }

@@ -105,6 +105,8 @@ struct Search<'a> {
     /// How a candidate is flown: [`flight::simulate_with`] (a test's stand-in otherwise).
     fly: Fly,
     step_limited: bool,
+    /// Told the flights flown after each flight ([`tune_observed`]).
+    observe: &'a mut dyn FnMut(usize),
 }
 
 impl Search<'_> {
@@ -137,6 +139,7 @@ impl Search<'_> {
         } else {
             ((self.fly)(self.vehicle, &m, &self.solver, &mut Discard), 0.0)
         };
+        (self.observe)(self.flown);
         if self.step_limit.note(result.as_ref().map(|_| ())) {
             // No more flights: every later `eval` finds the budget spent.
             self.step_limited = true;
@@ -176,12 +179,44 @@ pub fn tune(vehicle: &Vehicle, mission: &Mission, options: &TuneOptions) -> Resu
     tune_by(vehicle, mission, options, flight::simulate_with)
 }
 
+/// [`tune`], calling `observe` with the number of flights flown after each
+/// flight (at most `options.max_flights`): a caller's progress report. The
+/// search is the same, flight for flight.
+///
+/// ```
+/// use ascent_core::tune;
+/// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
+/// let mut seen = 0;
+/// let t = tune::tune_observed(&z.vehicle, &z.mission, &tune::TuneOptions::default(), &mut |n| seen = n)?;
+/// assert_eq!(seen, t.flights_flown);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn tune_observed(
+    vehicle: &Vehicle,
+    mission: &Mission,
+    options: &TuneOptions,
+    observe: &mut dyn FnMut(usize),
+) -> Result<Tuning, TuneError> {
+    tune_by_observed(vehicle, mission, options, flight::simulate_with, observe)
+}
+
 /// [`tune`], each candidate flown by `fly`.
 pub(crate) fn tune_by(
     vehicle: &Vehicle,
     mission: &Mission,
     options: &TuneOptions,
     fly: Fly,
+) -> Result<Tuning, TuneError> {
+    tune_by_observed(vehicle, mission, options, fly, &mut |_| {})
+}
+
+/// [`tune_by`], telling `observe` the flights flown after each.
+fn tune_by_observed(
+    vehicle: &Vehicle,
+    mission: &Mission,
+    options: &TuneOptions,
+    fly: Fly,
+    observe: &mut dyn FnMut(usize),
 ) -> Result<Tuning, TuneError> {
     vehicle.validate().map_err(FlightError::from)?;
     mission.validate().map_err(FlightError::from)?;
@@ -206,6 +241,7 @@ pub(crate) fn tune_by(
         step_limit: StepLimitRun::default(),
         step_limited: false,
         fly,
+        observe,
     };
     // Leave the refinement at least a third of the budget.
     let scan_cap = options.max_flights - options.max_flights / 3;
