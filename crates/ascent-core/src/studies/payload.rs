@@ -360,6 +360,8 @@ struct Search<'a> {
     fly: tune::Fly,
     /// The last reached optimum, where the next optimisation starts.
     warm: Option<WarmStart>,
+    /// Told the probes made after each ([`payload_observed`]).
+    observe: &'a mut dyn FnMut(usize),
 }
 
 impl Search<'_> {
@@ -395,6 +397,7 @@ impl Search<'_> {
             Err(e) => return Err(e.into()),
         };
         self.probes.push(probe);
+        (self.observe)(self.probes.len());
         Ok(Tuned { probe, tuning })
     }
 
@@ -443,6 +446,7 @@ impl Search<'_> {
             Err(e) => return Err(e.into()),
         };
         self.probes.push(probe);
+        (self.observe)(self.probes.len());
         Ok(Tuned { probe, tuning })
     }
 }
@@ -477,6 +481,7 @@ impl Search<'_> {
         let margin = Some(payload_for_dv_spare(&v, dv_to_spare_m_s(&v, &t.flight)));
         let probe = Probe { payload_kg: p, reached: true, margin_kg: margin, flights };
         self.probes.push(probe);
+        (self.observe)(self.probes.len());
         Ok(Some((p, Tuned { probe, tuning: Some(t) })))
     }
 }
@@ -500,7 +505,28 @@ const EDGE: f64 = 0.05;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn payload(vehicle: &Vehicle, mission: &Mission, options: &PayloadOptions) -> Result<PayloadSearch, PayloadError> {
-    payload_by(vehicle, mission, options, crate::flight::simulate_with)
+    payload_observed(vehicle, mission, options, &mut |_| {})
+}
+
+/// [`payload`], calling `observe` with the number of probes (tunes or
+/// optimisations) made after each (at most `options.max_tunes`): a
+/// caller's progress report. The search is the same, probe for probe.
+///
+/// ```no_run
+/// use ascent_core::payload;
+/// let z = ascent_core::load_str(ascent_core::ZMAP_TOML)?;
+/// let mut probes = 0;
+/// let p = payload::payload_observed(&z.vehicle, &z.mission, &payload::PayloadOptions::default(), &mut |n| probes = n)?;
+/// assert_eq!(probes, p.probes.len());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn payload_observed(
+    vehicle: &Vehicle,
+    mission: &Mission,
+    options: &PayloadOptions,
+    observe: &mut dyn FnMut(usize),
+) -> Result<PayloadSearch, PayloadError> {
+    payload_by(vehicle, mission, options, crate::flight::simulate_with, observe)
 }
 
 /// A payload that reached the target: its mass, its margin (kg, the guide
@@ -524,6 +550,7 @@ fn payload_by(
     mission: &Mission,
     options: &PayloadOptions,
     fly: tune::Fly,
+    observe: &mut dyn FnMut(usize),
 ) -> Result<PayloadSearch, PayloadError> {
     options.validate().map_err(PayloadError::Options)?;
     vehicle.validate().map_err(|e| PayloadError::Tune(TuneError::Flight(FlightError::from(e))))?;
@@ -538,7 +565,7 @@ fn payload_by(
         .into_iter()
         .find(|p| p.is_finite() && *p > 0.0)
         .unwrap_or(1.0);
-    let mut s = Search { vehicle, mission, options, probes: Vec::new(), flights: 0, fly, warm: None };
+    let mut s = Search { vehicle, mission, options, probes: Vec::new(), flights: 0, fly, warm: None, observe };
     // The optimal ascent finds the payload as one program first; the
     // search then only checks its edge (a probe a resolution above).
     let capacity = match options.method {
@@ -801,7 +828,7 @@ mod tests {
         // optimisations fly the real flight).
         let z = file::load_str(file::ZMAP_TOML).unwrap();
         let options = PayloadOptions { method: PayloadMethod::Tune, ..PayloadOptions::default() };
-        let e = payload_by(&z.vehicle, &z.mission, &options, tune::tests::at_the_step_limit).unwrap_err();
+        let e = payload_by(&z.vehicle, &z.mission, &options, tune::tests::at_the_step_limit, &mut |_| {}).unwrap_err();
         assert!(matches!(e, PayloadError::Tune(TuneError::StepLimit { flights: tune::STEP_LIMIT_RUN, .. })), "{e:?}");
     }
 }
