@@ -8,7 +8,6 @@ use crate::atmosphere::Atmosphere;
 use crate::body::Body;
 pub use crate::check::Problem;
 use crate::check::{fmt_num, round_deg};
-use crate::guidance::file_degrees;
 use crate::guidance::law::LawError;
 pub use crate::guidance::{ClosedLoop, Timed, Upper};
 pub use crate::guidance::{Guidance, KickTrigger, TableAxis};
@@ -16,6 +15,8 @@ use crate::integrate::Method;
 use crate::wind::Wind;
 use serde::Serialize;
 use thiserror::Error;
+
+mod json;
 
 /// Target orbit, as altitudes above the body's surface.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -48,31 +49,6 @@ pub struct LaunchSite {
     pub altitude_m: f64,
     /// Launch azimuth, rad clockwise from north (π/2 = due east).
     pub azimuth_rad: f64,
-}
-
-impl Serialize for LaunchSite {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        #[derive(Serialize)]
-        struct Wire {
-            latitude_rad: f64,
-            latitude_deg: f64,
-            longitude_rad: f64,
-            longitude_deg: f64,
-            altitude_m: f64,
-            azimuth_rad: f64,
-            azimuth_deg: f64,
-        }
-        Wire {
-            latitude_rad: self.latitude_rad,
-            latitude_deg: file_degrees(self.latitude_rad),
-            longitude_rad: self.longitude_rad,
-            longitude_deg: file_degrees(self.longitude_rad),
-            altitude_m: self.altitude_m,
-            azimuth_rad: self.azimuth_rad,
-            azimuth_deg: file_degrees(self.azimuth_rad),
-        }
-        .serialize(s)
-    }
 }
 
 impl Default for LaunchSite {
@@ -132,32 +108,6 @@ pub struct PathConstraints {
 /// Largest tilt of the thrust from the local vertical that counts as rising
 /// straight up during [`PathConstraints::vertical_rise_s`], deg.
 pub const RISE_TILT_TOLERANCE_DEG: f64 = 0.5;
-
-impl Serialize for PathConstraints {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        #[derive(Serialize)]
-        struct Wire {
-            max_q_pa: Option<f64>,
-            max_q_alpha_pa_rad: Option<f64>,
-            max_acceleration_g: Option<f64>,
-            min_altitude: AltitudeFloor,
-            min_altitude_m: Option<f64>,
-            vertical_rise_s: Option<f64>,
-        }
-        Wire {
-            max_q_pa: self.max_q_pa,
-            max_q_alpha_pa_rad: self.max_q_alpha_pa_rad,
-            max_acceleration_g: self.max_acceleration_g,
-            min_altitude: self.min_altitude,
-            min_altitude_m: match self.min_altitude {
-                AltitudeFloor::Altitude(m) => Some(m),
-                AltitudeFloor::Off | AltitudeFloor::AtmosphereTop => None,
-            },
-            vertical_rise_s: self.vertical_rise_s,
-        }
-        .serialize(s)
-    }
-}
 
 impl PathConstraints {
     /// Every constraint off (the default of a mission built in code, and
@@ -294,17 +244,6 @@ pub struct Yaw {
     pub points: Vec<(f64, f64)>,
 }
 
-impl Serialize for Yaw {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        #[derive(Serialize)]
-        struct Wire<'a> {
-            points: &'a [(f64, f64)],
-            points_deg: Vec<(f64, f64)>,
-        }
-        Wire { points: &self.points, points_deg: crate::guidance::degrees_of(&self.points) }.serialize(s)
-    }
-}
-
 impl Yaw {
     /// No yaw.
     pub fn is_empty(&self) -> bool {
@@ -342,33 +281,6 @@ pub struct Targeting {
     pub node_rad: Option<f64>,
     /// Target argument of periapsis, rad (`None`: free).
     pub periapsis_argument_rad: Option<f64>,
-}
-
-impl Serialize for Targeting {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        #[derive(Serialize)]
-        struct Wire<'a> {
-            inclination_rad: Option<f64>,
-            inclination_deg: Option<f64>,
-            direction: LaunchDirection,
-            upper: &'a Upper,
-            node_rad: Option<f64>,
-            ascending_node_deg: Option<f64>,
-            periapsis_argument_rad: Option<f64>,
-            argument_of_periapsis_deg: Option<f64>,
-        }
-        Wire {
-            inclination_rad: self.inclination_rad,
-            inclination_deg: self.inclination_rad.map(file_degrees),
-            direction: self.direction,
-            upper: &self.upper,
-            node_rad: self.node_rad,
-            ascending_node_deg: self.node_rad.map(file_degrees),
-            periapsis_argument_rad: self.periapsis_argument_rad,
-            argument_of_periapsis_deg: self.periapsis_argument_rad.map(file_degrees),
-        }
-        .serialize(s)
-    }
 }
 
 impl Targeting {
