@@ -73,3 +73,21 @@ fn bad_optimizer_flags_exit_2() {
         assert_eq!(out.status.code(), Some(2), "{flag} {value}: {}", String::from_utf8_lossy(&out.stderr));
     }
 }
+
+#[test]
+fn a_circular_target_drops_the_files_argument_of_periapsis() {
+    // The Delta III file targets Betts' ω; flags that make the target a
+    // circular 200 km orbit leave ω meaning nothing (there is no
+    // periapsis), so it is not a constraint and the orbit is reached (it
+    // stalled on ω before). The node stays: it is the plane's.
+    let out = ascent()
+        .args(["optimize", &delta3(), "--target-altitude", "200km", "--inclination", "28.5", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let o: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let names = o["optimization"]["constraint_names"].as_array().unwrap();
+    assert!(!names.iter().any(|n| n == "argument_of_periapsis_rad"), "{names:?}");
+    assert!(names.iter().any(|n| n == "ascending_node_rad"), "{names:?}");
+    assert_eq!(o["optimization"]["reached"], true);
+}

@@ -441,7 +441,7 @@ fn finish(
                     .inclination_rad
                     .is_none_or(|i| (o.inclination_deg - i.to_degrees()).abs() <= PLANE_REACHED_DEG)
                 && angle_ok(o.ascending_node_deg, targeting.node_rad)
-                && angle_ok(o.argument_of_periapsis_deg, targeting.periapsis_argument_rad)
+                && angle_ok(o.argument_of_periapsis_deg, problem.periapsis_argument_rad())
         });
     let end_mass_kg = flight.end_mass_kg;
     let exact = meets(&point, problem.inequalities());

@@ -232,6 +232,13 @@ impl<'a> Ascent<'a> {
         t.apoapsis_altitude_m == t.periapsis_altitude_m
     }
 
+    /// The targeted argument of periapsis, rad: none for a circular target,
+    /// whose periapsis is nowhere (a file's ω kept under flags that make
+    /// the target circular, say).
+    pub fn periapsis_argument_rad(&self) -> Option<f64> {
+        self.mission.targeting.periapsis_argument_rad.filter(|_| !self.circular())
+    }
+
     /// The constraints' meanings, in their order.
     pub fn constraint_kinds(&self) -> Vec<Constraint> {
         let t = &self.mission.targeting;
@@ -246,7 +253,7 @@ impl<'a> Ascent<'a> {
         if t.node_rad.is_some() {
             k.push(Constraint::Node);
         }
-        if t.periapsis_argument_rad.is_some() {
+        if self.periapsis_argument_rad().is_some() {
             k.push(Constraint::PeriapsisArgument);
         }
         if self.path.max_q_pa.is_some() {
@@ -348,7 +355,7 @@ impl<'a> Ascent<'a> {
         if let Some(node) = targeting.node_rad {
             constraints.push(angle_difference(el.raan_rad, node));
         }
-        if let Some(w) = targeting.periapsis_argument_rad {
+        if let Some(w) = self.periapsis_argument_rad() {
             constraints.push(angle_difference(el.argument_of_periapsis_rad, w));
         }
         Ok(Point { objective: -f.end_mass_kg / self.mass_scale_kg, constraints })
