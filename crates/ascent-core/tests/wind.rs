@@ -5,7 +5,7 @@
 
 use ascent_core::{load_str, simulate, EventName, Flight, Mission, Options, Vec3, Wind, WindPoint};
 
-const FALCON9: &str = include_str!("../../../vehicles/falcon9.toml");
+const FALCON9: &str = include_str!("data/falcon9.toml");
 
 fn fly(wind: Option<(f64, f64)>) -> (Flight, Mission) {
     let f = load_str(FALCON9).unwrap();
