@@ -196,6 +196,22 @@ impl Sequencer<'_> {
         }
     }
 
+    /// The closed loop's engagement as a state, not only as a crossing: an
+    /// ascent already at or above the engage altitude engages now. The
+    /// engage event shares its function with the atmosphere's exit when
+    /// it engages at the top; of two events located at one instant only
+    /// one ends the segment, and the next starts on the other's zero, so
+    /// its crossing is never seen again (a Falcon 9 dogleg at rtol 1e-12
+    /// flew open-loop to burnout that way).
+    pub(super) fn engage_if_due(&mut self) {
+        if self.phase != Phase::Ascent || self.guidance.is_some() || self.outcome.is_some() {
+            return;
+        }
+        if self.engage_altitude().is_some_and(|h| self.body.height_m(&position(&self.y)) >= h) {
+            self.engage();
+        }
+    }
+
     /// The closed loop takes over from the open-loop program.
     pub(super) fn engage(&mut self) {
         let altitude = self.body.height_m(&position(&self.y));

@@ -116,7 +116,8 @@ impl<'a> Sequencer<'a> {
         y[..3].copy_from_slice(r0.as_slice());
         y[3..6].copy_from_slice(v0.as_slice());
         let fuel = pad_state(vehicle);
-        let frame = Frame::new(up, v0.norm(), mission.launch.longitude_rad);
+        let mut frame = Frame::new(up, v0.norm(), mission.launch.longitude_rad);
+        frame.sample_ground = sink.ground_track();
         let times = vec![StageTimes::default(); fuel.len()];
         Sequencer {
             vehicle,
@@ -570,6 +571,7 @@ impl<'a> Sequencer<'a> {
             }
             self.burn_out(None);
             self.apply_due();
+            self.engage_if_due();
             if self.outcome.is_none() && self.phase != Phase::Pad && self.body.height_m(&position(&self.y)) < GROUND_M {
                 // A located event can leave the state a hair below the ground
                 // (its interpolant dipped there): that is an impact.
