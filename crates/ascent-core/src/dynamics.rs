@@ -696,6 +696,24 @@ impl<E: Environment, G: Gravity> System<STATE_LEN> for Segment<'_, E, G> {
         self.events.get(index).map_or(Direction::Either, |e| e.direction())
     }
 
+    fn next_kink_after(&self, t: f64) -> f64 {
+        // The time-keyed tables run on the time since lift-off.
+        let since = t - self.t_liftoff;
+        let mut next = f64::INFINITY;
+        if let Steer::Table(guidance::TableAxis::Time, pts) = self.steer {
+            next = guidance::next_knot_after(pts, since);
+        }
+        if !self.yaw.is_empty() {
+            next = next.min(guidance::next_knot_after(self.yaw, since));
+        }
+        let at = next + self.t_liftoff;
+        if at.is_finite() {
+            at
+        } else {
+            f64::INFINITY
+        }
+    }
+
     fn event_is_kink(&self, index: usize) -> bool {
         match self.events.get(index) {
             Some(EventKind::DynamicPressureLimit(_) | EventKind::AccelerationLimit(_)) => true,

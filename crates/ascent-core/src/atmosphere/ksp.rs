@@ -85,6 +85,12 @@ pub fn hermite(keys: &[Key], x: f64) -> (f64, f64) {
     }
     // Binary search: index of the first key beyond x (1 ≤ i < len here).
     let i = keys.partition_point(|k| k.0 <= x).clamp(1, keys.len() - 1);
+    segment(keys, i, x)
+}
+
+/// The cubic Hermite piece between keys `i − 1` and `i` at `x`: value and slope.
+#[inline]
+fn segment(keys: &[Key], i: usize, x: f64) -> (f64, f64) {
     let (x0, y0, _, m0) = keys[i - 1];
     let (x1, y1, m1, _) = keys[i];
     let w = x1 - x0;
@@ -100,18 +106,88 @@ pub fn hermite(keys: &[Key], x: f64) -> (f64, f64) {
     (y, dy)
 }
 
+/// Width of the altitude buckets of the curves' key index, m (below the
+/// closest two keys' spacing, 1,035 m, so a bucket holds at most one key).
+const BUCKET_M: f64 = 500.0;
+/// Buckets from 0 m to the top.
+const BUCKETS: usize = (TOP_M / BUCKET_M) as usize + 1;
+
+/// For each altitude bucket [k·BUCKET_M, (k + 1)·BUCKET_M), the index of the
+/// first key beyond its start: where [`hermite`]'s binary search would begin
+/// to look, so that the index costs a load and a comparison or two (the
+/// right-hand side asks for the air at every evaluation).
+const fn bucket_starts<const N: usize>(keys: &[Key; N]) -> [u8; BUCKETS] {
+    let mut out = [0u8; BUCKETS];
+    let mut k = 0;
+    while k < BUCKETS {
+        let x = k as f64 * BUCKET_M;
+        let mut i = 0;
+        while i < N && keys[i].0 <= x {
+            i += 1;
+        }
+        out[k] = i as u8;
+        k += 1;
+    }
+    out
+}
+
+const PRESSURE_BUCKETS: [u8; BUCKETS] = bucket_starts(&PRESSURE_KPA);
+const TEMPERATURE_BUCKETS: [u8; BUCKETS] = bucket_starts(&TEMPERATURE_K);
+
+/// [`hermite`] by the bucket index `starts` of `keys`: the same key, so the
+/// same value to the bit.
+#[inline]
+fn hermite_indexed(keys: &[Key], starts: &[u8; BUCKETS], x: f64) -> (f64, f64) {
+    let (Some(first), Some(last)) = (keys.first(), keys.last()) else {
+        return (0.0, 0.0);
+    };
+    if x <= first.0 {
+        return (first.1, 0.0);
+    }
+    if x >= last.0 || !(x < TOP_M) {
+        return hermite(keys, x);
+    }
+    let mut i = starts[((x / BUCKET_M) as usize).min(BUCKETS - 1)] as usize;
+    while i < keys.len() && keys[i].0 <= x {
+        i += 1;
+    }
+    segment(keys, i.clamp(1, keys.len() - 1), x)
+}
+
 /// Temperature (K), pressure (Pa), density (kg/m³) and dρ/dh (kg/m⁴) at
 /// altitude `h_m`; all zero at and above the 70 km top.
 pub fn state(h_m: f64) -> (f64, f64, f64, f64) {
     if h_m >= TOP_M {
         return (0.0, 0.0, 0.0, 0.0);
     }
-    let (p_kpa, dp_kpa) = hermite(&PRESSURE_KPA, h_m);
-    let (t, dt) = hermite(&TEMPERATURE_K, h_m);
+    let (p_kpa, dp_kpa) = hermite_indexed(&PRESSURE_KPA, &PRESSURE_BUCKETS, h_m);
+    let (t, dt) = hermite_indexed(&TEMPERATURE_K, &TEMPERATURE_BUCKETS, h_m);
     let (p, dp) = if p_kpa > 0.0 { (1000.0 * p_kpa, 1000.0 * dp_kpa) } else { (0.0, 0.0) };
     let k = MOLAR_MASS_KG_MOL / GAS_CONSTANT;
     let rho = p * k / t;
     // ρ = k·p/T ⇒ dρ/dh = k·(p'·T − p·T')/T².
     let drho = k * (dp * t - p * dt) / (t * t);
     (t, p, rho, drho)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bucket index finds the binary search's key: the same value and
+    /// slope to the bit, on a fine grid and at every key and its neighbours.
+    #[test]
+    fn the_bucket_index_is_the_binary_search_to_the_bit() {
+        for (keys, starts) in [(&PRESSURE_KPA[..], &PRESSURE_BUCKETS), (&TEMPERATURE_K[..], &TEMPERATURE_BUCKETS)] {
+            let mut xs: Vec<f64> = (-10..=71_000).map(|i| f64::from(i) * 0.999_7).collect();
+            for k in keys {
+                xs.extend([k.0, k.0.next_up(), k.0.next_down(), k.0 + 1e-9, k.0 - 1e-9]);
+            }
+            xs.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY, TOP_M, 69_999.999_999]);
+            for x in xs {
+                let (a, b) = (hermite(keys, x), hermite_indexed(keys, starts, x));
+                assert!(a.0.to_bits() == b.0.to_bits() && a.1.to_bits() == b.1.to_bits(), "{x}: {a:?} against {b:?}");
+            }
+        }
+    }
 }

@@ -36,6 +36,17 @@ pub struct Ground {
     pub downrange_m: f64,
 }
 
+impl Ground {
+    /// Not worked out (every number NaN, no heading).
+    pub(crate) const UNKNOWN: Ground = Ground {
+        latitude_deg: f64::NAN,
+        longitude_deg: f64::NAN,
+        heading_deg: None,
+        ground_speed_m_s: f64::NAN,
+        downrange_m: f64::NAN,
+    };
+}
+
 /// The instantaneous impact point: where the vehicle would come down on
 /// the rotating sphere if the thrust stopped now, coasting in vacuum.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

@@ -328,6 +328,16 @@ impl Sample {
 pub trait TelemetrySink {
     /// One sample.
     fn sample(&mut self, s: &Sample) -> ControlFlow<()>;
+    /// Whether the samples need their ground-track fields: `downrange_m`,
+    /// `great_circle_range_m`, the latitude, longitude, heading and ground
+    /// speed, and the vacuum impact point (`iip_*`). The default is yes. A
+    /// sink that says no (the optimiser's path constraints, which look at q
+    /// and α only) gets them as NaN, and the flight skips their cost (a
+    /// fifth of an optimiser's flight); the flight's own summary and events
+    /// keep them either way.
+    fn ground_track(&self) -> bool {
+        true
+    }
 }
 
 /// Collects every sample.
@@ -369,12 +379,15 @@ pub(super) struct Frame {
     /// The body-fixed unit vectors below the vehicle at the site and every
     /// accepted step's end, when kept (drop zones: their cross-range).
     pub trace: Option<Vec<Vec3>>,
+    /// Whether the samples get their ground-track fields
+    /// ([`TelemetrySink::ground_track`]); NaN when not.
+    pub sample_ground: bool,
 }
 
 impl Frame {
     /// The frame of a flight from the site `site0` (its up vector at t = 0).
     pub(super) fn new(site0: Vec3, v_start: f64, longitude0_rad: f64) -> Frame {
-        Frame { site0, v_start, longitude0_rad, track: Track::new(site0), trace: None }
+        Frame { site0, v_start, longitude0_rad, track: Track::new(site0), trace: None, sample_ground: true }
     }
 
     /// Keep the ground track's points from now on (the site first).
@@ -424,16 +437,17 @@ pub(super) fn make_sample(
         let energy = 0.5 * d.v.norm_squared() - seg.mu() / d.rn;
         apsides(energy, d.r.cross(&d.v).norm(), seg.mu())
     };
-    let site0 = frame.site0;
-    let angle = seg.omega * t;
-    let (s, c) = angle.sin_cos();
-    let site = Vec3::new(c * site0.x - s * site0.y, s * site0.x + c * site0.y, site0.z);
-    let downrange = super::ground::surface_distance(&seg.figure, &up, &site);
+    let (downrange, g, iip) = if frame.sample_ground {
+        let site0 = frame.site0;
+        let (s, c) = (seg.omega * t).sin_cos();
+        let site = Vec3::new(c * site0.x - s * site0.y, s * site0.x + c * site0.y, site0.z);
+        (super::ground::surface_distance(&seg.figure, &up, &site), frame.ground(seg, t, y), frame.impact(seg, t, y))
+    } else {
+        (f64::NAN, super::ground::Ground::UNKNOWN, None)
+    };
     let pitch = if d.thrust_n > 0.0 { d.direction.dot(&up).clamp(-1.0, 1.0).asin().to_degrees() } else { f64::NAN };
     let speed = d.v.norm();
     let speed_change = speed - frame.v_start;
-    let g = frame.ground(seg, t, y);
-    let iip = frame.impact(seg, t, y);
     Sample {
         t_s: t,
         phase,

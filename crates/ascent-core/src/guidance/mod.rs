@@ -44,7 +44,7 @@ pub use exponential::Exponential;
 pub use gravity_turn::GravityTurn;
 pub use law::Law;
 pub(crate) use pitch::{degrees_of, file_degrees};
-pub use pitch::{exponential_pitch, interpolate};
+pub use pitch::{exponential_pitch, interpolate, next_knot_after};
 pub use pitch_table::{PitchTable, MAX_PITCH_TABLE_POINTS};
 pub use program::{Guidance, KickTrigger, TableAxis};
 pub use seed::Seed;

@@ -34,6 +34,15 @@ pub fn interpolate(points: &[(f64, f64)], x: f64) -> f64 {
     }
 }
 
+/// The first abscissa of a table beyond `x` (infinity past its end): where
+/// [`interpolate`]'s slope next changes.
+pub fn next_knot_after(points: &[(f64, f64)], x: f64) -> f64 {
+    if points.len() < 2 {
+        return f64::INFINITY;
+    }
+    points.get(points.partition_point(|&(xi, _)| xi <= x)).map_or(f64::INFINITY, |p| p.0)
+}
+
 /// `(x, angle rad)` pairs as `(x, angle deg)`, for the JSON's `points_deg`
 /// (a pitch table's, a yaw schedule's): the file's unit ([`file_degrees`]).
 pub(crate) fn degrees_of(points: &[(f64, f64)]) -> Vec<(f64, f64)> {

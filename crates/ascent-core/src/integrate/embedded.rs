@@ -178,7 +178,21 @@ pub(super) fn solve_embedded<T: Tableau<N>, const N: usize, P: System<N>>(
         if h <= 8.0 * f64::EPSILON * t.abs().max(1.0) && !last {
             return Err(IntegrateError::StepSizeUnderflow { t_s: t });
         }
-        let t_new = if last { t_end } else { t + h };
+        // A known kink ahead within the step: end the step on it (a kink
+        // within a few ulps is stepped over; it cannot be stepped to).
+        let kink = p.next_kink_after(t);
+        let on_kink = kink < t + h * 1.0001 && kink < t_end && kink - t > 64.0 * f64::EPSILON * t.abs().max(1.0);
+        if on_kink {
+            h = kink - t;
+        }
+        let last = last && !on_kink;
+        let t_new = if last {
+            t_end
+        } else if on_kink {
+            kink
+        } else {
+            t + h
+        };
         let en = T::trial(p, (t, h, t_new), &y, &mut k, &mut y1, &mut f1, s, stats);
         if !en.is_finite() || !all_finite(&y1) {
             // Try a much smaller step before giving up.

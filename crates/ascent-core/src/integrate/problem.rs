@@ -70,6 +70,16 @@ pub trait System<const N: usize> {
     fn event_is_kink(&self, _index: usize) -> bool {
         false
     }
+    /// The first time after `t` at which the right-hand side has a kink
+    /// known in advance (a time-keyed table's knot: its slope changes
+    /// there), or infinity (the default: none). An adaptive step that would
+    /// cross it is shortened to end on it, so that no trial step straddles
+    /// the kink and is rejected for it; nothing is located and no event is
+    /// reported. The right-hand side must be continuous there (a jump
+    /// belongs to an event).
+    fn next_kink_after(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
 }
 
 /// What looks at a solution's accepted steps (telemetry, say).

@@ -81,6 +81,9 @@ impl System<STATE_LEN> for StopAtCircularSpeed<'_, '_> {
     fn event_is_kink(&self, index: usize) -> bool {
         index > 0 && self.segment.event_is_kink(index - 1)
     }
+    fn next_kink_after(&self, t: f64) -> f64 {
+        self.segment.next_kink_after(t)
+    }
 }
 
 /// Fly a pure gravity turn at constant thrust acceleration `w_s`·K/R0² about

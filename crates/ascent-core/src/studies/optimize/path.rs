@@ -123,6 +123,10 @@ impl TelemetrySink for Aggregate {
         }
         ControlFlow::Continue(())
     }
+
+    fn ground_track(&self) -> bool {
+        false
+    }
 }
 
 #[cfg(test)]

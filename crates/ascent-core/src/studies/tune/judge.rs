@@ -139,6 +139,10 @@ impl TelemetrySink for PeakAcceleration {
         }
         ControlFlow::Continue(())
     }
+
+    fn ground_track(&self) -> bool {
+        false
+    }
 }
 
 /// The peak sensed acceleration of the flight of `vehicle` on `mission`, g0,
