@@ -88,6 +88,10 @@ pub fn main() -> ExitCode {
         // `ascent … | head`: the reader has what it wanted. Quietly, with the
         // status of a run ended by SIGPIPE.
         Err(e) if output::is_broken_pipe(&e) => ExitCode::from(BROKEN_PIPE),
+        Err(e) if e.downcast_ref::<message::AfterResult>().is_some() => {
+            report(false, &ErrorObject { kind: "failure", message: chain(&e), ..ErrorObject::default() });
+            ExitCode::from(1)
+        }
         Err(e) => {
             let (code, obj) = match e.downcast_ref::<message::BadInput>() {
                 Some(b) => (

@@ -4,6 +4,7 @@
 //! - [`BadInput`], the "bad input" error (exit 2, and the parts of a
 //!   `--json` error: file, line, column, field, value), made by [`bad`] and
 //!   [`bad_flag`];
+//! - [`AfterResult`], a failure after the result was printed (exit 1);
 //! - [`echo`], through which every message that repeats a user's value cuts
 //!   a long one, and [`cut_in`] for a message made elsewhere.
 
@@ -37,6 +38,20 @@ impl fmt::Display for BadInput {
 }
 
 impl std::error::Error for BadInput {}
+
+/// A run that printed its result and still failed (the optimiser ended
+/// with the target unmet): exit 1, the message on stderr only, also under
+/// `--json`, whose one document on stdout is the result (which says so).
+#[derive(Debug)]
+pub struct AfterResult(pub String);
+
+impl fmt::Display for AfterResult {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for AfterResult {}
 
 /// Return a bad-input error.
 pub fn bad<T>(msg: impl Into<String>) -> Result<T> {

@@ -70,6 +70,9 @@ pub fn run(r: &Optimizing) -> Result<()> {
     if o.reached {
         Ok(())
     } else {
-        Err(anyhow::anyhow!("target not reached: the optimiser ended with the constraints unmet"))
+        // The result is printed (its document says `reached: false`): the
+        // message goes to stderr, never a second document on stdout.
+        Err(crate::message::AfterResult("target not reached: the optimiser ended with the constraints unmet".into())
+            .into())
     }
 }

@@ -113,3 +113,15 @@ fn a_circular_target_drops_the_files_argument_of_periapsis() {
     assert!(names.iter().any(|n| n == "ascending_node_rad"), "{names:?}");
     assert_eq!(o["optimization"]["reached"], true);
 }
+
+/// An optimum that misses its target exits 1 with the result as the one
+/// JSON document on stdout (`reached: false`), the reason on stderr: never
+/// a second, error document after it (stdout would not parse as JSON).
+#[test]
+fn an_unmet_target_exits_1_with_one_json_document() {
+    let out = ascent().args(["optimize", "--payload", "5t", "--json"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    let o: Value = serde_json::from_slice(&out.stdout).expect("stdout is one JSON document");
+    assert_eq!(o["optimization"]["reached"], false);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("target not reached"));
+}
