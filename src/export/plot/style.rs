@@ -2,6 +2,7 @@
 //! `font-size` as size / 1.24, so 14 is the smallest that prints ≥ 11 px),
 //! a palette of contrasting colours, and the range helpers every panel uses.
 
+use plotters::coord::CoordTranslate;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -26,17 +27,20 @@ pub fn anchored(size: f64, h: HPos, v: VPos) -> TextStyle<'static> {
     text(size).pos(Pos::new(h, v))
 }
 
-/// Colours that stay apart on screen and in grey-scale print (Okabe–Ito
-/// order, darkened where a light one would vanish on white).
+/// The Okabe–Ito palette (safe for the common colour-vision
+/// deficiencies), darkened where a light one would vanish on white: blue.
+/// Series drawn together take colours of different hue *and* lightness
+/// (blue, vermilion, bluish green, reddish purple, orange, black), never
+/// vermilion beside orange, which protan and deutan eyes see alike.
 pub const BLUE: RGBColor = RGBColor(0, 90, 181);
 /// Vermilion.
 pub const RED: RGBColor = RGBColor(213, 64, 0);
 /// Bluish green.
 pub const GREEN: RGBColor = RGBColor(0, 140, 100);
 /// Reddish purple.
-pub const PURPLE: RGBColor = RGBColor(160, 70, 140);
-/// Dark orange.
-pub const ORANGE: RGBColor = RGBColor(200, 120, 0);
+pub const PURPLE: RGBColor = RGBColor(170, 80, 150);
+/// Orange (Okabe–Ito's, a little darker): yellower than the vermilion.
+pub const ORANGE: RGBColor = RGBColor(225, 150, 0);
 /// Sky blue, darkened.
 pub const SKY: RGBColor = RGBColor(40, 140, 200);
 /// Grey for marks behind the data.
@@ -131,6 +135,22 @@ pub fn mesh<'a, 'b>(
         .x_label_formatter(&tick_of)
         .y_label_formatter(&tick_of);
     m
+}
+
+/// The series legend every chart draws (in `corner`): the tick font on a
+/// nearly opaque white box with a grey border. Any coordinate system.
+pub fn series_legend<'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
+    corner: SeriesLabelPosition,
+) -> Result<(), super::PlotError> {
+    chart
+        .configure_series_labels()
+        .position(corner)
+        .label_font(text(TICK))
+        .background_style(WHITE.mix(0.9))
+        .border_style(GREY)
+        .draw()?;
+    Ok(())
 }
 
 /// [`tick`] of a tick value, as the mesh's formatters take it.

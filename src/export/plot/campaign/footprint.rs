@@ -5,7 +5,7 @@
 //! streamed footprint (docs/equations.md, "Impact footprints"). Both axes
 //! have the same scale, so an ellipse's shape and azimuth are as on the ground.
 
-use super::super::style::{self, anchored, text, BLUE, GREY, INK, ORANGE, RED};
+use super::super::style::{self, anchored, text, BLUE, INK, ORANGE, RED};
 use super::super::PlotError;
 use crate::export::footprint::{ImpactPoints, MAX_MAP_IMPACTS};
 use ascent_core::batch::{Footprint, Footprints, Spread};
@@ -123,13 +123,7 @@ impl FootprintRow {
             .draw_series([Cross::new((0.0, 0.0), 7, INK.stroke_width(2))])?
             .label(format!("mean {:.3}°, {:.3}°", s.latitude_deg, s.longitude_deg))
             .legend(|(x, y)| Cross::new((x + 11, y), 5, INK.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font(text(style::TICK))
-            .background_style(WHITE.mix(0.9))
-            .border_style(GREY)
-            .draw()?;
+        style::series_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         Ok(())
     }
 }

@@ -390,13 +390,7 @@ impl CampaignPlot {
                     + Text::new(note, (10, -6), anchored(style::TICK, HPos::Left, VPos::Bottom))])?;
         }
         let corner = self.scatter_legend_corner(((x0, x1), (y0, y1)));
-        chart
-            .configure_series_labels()
-            .position(corner)
-            .label_font(text(style::TICK))
-            .background_style(WHITE.mix(0.9))
-            .border_style(GREY)
-            .draw()?;
+        style::series_legend(&mut chart, corner)?;
         Ok(())
     }
 
@@ -456,13 +450,7 @@ impl CampaignPlot {
             chart.draw_series([EmptyElement::at((ax.lo, y0))
                 + Text::new(note, (10, -6), anchored(style::TICK, HPos::Left, VPos::Bottom))])?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(text(style::TICK))
-            .background_style(WHITE.mix(0.9))
-            .border_style(GREY)
-            .draw()?;
+        style::series_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         Ok(())
     }
 
