@@ -36,10 +36,10 @@ fn the_flight_page_has_its_panels_axes_and_events() {
     for panel in [
         "Trajectory, to scale (both axes km)",
         "Altitude",
-        "Speed",
+        "Speed (inertial and surface-relative)",
         "Dynamic pressure",
         "Acceleration (sensed)",
-        "Pitch and flight-path angle",
+        "Pitch and inertial flight-path angle",
         "Mass",
         "Δv spent and its losses",
         "Events (numbered on every panel)",
@@ -52,7 +52,7 @@ fn the_flight_page_has_its_panels_axes_and_events() {
         "speed (m/s)",
         "q (kPa)",
         "acceleration (g0)",
-        "angle above horizontal (deg)",
+        "above local horizontal (deg)",
         "mass (t)",
         "Δv (m/s)",
         "up from the launch site (km)",
@@ -61,15 +61,22 @@ fn the_flight_page_has_its_panels_axes_and_events() {
     }
     for legend in [
         "inertial",
-        "air-relative",
-        "pitch (thrust)",
-        "flight-path angle",
+        "relative to the rotating surface",
+        "pitch: the thrust's direction",
+        "flight-path angle of the inertial velocity",
         "gravity loss",
         "drag loss",
         "steering loss",
+        // The target (the Z-MAP's, circular at 80 km) on the altitude and
+        // speed panels and over the trajectory.
+        "target orbit's altitude (80 km)",
+        "target orbit's inertial speed at 80 km (vis-viva)",
     ] {
         assert!(has(legend), "legend {legend:?} missing");
     }
+    assert_eq!(t.iter().filter(|x| *x == "target orbit's altitude (80 km)").count(), 2, "altitude and trajectory");
+    assert!(has("along the launch site's horizontal, range over the rotating ground (km)"));
+    assert!(has("longitude (deg east, on the rotating body)"));
     assert!(t.iter().any(|x| x.starts_with("top of the atmosphere (70 km)")));
     // The default flight's events, each in the list with its time.
     let json = ascent().args(["simulate", "--json"]).output().unwrap();
@@ -189,4 +196,16 @@ fn tune_plots_the_tuned_flight() {
     // And it is not the untuned flight's page.
     let untuned = plot(&[]);
     assert_ne!(strip(&a), strip(&untuned));
+}
+
+#[test]
+fn an_elliptic_target_marks_both_apsides_and_keeps_the_flight_readable() {
+    let gto = repo("vehicles/falcon9-gto.toml");
+    let t = texts(&plot(&[gto.to_str().unwrap()]));
+    let has = |s: &str| t.iter().any(|x| x == s);
+    // The GTO's apogee is 190 times the flight's highest point: named, not
+    // drawn, so the altitude curve is not flattened onto the axis.
+    assert!(has("target apoapsis (35786 km, above the panel)"), "{t:?}");
+    assert_eq!(t.iter().filter(|x| *x == "target periapsis (185 km)").count(), 2, "altitude and trajectory");
+    assert!(has("target orbit's inertial speed at 185 km (vis-viva)"));
 }

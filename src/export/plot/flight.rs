@@ -7,7 +7,7 @@
 //! losses), every event numbered on each panel and listed; under the
 //! trajectory, the ground track on a map (`ground.rs`).
 
-use super::style::{self, anchored, text, BLUE, GREEN, GREY, INK, ORANGE, PURPLE, RED, SKY};
+use super::style::{self, anchored, text, BLUE, GREEN, GREY, INK, PURPLE, RED, SKY};
 use super::PlotError;
 use ascent_core::Body;
 use ascent_core::{Flight, Sample, TelemetrySink};
@@ -16,188 +16,11 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 use std::ops::ControlFlow;
 
+pub use super::decimate::Decimator;
+
 /// Buckets a [`FlightPlot`] keeps: each gives two points (its minimum and
 /// maximum) per series, so a panel gets at most ~2 points per pixel.
 pub const FLIGHT_BUCKETS: usize = 512;
-
-/// The extremes of one series over one bucket (NaN when it saw no finite value).
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Extremes {
-    t_min: f64,
-    v_min: f64,
-    t_max: f64,
-    v_max: f64,
-}
-
-impl Extremes {
-    const EMPTY: Extremes = Extremes { t_min: f64::NAN, v_min: f64::NAN, t_max: f64::NAN, v_max: f64::NAN };
-
-    fn add(&mut self, t: f64, v: f64) {
-        if !v.is_finite() {
-            return;
-        }
-        if self.v_min.is_nan() || v < self.v_min {
-            (self.t_min, self.v_min) = (t, v);
-        }
-        if self.v_max.is_nan() || v > self.v_max {
-            (self.t_max, self.v_max) = (t, v);
-        }
-    }
-
-    fn merge(&mut self, o: &Extremes) {
-        if !o.v_min.is_nan() {
-            self.add(o.t_min, o.v_min);
-            self.add(o.t_max, o.v_max);
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy)]
-struct Bucket<const S: usize> {
-    n: u64,
-    /// The first sample's time and track point.
-    t: f64,
-    track: [f64; 2],
-    ext: [Extremes; S],
-}
-
-impl<const S: usize> Bucket<S> {
-    fn new(t: f64, track: [f64; 2]) -> Self {
-        Bucket { n: 0, t, track, ext: [Extremes::EMPTY; S] }
-    }
-
-    fn merge(&mut self, o: &Bucket<S>) {
-        self.n += o.n;
-        for (a, b) in self.ext.iter_mut().zip(&o.ext) {
-            a.merge(b);
-        }
-    }
-}
-
-/// A stream of (time, track point, `S` values) decimated to at most `cap`
-/// buckets of equal sample count: when full, neighbours merge in pairs and
-/// the count per bucket doubles. Each bucket keeps every series' minimum
-/// and maximum (with their times), so peaks survive, and its first track
-/// point (the trajectory is smooth). Memory is `cap` buckets whatever the
-/// stream's length.
-#[derive(Debug, Clone)]
-pub struct Decimator<const S: usize> {
-    cap: usize,
-    per_bucket: u64,
-    done: Vec<Bucket<S>>,
-    open: Option<Bucket<S>>,
-    last: Option<(f64, [f64; 2])>,
-    count: u64,
-}
-
-impl<const S: usize> Decimator<S> {
-    /// An empty decimator of at most `cap` (≥ 2) buckets.
-    pub fn new(cap: usize) -> Self {
-        let cap = cap.max(2);
-        Decimator { cap, per_bucket: 1, done: Vec::with_capacity(cap), open: None, last: None, count: 0 }
-    }
-
-    /// One sample, in time order.
-    pub fn push(&mut self, t: f64, track: [f64; 2], values: [f64; S]) {
-        self.count += 1;
-        self.last = Some((t, track));
-        let b = self.open.get_or_insert_with(|| Bucket::new(t, track));
-        b.n += 1;
-        for (e, v) in b.ext.iter_mut().zip(values) {
-            e.add(t, v);
-        }
-        if b.n >= self.per_bucket {
-            if let Some(b) = self.open.take() {
-                self.done.push(b);
-            }
-            if self.done.len() >= self.cap {
-                self.compact();
-            }
-        }
-    }
-
-    /// Merge neighbouring buckets in pairs, in place.
-    fn compact(&mut self) {
-        let n = self.done.len();
-        for i in 0..n / 2 {
-            let mut b = self.done[2 * i];
-            b.merge(&self.done[2 * i + 1]);
-            self.done[i] = b;
-        }
-        if n % 2 == 1 {
-            self.done[n / 2] = self.done[n - 1];
-        }
-        self.done.truncate(n.div_ceil(2));
-        self.per_bucket *= 2;
-    }
-
-    /// Samples seen.
-    pub fn count(&self) -> u64 {
-        self.count
-    }
-
-    /// Buckets held now (at most the cap; the tests check it).
-    #[cfg(test)]
-    pub fn buckets(&self) -> usize {
-        self.done.len() + usize::from(self.open.is_some())
-    }
-
-    /// Memory held, in buckets (the buffer's capacity: it never grows past
-    /// the cap; the tests check it).
-    #[cfg(test)]
-    pub fn capacity(&self) -> usize {
-        self.done.capacity()
-    }
-
-    fn all(&self) -> impl Iterator<Item = &Bucket<S>> {
-        self.done.iter().chain(self.open.iter())
-    }
-
-    /// Series `k` as polylines in time order (a bucket without a finite value
-    /// breaks the line), `f` applied to each value.
-    pub fn series(&self, k: usize, f: impl Fn(f64) -> f64) -> Vec<Vec<(f64, f64)>> {
-        let mut lines: Vec<Vec<(f64, f64)>> = Vec::new();
-        let mut cur = Vec::new();
-        for b in self.all() {
-            let Some(e) = b.ext.get(k) else { break };
-            if e.v_min.is_nan() {
-                if !cur.is_empty() {
-                    lines.push(std::mem::take(&mut cur));
-                }
-                continue;
-            }
-            let (a, z) = if e.t_min <= e.t_max {
-                ((e.t_min, e.v_min), (e.t_max, e.v_max))
-            } else {
-                ((e.t_max, e.v_max), (e.t_min, e.v_min))
-            };
-            cur.push((a.0, f(a.1)));
-            if z != a {
-                cur.push((z.0, f(z.1)));
-            }
-        }
-        if !cur.is_empty() {
-            lines.push(cur);
-        }
-        lines
-    }
-
-    /// The track: each bucket's first point and the last sample's, as (t, x, y).
-    pub fn track(&self) -> Vec<(f64, f64, f64)> {
-        let mut v: Vec<(f64, f64, f64)> = self.all().map(|b| (b.t, b.track[0], b.track[1])).collect();
-        if let Some((t, p)) = self.last {
-            if v.last().is_none_or(|l| l.0 < t) {
-                v.push((t, p[0], p[1]));
-            }
-        }
-        v
-    }
-
-    /// The finite extent of series `k`.
-    pub fn extent(&self, k: usize) -> (f64, f64) {
-        style::extent(self.all().filter_map(|b| b.ext.get(k)).flat_map(|e| [e.v_min, e.v_max]))
-    }
-}
 
 // The series a flight page draws, in `Decimator` order.
 const ALTITUDE: usize = 0;
@@ -221,6 +44,8 @@ const SERIES: usize = 12;
 pub struct FlightPlot {
     title: String,
     radius_m: f64,
+    /// The body's gravitational parameter, m³/s² (the target's speed).
+    mu: f64,
     atmosphere_top_m: Option<f64>,
     stage_names: Vec<String>,
     data: Decimator<SERIES>,
@@ -234,6 +59,7 @@ impl FlightPlot {
         FlightPlot {
             title: title.into(),
             radius_m: body.radius_m,
+            mu: body.mu_m3_s2,
             atmosphere_top_m: body.atmosphere.top(),
             stage_names,
             data: Decimator::new(FLIGHT_BUCKETS),
@@ -284,53 +110,12 @@ impl FlightPlot {
             );
             top.draw_text(&summary, &anchored(style::AXIS, HPos::Left, VPos::Top), (24, 44))?;
             let (traj, rest) = rest.split_vertically(traj_h);
-            self.trajectory(&traj, &clusters)?;
+            self.trajectory(&traj, flight, &clusters)?;
             let (map, panels) = rest.split_vertically(traj_h);
             self.map.draw(&map, flight)?;
             let cells = panels.split_evenly((4, 2));
-            let km = |v: f64| v / 1000.0;
-            let id = |v: f64| v;
-            let (mass_unit, mass_scale) = if self.data.extent(MASS).1 >= 10_000.0 { ("t", 1e-3) } else { ("kg", 1.0) };
-            let mass = move |v: f64| v * mass_scale;
-            type Spec<'a> = (&'a str, String, Vec<(usize, &'a str, RGBColor, &'a dyn Fn(f64) -> f64)>, bool);
-            let specs: [Spec; 7] = [
-                ("Altitude", "altitude (km)".into(), vec![(ALTITUDE, "altitude", BLUE, &km)], false),
-                (
-                    "Speed",
-                    "speed (m/s)".into(),
-                    vec![(SPEED, "inertial", BLUE, &id), (AIR_SPEED, "air-relative", RED, &id)],
-                    true,
-                ),
-                ("Dynamic pressure", "q (kPa)".into(), vec![(Q, "dynamic pressure", PURPLE, &km)], false),
-                (
-                    "Acceleration (sensed)",
-                    "acceleration (g0)".into(),
-                    vec![(ACCEL, "thrust + drag", GREEN, &id)],
-                    false,
-                ),
-                (
-                    "Pitch and flight-path angle",
-                    "angle above horizontal (deg)".into(),
-                    vec![(PITCH, "pitch (thrust)", RED, &id), (FPA, "flight-path angle", BLUE, &id)],
-                    false,
-                ),
-                ("Mass", format!("mass ({mass_unit})"), vec![(MASS, "mass", INK, &mass)], false),
-                (
-                    "Δv spent and its losses",
-                    "Δv (m/s)".into(),
-                    vec![
-                        (DV_IDEAL, "ideal ∫T/m dt", INK, &id),
-                        (LOSS_GRAVITY, "gravity loss", BLUE, &id),
-                        (LOSS_DRAG, "drag loss", RED, &id),
-                        (LOSS_STEERING, "steering loss", ORANGE, &id),
-                    ],
-                    false,
-                ),
-            ];
-            for (cell, (title, y_desc, series, underlay)) in cells.iter().zip(specs) {
-                let lines: Vec<Line> =
-                    series.iter().map(|(k, name, c, f)| (*name, *c, self.data.series(*k, f))).collect();
-                time_panel(cell, title, &y_desc, t_end, &lines, &clusters, underlay)?;
+            for (cell, p) in cells.iter().zip(self.panels(flight, t_end)) {
+                time_panel(cell, &p, t_end, &clusters)?;
             }
             if let Some(cell) = cells.get(7) {
                 event_list(cell, &clusters)?;
@@ -340,9 +125,112 @@ impl FlightPlot {
         Ok(svg)
     }
 
-    /// The trajectory to scale over the body's surface, the atmosphere's top
-    /// and the event numbers.
-    fn trajectory(&self, area: &DrawingArea<SVGBackend, Shift>, clusters: &[Cluster]) -> Result<(), PlotError> {
+    /// The seven panels against time, each with its curves: the flight's
+    /// (solid), the target's (dashed) and the end's values (a dot).
+    fn panels(&self, flight: &Flight, t_end: f64) -> Vec<Panel> {
+        let d = &self.data;
+        let km = |v: f64| v / 1000.0;
+        let id = |v: f64| v;
+        let (mass_unit, mass_scale) = if d.extent(MASS).1 >= 10_000.0 { ("t", 1e-3) } else { ("kg", 1.0) };
+        let mass = move |v: f64| v * mass_scale;
+        let solid = |k: usize, name: &str, colour: RGBColor, f: &dyn Fn(f64) -> f64| Curve {
+            name: name.to_string(),
+            colour,
+            pen: Pen::Solid,
+            lines: d.series(k, f),
+        };
+        let level = |name: String, colour: RGBColor, v: f64| Curve {
+            name,
+            colour,
+            pen: Pen::Dashed,
+            lines: vec![vec![(0.0, v), (t_end.max(1e-9) * 1.01, v)]],
+        };
+        let mut altitude = vec![solid(ALTITUDE, "altitude", BLUE, &km)];
+        // A level far above the flight (a GTO's apoapsis) would flatten its
+        // curve: named in the legend, not drawn.
+        let top_km = km(d.extent(ALTITUDE).1);
+        for (name, h, colour) in target_levels(flight) {
+            let h = km(h);
+            let mut c = level(format!("{name} ({} km)", style::tick(h)), colour, h);
+            if top_km.is_finite() && top_km > 0.0 && h > 3.0 * top_km {
+                c.name = format!("{name} ({} km, above the panel)", style::tick(h));
+                c.lines.clear();
+            }
+            altitude.push(c);
+        }
+        let mut speed =
+            vec![solid(SPEED, "inertial", BLUE, &id), solid(AIR_SPEED, "relative to the rotating surface", RED, &id)];
+        if let Some((h, v)) = self.target_speed(flight) {
+            let name = format!("target orbit's inertial speed at {} km (vis-viva)", style::tick(h / 1000.0));
+            speed.push(level(name, GREEN, v));
+        }
+        let mut losses = vec![
+            solid(DV_IDEAL, "ideal ∫T/m dt", INK, &id),
+            solid(LOSS_GRAVITY, "gravity loss", BLUE, &id),
+            solid(LOSS_DRAG, "drag loss", RED, &id),
+            solid(LOSS_STEERING, "steering loss", GREEN, &id),
+        ];
+        if let Some(v) = flight.delta_v.plane_change_loss_m_s.filter(|v| v.is_finite()) {
+            losses.push(Curve {
+                name: format!("plane-change loss at the end ({v:.1} m/s, part of the steering loss)"),
+                colour: PURPLE,
+                pen: Pen::Dot,
+                lines: vec![vec![(flight.end_t_s, v)]],
+            });
+        }
+        let panel = |title: &str, y_desc: String, curves: Vec<Curve>, underlay: bool| Panel {
+            title: title.to_string(),
+            y_desc,
+            curves,
+            underlay,
+        };
+        vec![
+            panel("Altitude", "altitude (km)".into(), altitude, false),
+            panel("Speed (inertial and surface-relative)", "speed (m/s)".into(), speed, true),
+            panel("Dynamic pressure", "q (kPa)".into(), vec![solid(Q, "dynamic pressure", PURPLE, &km)], false),
+            panel(
+                "Acceleration (sensed)",
+                "acceleration (g0)".into(),
+                vec![solid(ACCEL, "thrust + drag", GREEN, &id)],
+                false,
+            ),
+            panel(
+                "Pitch and inertial flight-path angle",
+                "above local horizontal (deg)".into(),
+                vec![
+                    solid(PITCH, "pitch: the thrust's direction", RED, &id),
+                    solid(FPA, "flight-path angle of the inertial velocity", BLUE, &id),
+                ],
+                false,
+            ),
+            panel("Mass", format!("mass ({mass_unit})"), vec![solid(MASS, "mass", INK, &mass)], false),
+            panel("Δv spent and its losses", "Δv (m/s)".into(), losses, false),
+        ]
+    }
+
+    /// The target orbit's inertial speed by vis-viva, m/s, at the altitude
+    /// (m) where the flight ended, held within the target's apsides: where a
+    /// flight that ends on the target orbit ends.
+    fn target_speed(&self, flight: &Flight) -> Option<(f64, f64)> {
+        let (ha, hp) = (flight.target_apoapsis_altitude_m, flight.target_periapsis_altitude_m);
+        let (lo, hi) = (ha.min(hp), ha.max(hp));
+        if !(lo.is_finite() && hi.is_finite() && self.mu > 0.0) || self.radius_m + lo <= 0.0 {
+            return None;
+        }
+        let h = if flight.end_altitude_m.is_finite() { flight.end_altitude_m.clamp(lo, hi) } else { lo };
+        let (r, a) = (self.radius_m + h, self.radius_m + (lo + hi) / 2.0);
+        let v = (self.mu * (2.0 / r - 1.0 / a)).sqrt();
+        v.is_finite().then_some((h, v))
+    }
+
+    /// The trajectory to scale over the body's surface, the atmosphere's top,
+    /// the target's altitudes and the event numbers.
+    fn trajectory(
+        &self,
+        area: &DrawingArea<SVGBackend, Shift>,
+        flight: &Flight,
+        clusters: &[Cluster],
+    ) -> Result<(), PlotError> {
         let r = self.radius_m / 1000.0;
         let track = self.data.track();
         // (downrange, altitude) → the plane of the trajectory, km, the launch
@@ -358,7 +246,10 @@ impl FlightPlot {
         let under = track.iter().map(|&(_, s, _)| place(s, 0.0).1);
         let (y0, y1) = style::extent(pts.iter().map(|p| p.1).chain(under).chain([0.0]));
         let top_km = self.atmosphere_top_m.map(|t| t / 1000.0);
-        let y1 = y1.max(top_km.unwrap_or(0.0));
+        // The target's insertion altitude (its periapsis): an apoapsis far
+        // out (a GTO's) would shrink the path to a dot.
+        let insertion = target_levels(flight).into_iter().last();
+        let y1 = y1.max(top_km.unwrap_or(0.0)).max(insertion.map_or(0.0, |t| t.1 / 1000.0));
         let (margin, x_lab, y_lab) = (16u32, 56u32, 96u32);
         let (w, h) = area.dim_in_pixel();
         let (pw, ph) = (w.saturating_sub(2 * margin + y_lab) as f64, h.saturating_sub(2 * margin + x_lab + 40) as f64);
@@ -369,7 +260,10 @@ impl FlightPlot {
             .x_label_area_size(x_lab)
             .y_label_area_size(y_lab)
             .build_cartesian_2d(xa..xb, ya..yb)?;
-        style::mesh(&mut chart, "along the launch site's horizontal (km)", "up from the launch site (km)").draw()?;
+        // Downrange is the range over the rotating ground, so the path is the
+        // one the ground sees (not the inertial one).
+        let x_desc = "along the launch site's horizontal, range over the rotating ground (km)";
+        style::mesh(&mut chart, x_desc, "up from the launch site (km)").draw()?;
         // An arc of radius `rr` (km) about the centre across the view, clipped to it.
         let arc = |rr: f64| -> Vec<(f64, f64)> {
             (0..=400)
@@ -395,6 +289,18 @@ impl FlightPlot {
                 .draw_series(LineSeries::new(arc(r + t), SKY.stroke_width(2)))?
                 .label(format!("top of the atmosphere ({} km)", style::tick(t)))
                 .legend(|(x, y)| PathElement::new([(x, y), (x + 22, y)], SKY.stroke_width(2)));
+        }
+        if let Some((name, h, colour)) = insertion {
+            let h = h / 1000.0;
+            chart
+                .draw_series(DashedLineSeries::new(arc(r + h), 10, 7, colour.stroke_width(2)))?
+                .label(format!("{name} ({} km)", style::tick(h)))
+                .legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new([(0, 0), (6, 0)], colour.stroke_width(2))
+                        + PathElement::new([(9, 0), (15, 0)], colour.stroke_width(2))
+                        + PathElement::new([(18, 0), (22, 0)], colour.stroke_width(2))
+                });
         }
         chart
             .draw_series(LineSeries::new(pts.clone(), RED.stroke_width(3)))?
@@ -433,13 +339,7 @@ impl FlightPlot {
                 + PathElement::new([(0, 0), lead], GREY.stroke_width(1))
                 + Text::new(c.number.to_string(), (ox, oy), anchored(style::TICK, HPos::Center, VPos::Center))])?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(text(style::TICK))
-            .background_style(WHITE.mix(0.9))
-            .border_style(GREY)
-            .draw()?;
+        style::series_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         Ok(())
     }
 }
@@ -528,50 +428,150 @@ fn at_time(track: &[(f64, f64, f64)], t: f64) -> Option<(f64, f64)> {
     Some((a.1 + w * (b.1 - a.1), a.2 + w * (b.2 - a.2)))
 }
 
-/// A curve to draw: name, colour, polylines.
-type Line<'a> = (&'a str, RGBColor, Vec<Vec<(f64, f64)>>);
-type Lines<'a> = [Line<'a>];
+/// How a curve is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Pen {
+    /// The flight's own series.
+    Solid,
+    /// A reference: the target's (dashes, so it is no series of the flight).
+    Dashed,
+    /// A value known only at one time (a dot).
+    Dot,
+}
+
+/// A curve to draw: name, colour, pen, polylines.
+#[derive(Debug, Clone)]
+struct Curve {
+    name: String,
+    colour: RGBColor,
+    pen: Pen,
+    lines: Vec<Vec<(f64, f64)>>,
+}
+
+/// A panel against time: title, y axis, curves; with `underlay` the first
+/// curve is drawn wider, so it still shows where a later one covers it
+/// (surface-relative speed on a body without rotation).
+#[derive(Debug, Clone)]
+struct Panel {
+    title: String,
+    y_desc: String,
+    curves: Vec<Curve>,
+    underlay: bool,
+}
+
+/// The target's altitudes to mark (name, m, colour): one line for a
+/// circular target, its apoapsis and periapsis otherwise.
+fn target_levels(flight: &Flight) -> Vec<(&'static str, f64, RGBColor)> {
+    let (ha, hp) = (flight.target_apoapsis_altitude_m, flight.target_periapsis_altitude_m);
+    if !(ha.is_finite() && hp.is_finite()) {
+        return Vec::new();
+    }
+    if (ha - hp).abs() < 1.0 {
+        vec![("target orbit's altitude", hp, GREEN)]
+    } else {
+        vec![("target apoapsis", ha, GREEN), ("target periapsis", hp, PURPLE)]
+    }
+}
+
+/// The legend's sample of a curve at (x, y), 24 px wide.
+fn pen_sample(area: &DrawingArea<SVGBackend, Shift>, c: &Curve, x: i32, y: i32) -> Result<(), PlotError> {
+    match c.pen {
+        Pen::Solid => area.draw(&PathElement::new([(x, y), (x + 24, y)], c.colour.stroke_width(4)))?,
+        Pen::Dashed => {
+            for k in 0..3 {
+                area.draw(&PathElement::new([(x + 9 * k, y), (x + 9 * k + 6, y)], c.colour.stroke_width(3)))?;
+            }
+        }
+        Pen::Dot => area.draw(&Circle::new((x + 12, y), 6, c.colour.filled()))?,
+    }
+    Ok(())
+}
+
+/// The legend's rows: each item's (row, x) in a width of `w` px, centred.
+fn legend_rows(names: &[&str], w: i32) -> Vec<(usize, i32)> {
+    let item = |name: &str| 34 + (name.chars().count() as f64 * 9.5) as i32;
+    let gap = 26;
+    let mut rows: Vec<Vec<(usize, i32)>> = vec![Vec::new()];
+    let mut used = 0;
+    for (i, name) in names.iter().enumerate() {
+        let wi = item(name);
+        if used > 0 && used + gap + wi > w - 16 {
+            rows.push(Vec::new());
+            used = 0;
+        }
+        let x = if used == 0 { 0 } else { used + gap };
+        if let Some(r) = rows.last_mut() {
+            r.push((i, x));
+        }
+        used = x + wi;
+    }
+    let mut out = vec![(0, 0); names.len()];
+    for (r, row) in rows.iter().enumerate() {
+        let width = row.last().map_or(0, |&(i, x)| x + item(names[i]));
+        for &(i, x) in row {
+            out[i] = (r, (w - width) / 2 + x);
+        }
+    }
+    out
+}
 
 /// One panel against time, events numbered along its top.
 fn time_panel(
     area: &DrawingArea<SVGBackend, Shift>,
-    title: &str,
-    y_desc: &str,
+    panel: &Panel,
     t_end: f64,
-    lines: &Lines,
     clusters: &[Cluster],
-    underlay: bool,
 ) -> Result<(), PlotError> {
-    let (lo, hi) = style::extent(lines.iter().flat_map(|l| l.2.iter().flatten().map(|p| p.1)));
+    let curves = &panel.curves;
+    let (lo, hi) = style::extent(curves.iter().flat_map(|l| l.lines.iter().flatten().map(|p| p.1)));
     let (lo, hi) = style::padded(lo, hi, 0.04);
     // Room above the data for two rows of event numbers.
     let hi_room = hi + 0.16 * (hi - lo);
     let (t0, t1) = (0.0, if t_end > 0.0 { t_end * 1.01 } else { 1.0 });
-    let (margin, x_lab, y_lab) = (12u32, 56u32, 92u32);
-    // The title and, for more than one curve, the legend in a row under it:
+    // The title and, for more than one curve, the legend in rows under it:
     // outside the data, so it never hides a curve.
-    let (head, body) = area.split_vertically(if lines.len() > 1 { 66 } else { 40 });
-    let (w, _) = head.dim_in_pixel();
-    head.draw_text(title, &anchored(style::PANEL, HPos::Center, VPos::Top), (w as i32 / 2, 10))?;
-    if lines.len() > 1 {
-        let item = |name: &str| 34 + (name.chars().count() as f64 * 9.5) as i32;
-        let gap = 26;
-        let total: i32 = lines.iter().map(|l| item(l.0)).sum::<i32>() + gap * (lines.len() as i32 - 1);
-        let mut x = (w as i32 - total) / 2;
-        for (name, colour, _) in lines {
-            head.draw(&PathElement::new([(x, 50), (x + 24, 50)], colour.stroke_width(4)))?;
-            head.draw_text(name, &anchored(style::TICK, HPos::Left, VPos::Center), (x + 30, 50))?;
-            x += item(name) + gap;
-        }
+    let (w, _) = area.dim_in_pixel();
+    let names: Vec<&str> = curves.iter().map(|c| c.name.as_str()).collect();
+    let places = if curves.len() > 1 { legend_rows(&names, w as i32) } else { Vec::new() };
+    let rows = places.iter().map(|p| p.0 + 1).max().unwrap_or(0) as u32;
+    let (head, body) = area.split_vertically(40 + 26 * rows);
+    head.draw_text(&panel.title, &anchored(style::PANEL, HPos::Center, VPos::Top), (w as i32 / 2, 10))?;
+    for (c, &(row, x)) in curves.iter().zip(&places) {
+        let y = 50 + 26 * row as i32;
+        pen_sample(&head, c, x, y)?;
+        head.draw_text(&c.name, &anchored(style::TICK, HPos::Left, VPos::Center), (x + 30, y))?;
     }
     let mut chart = ChartBuilder::on(&body)
-        .margin(margin)
+        .margin(12)
         .margin_top(4)
         .margin_right(28)
-        .x_label_area_size(x_lab)
-        .y_label_area_size(y_lab)
+        .x_label_area_size(56)
+        .y_label_area_size(92)
         .build_cartesian_2d(t0..t1, lo..hi_room)?;
-    style::mesh(&mut chart, "time (s)", y_desc).x_labels(8).y_labels(6).draw()?;
+    style::mesh(&mut chart, "time (s)", &panel.y_desc).x_labels(8).y_labels(6).draw()?;
+    event_marks(&mut chart, clusters, (t0, t1), (lo, hi, hi_room))?;
+    for (j, c) in curves.iter().enumerate() {
+        let width = if j == 0 && panel.underlay { 5 } else { 2 };
+        for seg in &c.lines {
+            match c.pen {
+                Pen::Solid => chart.draw_series(LineSeries::new(seg.iter().copied(), c.colour.stroke_width(width)))?,
+                Pen::Dashed => {
+                    chart.draw_series(DashedLineSeries::new(seg.iter().copied(), 10, 7, c.colour.stroke_width(2)))?
+                }
+                Pen::Dot => chart.draw_series(seg.iter().map(|&p| Circle::new(p, 6, c.colour.filled())))?,
+            };
+        }
+    }
+    Ok(())
+}
+
+/// Each event's line across a time panel and its number along the top.
+fn event_marks(
+    chart: &mut style::Chart,
+    clusters: &[Cluster],
+    (t0, t1): (f64, f64),
+    (lo, hi, hi_room): (f64, f64, f64),
+) -> Result<(), PlotError> {
     let (pw, _) = chart.plotting_area().dim_in_pixel();
     let px_per_s = pw as f64 / (t1 - t0);
     let mut placed: Vec<(f64, usize)> = Vec::new();
@@ -589,14 +589,6 @@ fn time_panel(
         chart
             .draw_series([EmptyElement::at((c.t, y))
                 + Text::new(c.number.to_string(), (dx, 0), anchored(style::TICK, h, VPos::Top))])?;
-    }
-    // With `underlay` the first curve is drawn wider, so it still shows where
-    // a later one covers it (air-relative speed on a body without rotation).
-    for (j, (_, colour, segments)) in lines.iter().enumerate() {
-        let width = if j == 0 && underlay { 5 } else { 2 };
-        for seg in segments {
-            chart.draw_series(LineSeries::new(seg.iter().copied(), colour.stroke_width(width)))?;
-        }
     }
     Ok(())
 }
@@ -638,37 +630,6 @@ mod tests {
     use ascent_core::EventRecord;
 
     #[test]
-    fn a_million_samples_keep_flat_memory_and_their_peaks() {
-        let mut d: Decimator<2> = Decimator::new(FLIGHT_BUCKETS);
-        let cap0 = d.capacity();
-        for i in 0..1_000_000u64 {
-            let t = i as f64 * 0.01;
-            // A single spike and a single dip, far from any bucket edge.
-            let spike = if i == 654_321 { 1e6 } else { (t * 0.1).sin() };
-            let gap = if (400_000..500_000).contains(&i) { f64::NAN } else { t };
-            d.push(t, [t, t * 2.0], [spike, gap]);
-            assert!(d.buckets() <= FLIGHT_BUCKETS);
-        }
-        assert_eq!(d.count(), 1_000_000);
-        assert_eq!(d.capacity(), cap0, "the bucket buffer never grew");
-        assert!(d.buckets() >= FLIGHT_BUCKETS / 2);
-        let s = d.series(0, |v| v);
-        let n: usize = s.iter().map(Vec::len).sum();
-        assert!(n <= 2 * FLIGHT_BUCKETS, "{n} points");
-        assert!(s.iter().flatten().any(|p| p.1 == 1e6 && (p.0 - 6543.21).abs() < 1e-9), "the spike survives");
-        let (lo, hi) = d.extent(0);
-        assert!((-1.0..-0.999).contains(&lo) && hi == 1e6, "{lo} {hi}");
-        // The NaN stretch is a gap: two lines, none inside it.
-        let g = d.series(1, |v| v);
-        assert_eq!(g.len(), 2);
-        assert!(g.iter().flatten().all(|p| !(4000.0..5000.0).contains(&p.0)));
-        let tr = d.track();
-        assert!(tr.len() <= FLIGHT_BUCKETS + 1);
-        assert_eq!(tr.last().map(|p| p.0), Some(9999.99), "the last sample ends the track");
-        assert!(tr.windows(2).all(|w| w[0].0 < w[1].0));
-    }
-
-    #[test]
     fn many_events_stay_listed_or_counted() {
         let loaded = ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap();
         let names: Vec<String> = loaded.vehicle.stages.iter().map(|s| s.name.clone()).collect();
@@ -694,13 +655,64 @@ mod tests {
         }
     }
 
+    /// The Z-MAP's default flight and its page's data.
+    fn zmap_flight() -> (FlightPlot, Flight, f64) {
+        let loaded = ascent_core::load_str(ascent_core::ZMAP_TOML).unwrap();
+        let names: Vec<String> = loaded.vehicle.stages.iter().map(|s| s.name.clone()).collect();
+        let mut plot = FlightPlot::new("z", &loaded.mission.body, names);
+        let options = ascent_core::Options::default();
+        let flight = ascent_core::simulate_with(&loaded.vehicle, &loaded.mission, &options, &mut plot).unwrap();
+        (plot, flight, loaded.mission.body.mu_m3_s2)
+    }
+
     #[test]
-    fn short_streams_are_kept_whole() {
-        let mut d: Decimator<1> = Decimator::new(8);
-        for i in 0..5 {
-            d.push(i as f64, [0.0, 0.0], [i as f64 * 10.0]);
+    fn every_panel_draws_its_curves_in_colours_far_apart() {
+        let (plot, mut flight, _) = zmap_flight();
+        flight.delta_v.plane_change_loss_m_s = Some(12.5);
+        flight.target_apoapsis_altitude_m = 120_000.0;
+        for p in plot.panels(&flight, flight.end_t_s) {
+            for (i, a) in p.curves.iter().enumerate() {
+                for b in &p.curves[i + 1..] {
+                    let (x, y) = (a.colour, b.colour);
+                    let d = (x.0 as f64 - y.0 as f64).hypot(x.1 as f64 - y.1 as f64).hypot(x.2 as f64 - y.2 as f64);
+                    // Vermilion (213, 64, 0) and the old orange (200, 120, 0) were 57 apart.
+                    assert!(d > 90.0, "{}: {:?} and {:?} too alike ({d:.0})", p.title, a.name, b.name);
+                }
+            }
         }
-        assert_eq!(d.series(0, |v| v), vec![vec![(0.0, 0.0), (1.0, 10.0), (2.0, 20.0), (3.0, 30.0), (4.0, 40.0)]]);
+    }
+
+    #[test]
+    fn the_target_is_marked_and_the_plane_change_loss_dotted() {
+        let (plot, mut flight, mu) = zmap_flight();
+        let panels = plot.panels(&flight, flight.end_t_s);
+        let names =
+            |k: usize, panels: &[Panel]| -> Vec<String> { panels[k].curves.iter().map(|c| c.name.clone()).collect() };
+        // The Z-MAP's target is circular at 80 km: one line, and the circular speed there.
+        assert!(names(0, &panels).contains(&"target orbit's altitude (80 km)".to_string()));
+        let (h, v) = plot.target_speed(&flight).unwrap();
+        assert_eq!(h, 80_000.0, "the flight ends above the target: held to its altitude");
+        assert!((v - (mu / (plot.radius_m + 80_000.0)).sqrt()).abs() < 1e-9);
+        let speed = &panels[1].curves;
+        let target = speed.iter().find(|c| c.name == "target orbit's inertial speed at 80 km (vis-viva)").unwrap();
+        assert_eq!((target.pen, target.lines[0][0].1), (Pen::Dashed, v));
+        assert!(!names(6, &panels).iter().any(|n| n.starts_with("plane-change")), "none without a plane change");
+        // An elliptic target: both apsides; one far above the flight is named, not drawn.
+        flight.target_apoapsis_altitude_m = 35_786_000.0;
+        flight.target_periapsis_altitude_m = 185_000.0;
+        flight.delta_v.plane_change_loss_m_s = Some(12.5);
+        let panels = plot.panels(&flight, flight.end_t_s);
+        let apo = panels[0].curves.iter().find(|c| c.name.starts_with("target apoapsis")).unwrap();
+        assert_eq!(apo.name, "target apoapsis (35786 km, above the panel)");
+        assert!(apo.lines.is_empty());
+        assert!(names(0, &panels).contains(&"target periapsis (185 km)".to_string()));
+        let dot = panels[6].curves.last().unwrap();
+        assert_eq!(dot.name, "plane-change loss at the end (12.5 m/s, part of the steering loss)");
+        assert_eq!((dot.pen, dot.lines[0][0]), (Pen::Dot, (flight.end_t_s, 12.5)));
+        // And on the page: the legend rows say it.
+        let svg = plot.render(&flight).unwrap();
+        assert!(svg.contains("plane-change loss at the end (12.5 m/s, part of the steering loss)"));
+        assert!(svg.contains("target periapsis (185 km)"));
     }
 
     #[test]

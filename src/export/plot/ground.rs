@@ -134,7 +134,7 @@ impl GroundMap {
             .x_label_area_size(x_lab)
             .y_label_area_size(y_lab)
             .build_cartesian_2d(xa..xb, ya..yb)?;
-        style::mesh(&mut chart, "longitude (deg east)", "latitude (deg north)").draw()?;
+        style::mesh(&mut chart, "longitude (deg east, on the rotating body)", "latitude (deg north)").draw()?;
         if self.earth {
             let coast = coastlines((xa, xb), (ya, yb));
             chart
@@ -169,13 +169,7 @@ impl GroundMap {
                 s.label("drop points (--drop-zones)").legend(|(x, y)| Cross::new((x + 11, y), 5, RED.stroke_width(3)));
             }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(text(style::TICK))
-            .background_style(WHITE.mix(0.9))
-            .border_style(GREY)
-            .draw()?;
+        style::series_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         Ok(())
     }
 }

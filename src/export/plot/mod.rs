@@ -8,6 +8,7 @@
 //! the text). The same input gives the same bytes.
 
 pub mod campaign;
+mod decimate;
 pub mod flight;
 #[cfg(test)]
 mod gallery;
