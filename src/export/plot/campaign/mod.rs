@@ -15,11 +15,15 @@
 
 mod bins;
 mod footprint;
+mod histogram;
+mod sweep;
 
 use super::style::{self, anchored, text, BLUE, GREEN, GREY, INK, ORANGE, PURPLE, RED, SKY};
 use super::PlotError;
 use ascent_core::Outcome;
-use bins::{at_least, Axis, Cell, Histogram, Scatter, Sweep};
+#[cfg(test)]
+use bins::Axis;
+use bins::{at_least, Histogram, Scatter, Sweep};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
@@ -233,7 +237,7 @@ impl CampaignPlot {
             self.scatter_panel(&cells[0])?;
             let (a, c, lo, hi) = self.margin.view();
             let note = notes(lo, hi, self.margin.missing, "without a margin value (not in orbit)");
-            histogram(
+            histogram::histogram(
                 &cells[1],
                 "Propellant margin",
                 "propellant_left_kg of the flights in orbit (kg)",
@@ -244,7 +248,7 @@ impl CampaignPlot {
             )?;
             let (a, c, lo, hi) = self.inclination.view();
             let note = notes(lo, hi, self.inclination.missing, "without an orbit");
-            histogram(&cells[2], "Inclination", "inclination (deg)", a, &c, &note, BLUE)?;
+            histogram::histogram(&cells[2], "Inclination", "inclination (deg)", a, &c, &note, BLUE)?;
             match &self.sweep {
                 Some(s) if s.dims == 1 => self.sweep_line(&cells[3], s)?,
                 Some(s) => self.sweep_map(&cells[3], s)?,
@@ -394,125 +398,6 @@ impl CampaignPlot {
         Ok(())
     }
 
-    fn sweep_line(&self, area: &DrawingArea<SVGBackend, Shift>, s: &Sweep) -> Result<(), PlotError> {
-        let (ax, _, cells) = s.view();
-        let pts: Vec<(f64, Cell)> = (0..ax.n).map(|i| (ax.centre(i), cells[i])).collect();
-        let (y0, y1) = style::extent(pts.iter().filter(|p| p.1.n > 0).flat_map(|p| [p.1.min, p.1.max]));
-        let (y0, y1) = style::padded(y0, y1, 0.08);
-        let name = self.setup.parameters.first().map_or("parameter", String::as_str);
-        let mut chart = ChartBuilder::on(area)
-            .margin(14)
-            .margin_right(28)
-            .caption(format!("Propellant margin against {name}"), text(style::PANEL))
-            .x_label_area_size(56)
-            .y_label_area_size(96)
-            .build_cartesian_2d(ax.lo..ax.hi, y0..y1)?;
-        style::mesh(&mut chart, name, MARGIN_AXIS).draw()?;
-        // Runs of bins with a margin are lines; a bin with only failed flights breaks them.
-        let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
-        let mut run = Vec::new();
-        for (x, c) in &pts {
-            match c.mean() {
-                Some(m) => run.push((*x, m)),
-                None if !run.is_empty() => runs.push(std::mem::take(&mut run)),
-                None => {}
-            }
-        }
-        runs.push(run);
-        for (i, run) in runs.iter().filter(|r| !r.is_empty()).enumerate() {
-            let s = chart.draw_series(LineSeries::new(run.iter().copied(), GREEN.stroke_width(3)))?;
-            if i == 0 {
-                s.label("mean margin").legend(|(x, y)| PathElement::new([(x, y), (x + 22, y)], GREEN.stroke_width(3)));
-            }
-        }
-        let spread: Vec<&(f64, Cell)> = pts.iter().filter(|p| p.1.n > 1 && p.1.max > p.1.min).collect();
-        if !spread.is_empty() {
-            chart
-                .draw_series(
-                    spread
-                        .iter()
-                        .map(|p| PathElement::new([(p.0, p.1.min), (p.0, p.1.max)], GREEN.mix(0.5).stroke_width(2))),
-                )?
-                .label("min–max in the bin")
-                .legend(|(x, y)| PathElement::new([(x + 11, y - 7), (x + 11, y + 7)], GREEN.mix(0.5).stroke_width(2)));
-        }
-        let failed: Vec<f64> = pts.iter().filter(|p| p.1.n == 0 && p.1.failed > 0).map(|p| p.0).collect();
-        if !failed.is_empty() {
-            chart
-                .draw_series(
-                    failed.into_iter().map(|x| Cross::new((x, y0 + 0.04 * (y1 - y0)), 7, RED.stroke_width(2))),
-                )?
-                .label("no margin (flight failed)")
-                .legend(|(x, y)| Cross::new((x + 11, y), 6, RED.stroke_width(2)));
-        }
-        let note = notes(0, s.outside + self.mismatched, 0, "");
-        if !note.is_empty() {
-            chart.draw_series([EmptyElement::at((ax.lo, y0))
-                + Text::new(note, (10, -6), anchored(style::TICK, HPos::Left, VPos::Bottom))])?;
-        }
-        style::series_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
-        Ok(())
-    }
-
-    fn sweep_map(&self, area: &DrawingArea<SVGBackend, Shift>, s: &Sweep) -> Result<(), PlotError> {
-        let (ax, ay, cells) = s.view();
-        let (m0, m1) = style::extent(cells.iter().filter_map(Cell::mean));
-        let (m0, m1) = if m0 < m1 { (m0, m1) } else { style::padded(m0, m1, 0.0) };
-        let (map, bar) = area.split_horizontally(area.dim_in_pixel().0.saturating_sub(150));
-        let xn = self.setup.parameters.first().map_or("parameter 1", String::as_str);
-        let yn = self.setup.parameters.get(1).map_or("parameter 2", String::as_str);
-        let mut chart = ChartBuilder::on(&map)
-            .margin(14)
-            .caption("Propellant margin (kg) over the sweep", text(style::PANEL))
-            .x_label_area_size(56)
-            .y_label_area_size(96)
-            .build_cartesian_2d(ax.lo..ax.hi, ay.lo..ay.hi)?;
-        style::mesh(&mut chart, xn, yn).disable_mesh().draw()?;
-        for j in 0..ay.n {
-            for i in 0..ax.n {
-                let c = &cells[j * ax.n + i];
-                let r = [(ax.edge(i), ay.edge(j)), (ax.edge(i + 1), ay.edge(j + 1))];
-                match c.mean() {
-                    Some(m) => {
-                        chart.draw_series([Rectangle::new(r, style::ramp((m - m0) / (m1 - m0)).filled())])?;
-                    }
-                    None if c.failed > 0 => {
-                        chart.draw_series([Rectangle::new(r, RGBColor(215, 215, 215).filled())])?;
-                        let centre = (ax.centre(i), ay.centre(j));
-                        chart.draw_series([Cross::new(centre, 5, RED.stroke_width(2))])?;
-                    }
-                    None => {}
-                }
-            }
-        }
-        // The colour bar, with the scale's ends and middle, and the failure key.
-        let (_, bh) = bar.dim_in_pixel();
-        let (top, bottom) = (70i32, bh as i32 - 150);
-        let steps = 64;
-        let at = |f: f64| bottom - ((bottom - top) as f64 * f).round() as i32;
-        for k in 0..steps {
-            let (f0, f1) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
-            // Each step reaches the next one's edge: no gaps in the bar.
-            bar.draw(&Rectangle::new([(14, at(f1)), (44, at(f0))], style::ramp((f0 + f1) / 2.0).filled()))?;
-        }
-        for f in [0.0, 0.5, 1.0] {
-            let y = at(f);
-            let v = m0 + f * (m1 - m0);
-            // Whole kilograms once the scale spans tens of them (not 1535.357).
-            let label = if m1 - m0 >= 10.0 { format!("{v:.0}") } else { style::tick(v) };
-            bar.draw_text(&label, &anchored(style::TICK, HPos::Left, VPos::Center), (50, y))?;
-        }
-        bar.draw_text("kg", &anchored(style::TICK, HPos::Left, VPos::Bottom), (14, top - 8))?;
-        bar.draw(&Rectangle::new([(14, bottom + 30), (44, bottom + 50)], RGBColor(215, 215, 215).filled()))?;
-        bar.draw(&Cross::new((29, bottom + 40), 5, RED.stroke_width(2)))?;
-        bar.draw_text("failed", &anchored(style::TICK, HPos::Left, VPos::Center), (50, bottom + 40))?;
-        let note = notes(0, s.outside + self.mismatched, 0, "");
-        if !note.is_empty() {
-            bar.draw_text(&note, &anchored(style::TICK, HPos::Left, VPos::Top), (14, bottom + 64))?;
-        }
-        Ok(())
-    }
-
     fn outcome_bars(&self, area: &DrawingArea<SVGBackend, Shift>) -> Result<(), PlotError> {
         let most = self.outcomes.iter().copied().max().unwrap_or(0).max(1) as f64;
         let mut chart = ChartBuilder::on(area)
@@ -564,41 +449,6 @@ fn notes(below: u64, above: u64, missing: u64, what: &str) -> String {
         parts.push(format!("{missing} {what}"));
     }
     parts.join(", ")
-}
-
-fn histogram(
-    area: &DrawingArea<SVGBackend, Shift>,
-    title: &str,
-    x_desc: &str,
-    axis: Axis,
-    counts: &[u64],
-    note: &str,
-    colour: RGBColor,
-) -> Result<(), PlotError> {
-    let most = counts.iter().copied().max().unwrap_or(0).max(1) as f64;
-    let mut chart = ChartBuilder::on(area)
-        .margin(14)
-        .margin_right(28)
-        .caption(title, text(style::PANEL))
-        .x_label_area_size(56)
-        .y_label_area_size(96)
-        .build_cartesian_2d(axis.lo..axis.hi, 0.0..most * 1.12)?;
-    style::mesh(&mut chart, x_desc, "flights").disable_x_mesh().x_labels(7).draw()?;
-    chart.draw_series(counts.iter().enumerate().filter(|(_, n)| **n > 0).map(|(i, n)| {
-        Rectangle::new([(axis.edge(i), 0.0), (axis.edge(i + 1), *n as f64)], colour.mix(0.85).filled())
-    }))?;
-    chart.draw_series(
-        counts
-            .iter()
-            .enumerate()
-            .filter(|(_, n)| **n > 0)
-            .map(|(i, n)| Rectangle::new([(axis.edge(i), 0.0), (axis.edge(i + 1), *n as f64)], WHITE.stroke_width(1))),
-    )?;
-    if !note.is_empty() {
-        chart.draw_series([EmptyElement::at((axis.lo, most * 1.12))
-            + Text::new(note.to_string(), (10, 6), anchored(style::TICK, HPos::Left, VPos::Top))])?;
-    }
-    Ok(())
 }
 
 #[cfg(test)]
