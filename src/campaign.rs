@@ -271,7 +271,15 @@ pub mod plot {
         let target_m = (!varies_target).then_some((t.apoapsis_altitude_m, t.periapsis_altitude_m));
         let parameters = if swept { fields.iter().map(|f| f.to_string()).collect() } else { Vec::new() };
         let footprint_radius_m = variants.extras().drop_zones.then_some(mission.body.radius_m);
-        (crate::export::plot::campaign::CampaignSetup { title, parameters, target_m, footprint_radius_m }, swept)
+        let dispersions = c.dispersions.clone();
+        let setup = crate::export::plot::campaign::CampaignSetup {
+            title,
+            parameters,
+            target_m,
+            footprint_radius_m,
+            dispersions,
+        };
+        (setup, swept)
     }
 
     impl Plot {

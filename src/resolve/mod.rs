@@ -158,6 +158,9 @@ pub struct Campaign<V> {
     pub work: WorkArgs,
     /// The files of `montecarlo --wind-set`, in the order drawn from (empty without).
     pub wind_names: Vec<String>,
+    /// A Monte Carlo's dispersions as its file declares them (empty for a
+    /// sweep): the page lists them.
+    pub dispersions: Vec<batch::Dispersion>,
 }
 
 impl<V: Variants> Campaign<V> {
@@ -452,7 +455,16 @@ fn plan_of_campaign(c: &CampaignArgs, formats: &Formats, mc: &MonteCarloArgs) ->
 fn campaign<V>(c: &CampaignArgs, setup: Setup, variants: V) -> Result<Campaign<V>> {
     let options = campaign_options(c)?;
     let threads = c.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    Ok(Campaign { setup, variants, options, shard: c.shard, threads, work: c.work, wind_names: Vec::new() })
+    Ok(Campaign {
+        setup,
+        variants,
+        options,
+        shard: c.shard,
+        threads,
+        work: c.work,
+        wind_names: Vec::new(),
+        dispersions: Vec::new(),
+    })
 }
 
 fn sweep(a: &SweepArgs, source: Source<'_>) -> Result<Sweep> {
@@ -531,10 +543,11 @@ fn montecarlo(a: &MonteCarloArgs) -> Result<Dispersed> {
         None => (Vec::new(), Vec::new()),
     };
     let extras = ascent_core::Extras { drop_zones: a.drop_zones, ..Default::default() };
+    let listed = dispersions.clone();
     let mc = MonteCarlo::new(dispersions, a.seed, a.flights)
         .map_err(|e| BadInput { message: e.to_string(), ..BadInput::default() })?
         .with_extras(extras)
         .with_wind_set(winds);
-    let campaign = Campaign { wind_names, ..campaign(c, setup, mc)? };
+    let campaign = Campaign { wind_names, dispersions: listed, ..campaign(c, setup, mc)? };
     Ok(Dispersed { campaign, seed: a.seed, drop_zones: a.drop_zones })
 }

@@ -73,12 +73,14 @@ mod on {
         let t = texts(&svg);
         for want in [
             "Final orbit of each flight",
-            "Propellant margin",
-            "Inclination",
+            "Propellant margin (propellant_left_kg)",
+            "Final inclination",
+            "Final apoapsis",
+            "Final periapsis",
+            // The key as typed in the panel's title, in words and unit on its axis.
             "Propellant margin against mission.guidance.tau_s",
-            "mission.guidance.tau_s",
-            "propellant_left_kg of the flights in orbit (kg)",
-            "propellant left, flights in orbit (kg)",
+            "guidance tau (s) [mission.guidance.tau_s]",
+            "propellant left (kg), flights in orbit",
             "apoapsis altitude (km)",
             "periapsis altitude (km)",
             "mean margin",
@@ -106,7 +108,12 @@ mod on {
         let args = ["--vary", "mission.guidance.tau_s=60:180:3", "--vary", "payload.mass_kg=0:1000:3"];
         let (csv, svg) = run(dir.path(), "s", "sweep", &args);
         let t = texts(&svg);
-        for want in ["Propellant margin (kg) over the sweep", "mission.guidance.tau_s", "payload.mass_kg", "kg"] {
+        for want in [
+            "Propellant margin (kg) over the sweep",
+            "guidance tau (s) [mission.guidance.tau_s]",
+            "payload mass (kg) [payload.mass_kg]",
+            "kg",
+        ] {
             assert!(has(&t, want), "{want:?} missing from {t:?}");
         }
         assert!(!has(&t, "Outcomes"), "a sweep's fourth panel is the margin, not the outcome bars");
@@ -119,6 +126,7 @@ mod on {
         let (_, svg) = run(dir.path(), "s", "sweep", &["--vary", "mission.target.apoapsis_m=80000:120000:2"]);
         let t = texts(&svg);
         assert!(has(&t, "Final orbit of each flight") && !has(&t, "target"), "{t:?}");
+        assert!(!t.iter().any(|x| x.starts_with("Dispersions")), "a sweep has none to list");
     }
 
     #[test]
@@ -133,10 +141,30 @@ mod on {
         assert_eq!(csv1, csv2);
         assert!(svg1 == svg2 && svg2 == again, "the same campaign draws the same bytes");
         let t = texts(&svg1);
-        for want in ["Final orbit of each flight", "Propellant margin", "Inclination", "Outcomes", "flights", "target"]
-        {
+        for want in [
+            "Final orbit of each flight",
+            "Propellant margin (propellant_left_kg)",
+            "Final inclination",
+            "Final apoapsis",
+            "Final periapsis",
+            "Outcomes",
+            "flights",
+            "target",
+            // The Z-MAP flies due east from the equator: one inclination,
+            // said so instead of one bar on a meaningless axis.
+            "all 24 flights at 0.000 deg",
+            // The dispersions as the file declares them.
+            "Dispersions (6 fields; each flight flies the nominal value plus a deviation drawn so)",
+            "stage[0].engines[0].mass_flow_kg_s: normal, σ 1 % of the nominal",
+            "stage.core.engines[0].isp_vac_s: truncated normal, σ 0.5 %, within -1.5 % to 1.5 % of the nominal",
+            "stage.upper.dry_mass_kg: uniform, -20 kg to 20 kg",
+            "payload.mass_kg: normal, σ 10 kg",
+            "aero.drag_coefficient: normal, σ 5 % of the nominal",
+            "mission.guidance.tau_s: uniform, -3 s to 3 s",
+        ] {
             assert!(has(&t, want), "{want:?} missing from {t:?}");
         }
+        assert!(!t.iter().any(|x| x.starts_with("Dispersions") && !x.contains("6 fields")));
         assert!(t.iter().any(|x| x.starts_with("ascent montecarlo: Z-MAP") && x.contains("6 dispersed fields")));
         assert!(has(&t, &summary_line(&csv1)));
         // Another seed, other flights, another page.

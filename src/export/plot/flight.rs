@@ -233,13 +233,7 @@ impl FlightPlot {
     ) -> Result<(), PlotError> {
         let r = self.radius_m / 1000.0;
         let track = self.data.track();
-        // (downrange, altitude) → the plane of the trajectory, km, the launch
-        // site at the origin and the body's centre at (0, −R).
-        let place = |s_m: f64, h_m: f64| {
-            let th = s_m / self.radius_m;
-            let rr = r + h_m / 1000.0;
-            (rr * th.sin(), rr * th.cos() - r)
-        };
+        let place = |s_m: f64, h_m: f64| self.place(s_m, h_m);
         let pts: Vec<(f64, f64)> = track.iter().map(|&(_, s, h)| place(s, h)).collect();
         let (x0, x1) = style::extent(pts.iter().map(|p| p.0).chain([0.0]));
         // The surface under the whole path is in view too.
@@ -306,20 +300,41 @@ impl FlightPlot {
             .draw_series(LineSeries::new(pts.clone(), RED.stroke_width(3)))?
             .label("trajectory")
             .legend(|(x, y)| PathElement::new([(x, y), (x + 22, y)], RED.stroke_width(3)));
+        let px_per_km = pw / (xb - xa);
+        self.path_numbers(&mut chart, &track, clusters, px_per_km)?;
+        style::series_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+        Ok(())
+    }
+    /// (downrange, altitude), m → the plane of the trajectory, km, the launch
+    /// site at the origin and the body's centre at (0, −R).
+    fn place(&self, s_m: f64, h_m: f64) -> (f64, f64) {
+        let r = self.radius_m / 1000.0;
+        let th = s_m / self.radius_m;
+        let rr = r + h_m / 1000.0;
+        (rr * th.sin(), rr * th.cos() - r)
+    }
+
+    /// The event numbers on the trajectory.
+    fn path_numbers(
+        &self,
+        chart: &mut style::Chart,
+        track: &[(f64, f64, f64)],
+        clusters: &[Cluster],
+        px_per_km: f64,
+    ) -> Result<(), PlotError> {
         // Event numbers beside the path: off it along its normal (the side
         // facing up, or left where it climbs straight up), further out when a
         // label already stands within a label's width.
-        let px_per_km = pw / (xb - xa);
-        let dt = 0.005 * t_end_of(&track);
+        let dt = 0.005 * t_end_of(track);
         let mut placed: Vec<(f64, f64)> = Vec::new();
         for c in clusters {
             let (Some((s0, h0)), Some((sa, ha)), Some((sb, hb))) =
-                (at_time(&track, c.t), at_time(&track, c.t - dt), at_time(&track, c.t + dt))
+                (at_time(track, c.t), at_time(track, c.t - dt), at_time(track, c.t + dt))
             else {
                 continue;
             };
-            let p = place(s0, h0);
-            let (a, b) = (place(sa, ha), place(sb, hb));
+            let p = self.place(s0, h0);
+            let (a, b) = (self.place(sa, ha), self.place(sb, hb));
             let (nx, ny) = label_normal(a, b, px_per_km);
             let (ux, uy) = (p.0 * px_per_km, -p.1 * px_per_km);
             // Out to six label widths; past that the number is left off (the
@@ -339,7 +354,6 @@ impl FlightPlot {
                 + PathElement::new([(0, 0), lead], GREY.stroke_width(1))
                 + Text::new(c.number.to_string(), (ox, oy), anchored(style::TICK, HPos::Center, VPos::Center))])?;
         }
-        style::series_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         Ok(())
     }
 }

@@ -41,6 +41,7 @@ fn a_kick_sweep_of_the_zmap_draws_its_campaign_page() {
         parameters: vec!["kick speed (m/s)".into(), "kick angle (deg)".into()],
         target_m: Some((loaded.mission.target.apoapsis_altitude_m, loaded.mission.target.periapsis_altitude_m)),
         footprint_radius_m: None,
+        dispersions: Vec::new(),
     };
     let mut plot = CampaignPlot::new(setup);
     let mut outcomes = std::collections::HashSet::new();
@@ -70,8 +71,10 @@ fn a_kick_sweep_of_the_zmap_draws_its_campaign_page() {
         doc.descendants().filter(|n| n.has_tag_name("text")).filter_map(|n| n.text()).map(str::trim).collect();
     for want in [
         "Final orbit of each flight",
-        "Propellant margin",
-        "Inclination",
+        "Propellant margin (propellant_left_kg)",
+        "Final inclination",
+        "Final apoapsis",
+        "Final periapsis",
         "Propellant margin (kg) over the sweep",
         "apoapsis altitude (km)",
         "kick angle (deg)",

@@ -80,6 +80,14 @@ pub(super) struct Histogram {
     pub(super) below: u64,
     pub(super) above: u64,
     pub(super) missing: u64,
+    /// The finite values' count, least and greatest, over every value (not
+    /// only the first pass): whether they are all one value.
+    pub(super) seen: u64,
+    pub(super) least: f64,
+    pub(super) most: f64,
+    /// Values beyond ± this are counted below or above, not binned (the
+    /// apsides near a target, as the scatter shows them).
+    pub(super) window: Option<f64>,
 }
 
 impl Histogram {
@@ -88,6 +96,21 @@ impl Histogram {
             self.missing += 1;
             return;
         }
+        if let Some(w) = self.window.filter(|w| v.abs() > *w) {
+            if v < -w {
+                self.below += 1;
+            } else {
+                self.above += 1;
+            }
+            return;
+        }
+        if self.seen == 0 || v < self.least {
+            self.least = v;
+        }
+        if self.seen == 0 || v > self.most {
+            self.most = v;
+        }
+        self.seen += 1;
         if let Some((axis, counts)) = &mut self.fixed {
             match axis.bin(v) {
                 Ok(i) => counts[i] += 1,
@@ -122,9 +145,17 @@ impl Histogram {
             Some((a, c)) => (*a, c.clone(), self.below, self.above),
             None => {
                 let (a, c) = Self::bin_all(&self.first, 0.0);
-                (a, c, 0, 0)
+                (a, c, self.below, self.above)
             }
         }
+    }
+
+    /// When every value prints the same to `decimals` (an inclination of
+    /// 0.000 deg for every flight): (that value, how many, their spread).
+    /// Bins of such values would be one bar on a meaningless axis.
+    pub(super) fn single(&self, decimals: usize) -> Option<(f64, u64, f64)> {
+        let same = format!("{:.*}", decimals, self.least) == format!("{:.*}", decimals, self.most);
+        (self.seen > 0 && same).then_some((self.least, self.seen, self.most - self.least))
     }
 
     /// Values counted (the tests check that none is lost).
@@ -132,7 +163,7 @@ impl Histogram {
     pub(super) fn count(&self) -> u64 {
         match &self.fixed {
             Some((_, c)) => c.iter().sum::<u64>() + self.below + self.above,
-            None => self.first.len() as u64,
+            None => self.first.len() as u64 + self.below + self.above,
         }
     }
 }

@@ -1,11 +1,13 @@
 //! The campaign page (sweeps, Monte Carlo): [`CampaignPlot`] takes one
 //! [`CampaignPoint`] per flight, keeps a bounded summary and renders one SVG
-//! page: final periapsis against apoapsis coloured by outcome, histograms of
-//! the propellant margin and the inclination, and, for a one- or
-//! two-parameter sweep, the margin against the parameter(s) (a line, or a
-//! heat map); without one, the count of each outcome. A Monte Carlo with
-//! `--drop-zones` adds a row: each dropped item's impact points and
-//! ellipses (`footprint`).
+//! page: final periapsis against apoapsis coloured by outcome; for a one-
+//! or two-parameter sweep, the margin against the parameter(s) (a line, or
+//! a heat map, `sweep`), without one the count of each outcome; histograms
+//! of the final apoapsis, periapsis, inclination and propellant margin
+//! (`histogram`); a Monte Carlo's dispersions, listed (`dispersions`). A
+//! Monte Carlo with `--drop-zones` adds a row: each dropped item's impact
+//! points and ellipses (`footprint`). Axes name the keys in words and units
+//! (`names`).
 //!
 //! Memory is flat in the number of flights: each picture keeps the first
 //! [`FIRST_PASS`] values as they are, then fixes its range from them and
@@ -14,8 +16,10 @@
 //! are in `bins`, the panels here.
 
 mod bins;
+mod dispersions;
 mod footprint;
 mod histogram;
+mod names;
 mod sweep;
 
 use super::style::{self, anchored, text, BLUE, GREEN, GREY, INK, ORANGE, PURPLE, RED, SKY};
@@ -92,6 +96,8 @@ pub struct CampaignSetup {
     pub target_m: Option<(f64, f64)>,
     /// With drop zones, the body's radius, m: the page draws the footprints.
     pub footprint_radius_m: Option<f64>,
+    /// A Monte Carlo's dispersions, as its file declares them: listed.
+    pub dispersions: Vec<ascent_core::batch::Dispersion>,
 }
 
 /// Outcomes in page order, with their legend words and colours.
@@ -111,7 +117,7 @@ const OUTCOMES: [(Ended, &str, RGBColor); KINDS] = [
 const TITLE_FULL_SIZE_CHARS: usize = 84;
 
 /// The margin's axis words: which number it is.
-const MARGIN_AXIS: &str = "propellant left, flights in orbit (kg)";
+const MARGIN_AXIS: &str = "propellant left (kg), flights in orbit";
 
 /// Outcome kinds a page counts.
 const KINDS: usize = 9;
@@ -130,6 +136,8 @@ pub struct CampaignPlot {
     scatter: Scatter,
     margin: Histogram,
     inclination: Histogram,
+    apoapsis: Histogram,
+    periapsis: Histogram,
     sweep: Option<Sweep>,
     /// Flights whose parameter count was not the setup's.
     mismatched: u64,
@@ -144,6 +152,8 @@ impl CampaignPlot {
         let sweep = (1..=2).contains(&dims).then(|| Sweep { dims, ..Sweep::default() });
         let target = setup.target_m.map(|(a, p)| (a / 1000.0, p / 1000.0));
         let footprints = setup.footprint_radius_m.map(footprint::FootprintRow::new);
+        // The apsides' histograms keep to the scatter's window about the target.
+        let window = target.map(|(a, _)| SCATTER_WINDOW * a.abs().max(SCATTER_MIN_SPAN_KM));
         CampaignPlot {
             setup,
             flights: 0,
@@ -151,6 +161,8 @@ impl CampaignPlot {
             scatter: Scatter { target, ..Scatter::default() },
             margin: Histogram::default(),
             inclination: Histogram::default(),
+            apoapsis: Histogram { window, ..Histogram::default() },
+            periapsis: Histogram { window, ..Histogram::default() },
             sweep,
             mismatched: 0,
             footprints,
@@ -172,6 +184,8 @@ impl CampaignPlot {
         self.scatter.push(p.apoapsis_m / 1000.0, p.periapsis_m / 1000.0, k);
         self.margin.push(p.margin_kg);
         self.inclination.push(p.inclination_deg);
+        self.apoapsis.push(p.apoapsis_m / 1000.0);
+        self.periapsis.push(p.periapsis_m / 1000.0);
         if let Some(s) = &mut self.sweep {
             if p.params.len() == s.dims {
                 let q = [p.params[0], p.params.get(1).copied().unwrap_or(0.0)];
@@ -189,7 +203,7 @@ impl CampaignPlot {
     }
 
     /// Values held in memory now, over all pictures (bounded by
-    /// 4 × [`FIRST_PASS`] plus the fixed grids; the tests check the bound).
+    /// 6 × [`FIRST_PASS`] plus the fixed grids; the tests check the bound).
     #[cfg(test)]
     pub fn held(&self) -> usize {
         let grid = |g: &Option<(Axis, Axis, Vec<[u32; KINDS]>)>| g.as_ref().map_or(0, |x| x.2.len());
@@ -197,18 +211,22 @@ impl CampaignPlot {
             + grid(&self.scatter.grid)
             + self.margin.first.len()
             + self.margin.fixed.as_ref().map_or(0, |f| f.1.len())
-            + self.inclination.first.len()
-            + self.inclination.fixed.as_ref().map_or(0, |f| f.1.len())
+            + [&self.inclination, &self.apoapsis, &self.periapsis]
+                .iter()
+                .map(|h| h.first.len() + h.fixed.as_ref().map_or(0, |f| f.1.len()))
+                .sum::<usize>()
             + self.sweep.as_ref().map_or(0, |s| s.first.len() + s.grid.as_ref().map_or(0, |g| g.2.len()))
     }
 
     /// The page as SVG text.
     pub fn render(&self) -> Result<String, PlotError> {
         let (width, title_h, row_h) = (style::WIDTH, 70u32, 600u32);
+        let list_h = dispersions::height(self.setup.dispersions.len());
         let mut svg = String::new();
         {
-            let rows = if self.footprints.is_some() { 3 } else { 2 };
-            let root = SVGBackend::with_string(&mut svg, (width, title_h + rows * row_h)).into_drawing_area();
+            let rows = if self.footprints.is_some() { 4 } else { 3 };
+            let height = title_h + rows * row_h + list_h;
+            let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
             root.fill(&WHITE)?;
             let (top, rest) = root.split_vertically(title_h);
             // A long title (a sweep's field paths, a shard) in a smaller size, to stay on the page.
@@ -223,40 +241,62 @@ impl CampaignPlot {
                 .collect();
             let summary = format!("{} flights: {}", self.flights, counts.join(", "));
             top.draw_text(&summary, &anchored(style::AXIS, HPos::Left, VPos::Top), (24, 44))?;
-            let (rest, below) = match &self.footprints {
-                Some(_) => {
-                    let (grid, row) = rest.split_vertically(2 * row_h);
-                    (grid, Some(row))
-                }
-                None => (rest, None),
-            };
-            if let (Some(f), Some(row)) = (&self.footprints, &below) {
-                f.draw(row)?;
+            let (grid, rest) = rest.split_vertically(3 * row_h);
+            let (list, below) = rest.split_vertically(list_h);
+            if !self.setup.dispersions.is_empty() {
+                dispersions::draw(&list, &self.setup.dispersions)?;
             }
-            let cells = rest.split_evenly((2, 2));
+            if let Some(f) = &self.footprints {
+                f.draw(&below)?;
+            }
+            let cells = grid.split_evenly((3, 2));
             self.scatter_panel(&cells[0])?;
-            let (a, c, lo, hi) = self.margin.view();
-            let note = notes(lo, hi, self.margin.missing, "without a margin value (not in orbit)");
-            histogram::histogram(
-                &cells[1],
-                "Propellant margin",
-                "propellant_left_kg of the flights in orbit (kg)",
-                a,
-                &c,
-                &note,
-                GREEN,
-            )?;
-            let (a, c, lo, hi) = self.inclination.view();
-            let note = notes(lo, hi, self.inclination.missing, "without an orbit");
-            histogram::histogram(&cells[2], "Inclination", "inclination (deg)", a, &c, &note, BLUE)?;
             match &self.sweep {
-                Some(s) if s.dims == 1 => self.sweep_line(&cells[3], s)?,
-                Some(s) => self.sweep_map(&cells[3], s)?,
-                None => self.outcome_bars(&cells[3])?,
+                Some(s) if s.dims == 1 => self.sweep_line(&cells[1], s)?,
+                Some(s) => self.sweep_map(&cells[1], s)?,
+                None => self.outcome_bars(&cells[1])?,
+            }
+            for (cell, (spec, h)) in cells[2..].iter().zip(self.histograms()) {
+                histogram::histogram(cell, &spec, h)?;
             }
             root.present()?;
         }
         Ok(svg)
+    }
+
+    /// The four histograms (final apoapsis, periapsis, inclination, and
+    /// the margin) with what each shows.
+    fn histograms(&self) -> [(histogram::Spec<'static>, &Histogram); 4] {
+        let spec = |title, x_desc, unit, colour| histogram::Spec {
+            title,
+            x_desc,
+            unit,
+            who: "flights with an orbit",
+            missing: "without an orbit",
+            colour,
+        };
+        [
+            (
+                histogram::Spec {
+                    missing: "open or without an orbit",
+                    ..spec("Final apoapsis", "apoapsis altitude (km)", "km", SKY)
+                },
+                &self.apoapsis,
+            ),
+            (spec("Final periapsis", "periapsis altitude (km)", "km", PURPLE), &self.periapsis),
+            (
+                spec("Final inclination", "inclination of the final orbit (deg, inertial)", "deg", BLUE),
+                &self.inclination,
+            ),
+            (
+                histogram::Spec {
+                    who: "flights in orbit",
+                    missing: "without a margin value (not in orbit)",
+                    ..spec("Propellant margin (propellant_left_kg)", MARGIN_AXIS, "kg", GREEN)
+                },
+                &self.margin,
+            ),
+        ]
     }
 
     /// The target (apoapsis, periapsis), km.
@@ -483,6 +523,7 @@ mod tests {
             parameters: vec!["a".into(), "b".into()],
             target_m: Some((80_000.0, 80_000.0)),
             footprint_radius_m: None,
+            dispersions: Vec::new(),
         };
         let mut plot = CampaignPlot::new(setup);
         // Well past every picture's first pass (failed flights have no margin).
@@ -500,7 +541,7 @@ mod tests {
         // Once the first pass is binned, nothing more is held however many come.
         assert_eq!(plot.held(), held_later);
         assert!(plot.scatter.first.is_empty() && plot.margin.first.is_empty(), "the first passes were let go");
-        assert!(most_held <= 4 * FIRST_PASS + SCATTER_GRID.0 * SCATTER_GRID.1 + 2 * HISTOGRAM_BINS + 80 * 80);
+        assert!(most_held <= 6 * FIRST_PASS + SCATTER_GRID.0 * SCATTER_GRID.1 + 4 * HISTOGRAM_BINS + 80 * 80);
         // Every flight is counted somewhere: in a bin, beyond the range, or without a value.
         let (_, c, lo, hi) = plot.margin.view();
         assert_eq!(c.iter().sum::<u64>() + lo + hi + plot.margin.missing, 1_000_000);

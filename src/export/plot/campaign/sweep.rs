@@ -3,7 +3,7 @@
 //! map with its colour bar, failed cells crossed).
 
 use super::bins::{Cell, Sweep};
-use super::{notes, CampaignPlot, MARGIN_AXIS};
+use super::{names, notes, CampaignPlot, MARGIN_AXIS};
 use crate::export::plot::style::{self, anchored, text, GREEN, RED};
 use crate::export::plot::PlotError;
 use plotters::coord::Shift;
@@ -24,7 +24,7 @@ impl CampaignPlot {
             .x_label_area_size(56)
             .y_label_area_size(96)
             .build_cartesian_2d(ax.lo..ax.hi, y0..y1)?;
-        style::mesh(&mut chart, name, MARGIN_AXIS).draw()?;
+        style::mesh(&mut chart, &names::axis_label(name), MARGIN_AXIS).draw()?;
         // Runs of bins with a margin are lines; a bin with only failed flights breaks them.
         let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
         let mut run = Vec::new();
@@ -84,7 +84,7 @@ impl CampaignPlot {
             .x_label_area_size(56)
             .y_label_area_size(96)
             .build_cartesian_2d(ax.lo..ax.hi, ay.lo..ay.hi)?;
-        style::mesh(&mut chart, xn, yn).disable_mesh().draw()?;
+        style::mesh(&mut chart, &names::axis_label(xn), &names::axis_label(yn)).disable_mesh().draw()?;
         for j in 0..ay.n {
             for i in 0..ax.n {
                 let c = &cells[j * ax.n + i];
