@@ -49,7 +49,8 @@ pub(super) fn histogram(area: &DrawingArea<SVGBackend, Shift>, spec: &Spec, h: &
         let line = single_text(spec, h, single);
         area.draw_text(&line, &anchored(style::PANEL, HPos::Center, VPos::Center), (cx, cy - 16))?;
         area.draw_text(spec.x_desc, &anchored(style::AXIS, HPos::Center, VPos::Center), (cx, cy + 22))?;
-        area.draw_text("(no spread to draw)", &anchored(style::TICK, HPos::Center, VPos::Center), (cx, cy + 52))?;
+        let why = if single.2 > 0.0 { "(a spread too small to draw)" } else { "(no spread to draw)" };
+        area.draw_text(why, &anchored(style::TICK, HPos::Center, VPos::Center), (cx, cy + 52))?;
         if !note.is_empty() {
             area.draw_text(&note, &anchored(style::TICK, HPos::Center, VPos::Center), (cx, cy + 80))?;
         }
