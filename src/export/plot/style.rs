@@ -39,8 +39,8 @@ pub const RED: RGBColor = RGBColor(213, 64, 0);
 pub const GREEN: RGBColor = RGBColor(0, 140, 100);
 /// Reddish purple.
 pub const PURPLE: RGBColor = RGBColor(170, 80, 150);
-/// Orange (Okabe–Ito's, a little darker): yellower than the vermilion.
-pub const ORANGE: RGBColor = RGBColor(225, 150, 0);
+/// Orange (Okabe–Ito's): yellower and lighter than the vermilion.
+pub const ORANGE: RGBColor = RGBColor(230, 159, 0);
 /// Sky blue, darkened.
 pub const SKY: RGBColor = RGBColor(40, 140, 200);
 /// Grey for marks behind the data.
@@ -159,7 +159,7 @@ fn tick_of(v: &f64) -> String {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     #[test]
@@ -177,5 +177,17 @@ mod tests {
         assert_eq!(tick(2.5e7), "2.5e7");
         assert_eq!(ramp(0.0), RGBColor(68, 1, 84));
         assert_eq!(ramp(1.0), RGBColor(253, 231, 37));
+    }
+
+    /// Distance between two colours in RGB.
+    pub fn apart(a: RGBColor, b: RGBColor) -> f64 {
+        let d = |x: u8, y: u8| x as f64 - y as f64;
+        d(a.0, b.0).hypot(d(a.1, b.1)).hypot(d(a.2, b.2))
+    }
+
+    #[test]
+    fn the_orange_is_not_the_vermilion() {
+        // They were 57 apart (200, 120, 0 against 213, 64, 0), one colour to a deutan eye.
+        assert!(apart(ORANGE, RED) > 90.0);
     }
 }

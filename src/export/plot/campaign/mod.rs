@@ -649,6 +649,17 @@ mod tests {
     }
 
     #[test]
+    fn the_outcomes_have_colours_apart() {
+        for (i, a) in OUTCOMES.iter().enumerate() {
+            for b in &OUTCOMES[i + 1..] {
+                let d = crate::export::plot::style::tests::apart(a.2, b.2);
+                // The closest pair: out of propellant's purple and the time limit's grey.
+                assert!(d > 70.0, "{} and {} too alike ({d:.0})", a.1, b.1);
+            }
+        }
+    }
+
+    #[test]
     fn an_empty_campaign_still_draws() {
         let plot = CampaignPlot::new(CampaignSetup::default());
         assert!(texts(&plot.render().unwrap()).iter().any(|x| x == "0 flights:"));
