@@ -159,7 +159,8 @@ pub struct Campaign<V> {
     /// The files of `montecarlo --wind-set`, in the order drawn from (empty without).
     pub wind_names: Vec<String>,
     /// A Monte Carlo's dispersions as its file declares them (empty for a
-    /// sweep): the page lists them.
+    /// sweep): the page lists them (read only with the `plot` feature).
+    #[cfg_attr(not(feature = "plot"), allow(dead_code))]
     pub dispersions: Vec<batch::Dispersion>,
 }
 
