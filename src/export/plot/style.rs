@@ -2,6 +2,7 @@
 //! `font-size` as size / 1.24, so 14 is the smallest that prints ≥ 11 px),
 //! a palette of contrasting colours, and the range helpers every panel uses.
 
+use plotters::coord::CoordTranslate;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -26,17 +27,20 @@ pub fn anchored(size: f64, h: HPos, v: VPos) -> TextStyle<'static> {
     text(size).pos(Pos::new(h, v))
 }
 
-/// Colours that stay apart on screen and in grey-scale print (Okabe–Ito
-/// order, darkened where a light one would vanish on white).
+/// The Okabe–Ito palette (safe for the common colour-vision
+/// deficiencies), darkened where a light one would vanish on white: blue.
+/// Series drawn together take colours of different hue *and* lightness
+/// (blue, vermilion, bluish green, reddish purple, orange, black), never
+/// vermilion beside orange, which protan and deutan eyes see alike.
 pub const BLUE: RGBColor = RGBColor(0, 90, 181);
 /// Vermilion.
 pub const RED: RGBColor = RGBColor(213, 64, 0);
 /// Bluish green.
 pub const GREEN: RGBColor = RGBColor(0, 140, 100);
 /// Reddish purple.
-pub const PURPLE: RGBColor = RGBColor(160, 70, 140);
-/// Dark orange.
-pub const ORANGE: RGBColor = RGBColor(200, 120, 0);
+pub const PURPLE: RGBColor = RGBColor(170, 80, 150);
+/// Orange (Okabe–Ito's): yellower and lighter than the vermilion.
+pub const ORANGE: RGBColor = RGBColor(230, 159, 0);
 /// Sky blue, darkened.
 pub const SKY: RGBColor = RGBColor(40, 140, 200);
 /// Grey for marks behind the data.
@@ -133,13 +137,29 @@ pub fn mesh<'a, 'b>(
     m
 }
 
+/// The series legend every chart draws (in `corner`): the tick font on a
+/// nearly opaque white box with a grey border. Any coordinate system.
+pub fn series_legend<'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
+    corner: SeriesLabelPosition,
+) -> Result<(), super::PlotError> {
+    chart
+        .configure_series_labels()
+        .position(corner)
+        .label_font(text(TICK))
+        .background_style(WHITE.mix(0.9))
+        .border_style(GREY)
+        .draw()?;
+    Ok(())
+}
+
 /// [`tick`] of a tick value, as the mesh's formatters take it.
 fn tick_of(v: &f64) -> String {
     tick(*v)
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     #[test]
@@ -157,5 +177,17 @@ mod tests {
         assert_eq!(tick(2.5e7), "2.5e7");
         assert_eq!(ramp(0.0), RGBColor(68, 1, 84));
         assert_eq!(ramp(1.0), RGBColor(253, 231, 37));
+    }
+
+    /// Distance between two colours in RGB.
+    pub fn apart(a: RGBColor, b: RGBColor) -> f64 {
+        let d = |x: u8, y: u8| x as f64 - y as f64;
+        d(a.0, b.0).hypot(d(a.1, b.1)).hypot(d(a.2, b.2))
+    }
+
+    #[test]
+    fn the_orange_is_not_the_vermilion() {
+        // They were 57 apart (200, 120, 0 against 213, 64, 0), one colour to a deutan eye.
+        assert!(apart(ORANGE, RED) > 90.0);
     }
 }

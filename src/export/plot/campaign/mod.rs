@@ -1,11 +1,13 @@
 //! The campaign page (sweeps, Monte Carlo): [`CampaignPlot`] takes one
 //! [`CampaignPoint`] per flight, keeps a bounded summary and renders one SVG
-//! page: final periapsis against apoapsis coloured by outcome, histograms of
-//! the propellant margin and the inclination, and, for a one- or
-//! two-parameter sweep, the margin against the parameter(s) (a line, or a
-//! heat map); without one, the count of each outcome. A Monte Carlo with
-//! `--drop-zones` adds a row: each dropped item's impact points and
-//! ellipses (`footprint`).
+//! page: final periapsis against apoapsis coloured by outcome; for a one-
+//! or two-parameter sweep, the margin against the parameter(s) (a line, or
+//! a heat map, `sweep`), without one the count of each outcome; histograms
+//! of the final apoapsis, periapsis, inclination and propellant margin
+//! (`histogram`); a Monte Carlo's dispersions, listed (`dispersions`). A
+//! Monte Carlo with `--drop-zones` adds a row: each dropped item's impact
+//! points and ellipses (`footprint`). Axes name the keys in words and units
+//! (`names`).
 //!
 //! Memory is flat in the number of flights: each picture keeps the first
 //! [`FIRST_PASS`] values as they are, then fixes its range from them and
@@ -14,12 +16,18 @@
 //! are in `bins`, the panels here.
 
 mod bins;
+mod dispersions;
 mod footprint;
+mod histogram;
+mod names;
+mod sweep;
 
 use super::style::{self, anchored, text, BLUE, GREEN, GREY, INK, ORANGE, PURPLE, RED, SKY};
 use super::PlotError;
 use ascent_core::Outcome;
-use bins::{at_least, Axis, Cell, Histogram, Scatter, Sweep};
+#[cfg(test)]
+use bins::Axis;
+use bins::{at_least, Histogram, Scatter, Sweep};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
@@ -88,6 +96,8 @@ pub struct CampaignSetup {
     pub target_m: Option<(f64, f64)>,
     /// With drop zones, the body's radius, m: the page draws the footprints.
     pub footprint_radius_m: Option<f64>,
+    /// A Monte Carlo's dispersions, as its file declares them: listed.
+    pub dispersions: Vec<ascent_core::batch::Dispersion>,
 }
 
 /// Outcomes in page order, with their legend words and colours.
@@ -107,7 +117,7 @@ const OUTCOMES: [(Ended, &str, RGBColor); KINDS] = [
 const TITLE_FULL_SIZE_CHARS: usize = 84;
 
 /// The margin's axis words: which number it is.
-const MARGIN_AXIS: &str = "propellant left, flights in orbit (kg)";
+const MARGIN_AXIS: &str = "propellant left (kg), flights in orbit";
 
 /// Outcome kinds a page counts.
 const KINDS: usize = 9;
@@ -126,6 +136,8 @@ pub struct CampaignPlot {
     scatter: Scatter,
     margin: Histogram,
     inclination: Histogram,
+    apoapsis: Histogram,
+    periapsis: Histogram,
     sweep: Option<Sweep>,
     /// Flights whose parameter count was not the setup's.
     mismatched: u64,
@@ -140,6 +152,8 @@ impl CampaignPlot {
         let sweep = (1..=2).contains(&dims).then(|| Sweep { dims, ..Sweep::default() });
         let target = setup.target_m.map(|(a, p)| (a / 1000.0, p / 1000.0));
         let footprints = setup.footprint_radius_m.map(footprint::FootprintRow::new);
+        // The apsides' histograms keep to the scatter's window about the target.
+        let window = target.map(|(a, _)| SCATTER_WINDOW * a.abs().max(SCATTER_MIN_SPAN_KM));
         CampaignPlot {
             setup,
             flights: 0,
@@ -147,6 +161,8 @@ impl CampaignPlot {
             scatter: Scatter { target, ..Scatter::default() },
             margin: Histogram::default(),
             inclination: Histogram::default(),
+            apoapsis: Histogram { window, ..Histogram::default() },
+            periapsis: Histogram { window, ..Histogram::default() },
             sweep,
             mismatched: 0,
             footprints,
@@ -168,6 +184,8 @@ impl CampaignPlot {
         self.scatter.push(p.apoapsis_m / 1000.0, p.periapsis_m / 1000.0, k);
         self.margin.push(p.margin_kg);
         self.inclination.push(p.inclination_deg);
+        self.apoapsis.push(p.apoapsis_m / 1000.0);
+        self.periapsis.push(p.periapsis_m / 1000.0);
         if let Some(s) = &mut self.sweep {
             if p.params.len() == s.dims {
                 let q = [p.params[0], p.params.get(1).copied().unwrap_or(0.0)];
@@ -185,7 +203,7 @@ impl CampaignPlot {
     }
 
     /// Values held in memory now, over all pictures (bounded by
-    /// 4 × [`FIRST_PASS`] plus the fixed grids; the tests check the bound).
+    /// 6 × [`FIRST_PASS`] plus the fixed grids; the tests check the bound).
     #[cfg(test)]
     pub fn held(&self) -> usize {
         let grid = |g: &Option<(Axis, Axis, Vec<[u32; KINDS]>)>| g.as_ref().map_or(0, |x| x.2.len());
@@ -193,18 +211,22 @@ impl CampaignPlot {
             + grid(&self.scatter.grid)
             + self.margin.first.len()
             + self.margin.fixed.as_ref().map_or(0, |f| f.1.len())
-            + self.inclination.first.len()
-            + self.inclination.fixed.as_ref().map_or(0, |f| f.1.len())
+            + [&self.inclination, &self.apoapsis, &self.periapsis]
+                .iter()
+                .map(|h| h.first.len() + h.fixed.as_ref().map_or(0, |f| f.1.len()))
+                .sum::<usize>()
             + self.sweep.as_ref().map_or(0, |s| s.first.len() + s.grid.as_ref().map_or(0, |g| g.2.len()))
     }
 
     /// The page as SVG text.
     pub fn render(&self) -> Result<String, PlotError> {
         let (width, title_h, row_h) = (style::WIDTH, 70u32, 600u32);
+        let list_h = dispersions::height(self.setup.dispersions.len());
         let mut svg = String::new();
         {
-            let rows = if self.footprints.is_some() { 3 } else { 2 };
-            let root = SVGBackend::with_string(&mut svg, (width, title_h + rows * row_h)).into_drawing_area();
+            let rows = if self.footprints.is_some() { 4 } else { 3 };
+            let height = title_h + rows * row_h + list_h;
+            let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
             root.fill(&WHITE)?;
             let (top, rest) = root.split_vertically(title_h);
             // A long title (a sweep's field paths, a shard) in a smaller size, to stay on the page.
@@ -219,40 +241,62 @@ impl CampaignPlot {
                 .collect();
             let summary = format!("{} flights: {}", self.flights, counts.join(", "));
             top.draw_text(&summary, &anchored(style::AXIS, HPos::Left, VPos::Top), (24, 44))?;
-            let (rest, below) = match &self.footprints {
-                Some(_) => {
-                    let (grid, row) = rest.split_vertically(2 * row_h);
-                    (grid, Some(row))
-                }
-                None => (rest, None),
-            };
-            if let (Some(f), Some(row)) = (&self.footprints, &below) {
-                f.draw(row)?;
+            let (grid, rest) = rest.split_vertically(3 * row_h);
+            let (list, below) = rest.split_vertically(list_h);
+            if !self.setup.dispersions.is_empty() {
+                dispersions::draw(&list, &self.setup.dispersions)?;
             }
-            let cells = rest.split_evenly((2, 2));
+            if let Some(f) = &self.footprints {
+                f.draw(&below)?;
+            }
+            let cells = grid.split_evenly((3, 2));
             self.scatter_panel(&cells[0])?;
-            let (a, c, lo, hi) = self.margin.view();
-            let note = notes(lo, hi, self.margin.missing, "without a margin value (not in orbit)");
-            histogram(
-                &cells[1],
-                "Propellant margin",
-                "propellant_left_kg of the flights in orbit (kg)",
-                a,
-                &c,
-                &note,
-                GREEN,
-            )?;
-            let (a, c, lo, hi) = self.inclination.view();
-            let note = notes(lo, hi, self.inclination.missing, "without an orbit");
-            histogram(&cells[2], "Inclination", "inclination (deg)", a, &c, &note, BLUE)?;
             match &self.sweep {
-                Some(s) if s.dims == 1 => self.sweep_line(&cells[3], s)?,
-                Some(s) => self.sweep_map(&cells[3], s)?,
-                None => self.outcome_bars(&cells[3])?,
+                Some(s) if s.dims == 1 => self.sweep_line(&cells[1], s)?,
+                Some(s) => self.sweep_map(&cells[1], s)?,
+                None => self.outcome_bars(&cells[1])?,
+            }
+            for (cell, (spec, h)) in cells[2..].iter().zip(self.histograms()) {
+                histogram::histogram(cell, &spec, h)?;
             }
             root.present()?;
         }
         Ok(svg)
+    }
+
+    /// The four histograms (final apoapsis, periapsis, inclination, and
+    /// the margin) with what each shows.
+    fn histograms(&self) -> [(histogram::Spec<'static>, &Histogram); 4] {
+        let spec = |title, x_desc, unit, colour| histogram::Spec {
+            title,
+            x_desc,
+            unit,
+            who: "flights with an orbit",
+            missing: "without an orbit",
+            colour,
+        };
+        [
+            (
+                histogram::Spec {
+                    missing: "open or without an orbit",
+                    ..spec("Final apoapsis", "apoapsis altitude (km)", "km", SKY)
+                },
+                &self.apoapsis,
+            ),
+            (spec("Final periapsis", "periapsis altitude (km)", "km", PURPLE), &self.periapsis),
+            (
+                spec("Final inclination", "inclination of the final orbit (deg, inertial)", "deg", BLUE),
+                &self.inclination,
+            ),
+            (
+                histogram::Spec {
+                    who: "flights in orbit",
+                    missing: "without a margin value (not in orbit)",
+                    ..spec("Propellant margin (propellant_left_kg)", MARGIN_AXIS, "kg", GREEN)
+                },
+                &self.margin,
+            ),
+        ]
     }
 
     /// The target (apoapsis, periapsis), km.
@@ -390,138 +434,7 @@ impl CampaignPlot {
                     + Text::new(note, (10, -6), anchored(style::TICK, HPos::Left, VPos::Bottom))])?;
         }
         let corner = self.scatter_legend_corner(((x0, x1), (y0, y1)));
-        chart
-            .configure_series_labels()
-            .position(corner)
-            .label_font(text(style::TICK))
-            .background_style(WHITE.mix(0.9))
-            .border_style(GREY)
-            .draw()?;
-        Ok(())
-    }
-
-    fn sweep_line(&self, area: &DrawingArea<SVGBackend, Shift>, s: &Sweep) -> Result<(), PlotError> {
-        let (ax, _, cells) = s.view();
-        let pts: Vec<(f64, Cell)> = (0..ax.n).map(|i| (ax.centre(i), cells[i])).collect();
-        let (y0, y1) = style::extent(pts.iter().filter(|p| p.1.n > 0).flat_map(|p| [p.1.min, p.1.max]));
-        let (y0, y1) = style::padded(y0, y1, 0.08);
-        let name = self.setup.parameters.first().map_or("parameter", String::as_str);
-        let mut chart = ChartBuilder::on(area)
-            .margin(14)
-            .margin_right(28)
-            .caption(format!("Propellant margin against {name}"), text(style::PANEL))
-            .x_label_area_size(56)
-            .y_label_area_size(96)
-            .build_cartesian_2d(ax.lo..ax.hi, y0..y1)?;
-        style::mesh(&mut chart, name, MARGIN_AXIS).draw()?;
-        // Runs of bins with a margin are lines; a bin with only failed flights breaks them.
-        let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
-        let mut run = Vec::new();
-        for (x, c) in &pts {
-            match c.mean() {
-                Some(m) => run.push((*x, m)),
-                None if !run.is_empty() => runs.push(std::mem::take(&mut run)),
-                None => {}
-            }
-        }
-        runs.push(run);
-        for (i, run) in runs.iter().filter(|r| !r.is_empty()).enumerate() {
-            let s = chart.draw_series(LineSeries::new(run.iter().copied(), GREEN.stroke_width(3)))?;
-            if i == 0 {
-                s.label("mean margin").legend(|(x, y)| PathElement::new([(x, y), (x + 22, y)], GREEN.stroke_width(3)));
-            }
-        }
-        let spread: Vec<&(f64, Cell)> = pts.iter().filter(|p| p.1.n > 1 && p.1.max > p.1.min).collect();
-        if !spread.is_empty() {
-            chart
-                .draw_series(
-                    spread
-                        .iter()
-                        .map(|p| PathElement::new([(p.0, p.1.min), (p.0, p.1.max)], GREEN.mix(0.5).stroke_width(2))),
-                )?
-                .label("min–max in the bin")
-                .legend(|(x, y)| PathElement::new([(x + 11, y - 7), (x + 11, y + 7)], GREEN.mix(0.5).stroke_width(2)));
-        }
-        let failed: Vec<f64> = pts.iter().filter(|p| p.1.n == 0 && p.1.failed > 0).map(|p| p.0).collect();
-        if !failed.is_empty() {
-            chart
-                .draw_series(
-                    failed.into_iter().map(|x| Cross::new((x, y0 + 0.04 * (y1 - y0)), 7, RED.stroke_width(2))),
-                )?
-                .label("no margin (flight failed)")
-                .legend(|(x, y)| Cross::new((x + 11, y), 6, RED.stroke_width(2)));
-        }
-        let note = notes(0, s.outside + self.mismatched, 0, "");
-        if !note.is_empty() {
-            chart.draw_series([EmptyElement::at((ax.lo, y0))
-                + Text::new(note, (10, -6), anchored(style::TICK, HPos::Left, VPos::Bottom))])?;
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(text(style::TICK))
-            .background_style(WHITE.mix(0.9))
-            .border_style(GREY)
-            .draw()?;
-        Ok(())
-    }
-
-    fn sweep_map(&self, area: &DrawingArea<SVGBackend, Shift>, s: &Sweep) -> Result<(), PlotError> {
-        let (ax, ay, cells) = s.view();
-        let (m0, m1) = style::extent(cells.iter().filter_map(Cell::mean));
-        let (m0, m1) = if m0 < m1 { (m0, m1) } else { style::padded(m0, m1, 0.0) };
-        let (map, bar) = area.split_horizontally(area.dim_in_pixel().0.saturating_sub(150));
-        let xn = self.setup.parameters.first().map_or("parameter 1", String::as_str);
-        let yn = self.setup.parameters.get(1).map_or("parameter 2", String::as_str);
-        let mut chart = ChartBuilder::on(&map)
-            .margin(14)
-            .caption("Propellant margin (kg) over the sweep", text(style::PANEL))
-            .x_label_area_size(56)
-            .y_label_area_size(96)
-            .build_cartesian_2d(ax.lo..ax.hi, ay.lo..ay.hi)?;
-        style::mesh(&mut chart, xn, yn).disable_mesh().draw()?;
-        for j in 0..ay.n {
-            for i in 0..ax.n {
-                let c = &cells[j * ax.n + i];
-                let r = [(ax.edge(i), ay.edge(j)), (ax.edge(i + 1), ay.edge(j + 1))];
-                match c.mean() {
-                    Some(m) => {
-                        chart.draw_series([Rectangle::new(r, style::ramp((m - m0) / (m1 - m0)).filled())])?;
-                    }
-                    None if c.failed > 0 => {
-                        chart.draw_series([Rectangle::new(r, RGBColor(215, 215, 215).filled())])?;
-                        let centre = (ax.centre(i), ay.centre(j));
-                        chart.draw_series([Cross::new(centre, 5, RED.stroke_width(2))])?;
-                    }
-                    None => {}
-                }
-            }
-        }
-        // The colour bar, with the scale's ends and middle, and the failure key.
-        let (_, bh) = bar.dim_in_pixel();
-        let (top, bottom) = (70i32, bh as i32 - 150);
-        let steps = 64;
-        let at = |f: f64| bottom - ((bottom - top) as f64 * f).round() as i32;
-        for k in 0..steps {
-            let (f0, f1) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
-            // Each step reaches the next one's edge: no gaps in the bar.
-            bar.draw(&Rectangle::new([(14, at(f1)), (44, at(f0))], style::ramp((f0 + f1) / 2.0).filled()))?;
-        }
-        for f in [0.0, 0.5, 1.0] {
-            let y = at(f);
-            let v = m0 + f * (m1 - m0);
-            // Whole kilograms once the scale spans tens of them (not 1535.357).
-            let label = if m1 - m0 >= 10.0 { format!("{v:.0}") } else { style::tick(v) };
-            bar.draw_text(&label, &anchored(style::TICK, HPos::Left, VPos::Center), (50, y))?;
-        }
-        bar.draw_text("kg", &anchored(style::TICK, HPos::Left, VPos::Bottom), (14, top - 8))?;
-        bar.draw(&Rectangle::new([(14, bottom + 30), (44, bottom + 50)], RGBColor(215, 215, 215).filled()))?;
-        bar.draw(&Cross::new((29, bottom + 40), 5, RED.stroke_width(2)))?;
-        bar.draw_text("failed", &anchored(style::TICK, HPos::Left, VPos::Center), (50, bottom + 40))?;
-        let note = notes(0, s.outside + self.mismatched, 0, "");
-        if !note.is_empty() {
-            bar.draw_text(&note, &anchored(style::TICK, HPos::Left, VPos::Top), (14, bottom + 64))?;
-        }
+        style::series_legend(&mut chart, corner)?;
         Ok(())
     }
 
@@ -578,41 +491,6 @@ fn notes(below: u64, above: u64, missing: u64, what: &str) -> String {
     parts.join(", ")
 }
 
-fn histogram(
-    area: &DrawingArea<SVGBackend, Shift>,
-    title: &str,
-    x_desc: &str,
-    axis: Axis,
-    counts: &[u64],
-    note: &str,
-    colour: RGBColor,
-) -> Result<(), PlotError> {
-    let most = counts.iter().copied().max().unwrap_or(0).max(1) as f64;
-    let mut chart = ChartBuilder::on(area)
-        .margin(14)
-        .margin_right(28)
-        .caption(title, text(style::PANEL))
-        .x_label_area_size(56)
-        .y_label_area_size(96)
-        .build_cartesian_2d(axis.lo..axis.hi, 0.0..most * 1.12)?;
-    style::mesh(&mut chart, x_desc, "flights").disable_x_mesh().x_labels(7).draw()?;
-    chart.draw_series(counts.iter().enumerate().filter(|(_, n)| **n > 0).map(|(i, n)| {
-        Rectangle::new([(axis.edge(i), 0.0), (axis.edge(i + 1), *n as f64)], colour.mix(0.85).filled())
-    }))?;
-    chart.draw_series(
-        counts
-            .iter()
-            .enumerate()
-            .filter(|(_, n)| **n > 0)
-            .map(|(i, n)| Rectangle::new([(axis.edge(i), 0.0), (axis.edge(i + 1), *n as f64)], WHITE.stroke_width(1))),
-    )?;
-    if !note.is_empty() {
-        chart.draw_series([EmptyElement::at((axis.lo, most * 1.12))
-            + Text::new(note.to_string(), (10, 6), anchored(style::TICK, HPos::Left, VPos::Top))])?;
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -645,6 +523,7 @@ mod tests {
             parameters: vec!["a".into(), "b".into()],
             target_m: Some((80_000.0, 80_000.0)),
             footprint_radius_m: None,
+            dispersions: Vec::new(),
         };
         let mut plot = CampaignPlot::new(setup);
         // Well past every picture's first pass (failed flights have no margin).
@@ -662,7 +541,7 @@ mod tests {
         // Once the first pass is binned, nothing more is held however many come.
         assert_eq!(plot.held(), held_later);
         assert!(plot.scatter.first.is_empty() && plot.margin.first.is_empty(), "the first passes were let go");
-        assert!(most_held <= 4 * FIRST_PASS + SCATTER_GRID.0 * SCATTER_GRID.1 + 2 * HISTOGRAM_BINS + 80 * 80);
+        assert!(most_held <= 6 * FIRST_PASS + SCATTER_GRID.0 * SCATTER_GRID.1 + 4 * HISTOGRAM_BINS + 80 * 80);
         // Every flight is counted somewhere: in a bin, beyond the range, or without a value.
         let (_, c, lo, hi) = plot.margin.view();
         assert_eq!(c.iter().sum::<u64>() + lo + hi + plot.margin.missing, 1_000_000);
@@ -767,6 +646,17 @@ mod tests {
         }
         let t = texts(&plot.render().unwrap());
         assert!(t.iter().any(|x| x == "3 flights: 1 invalid (not flown), 2 error"), "{t:?}");
+    }
+
+    #[test]
+    fn the_outcomes_have_colours_apart() {
+        for (i, a) in OUTCOMES.iter().enumerate() {
+            for b in &OUTCOMES[i + 1..] {
+                let d = crate::export::plot::style::tests::apart(a.2, b.2);
+                // The closest pair: out of propellant's purple and the time limit's grey.
+                assert!(d > 70.0, "{} and {} too alike ({d:.0})", a.1, b.1);
+            }
+        }
     }
 
     #[test]
