@@ -43,9 +43,15 @@ fn payload_reports_the_payload_its_margin_and_the_budget_beside_it() {
 
 #[test]
 fn payload_output_is_byte_identical_run_to_run() {
-    for args in
-        [&["payload", "--json"][..], &["payload"], &["payload", "--body", "kerbin", "--drag", "--tolerance", "10km"]]
-    {
+    // The seed's model, and Kerbin with drag, where the optimiser's program
+    // does not converge and the search goes on by probes (12 optimisations):
+    // the path where a run-to-run difference would show. At a 10 kg
+    // resolution it costs 10 s of CPU a run instead of 22 s at 1 kg (the
+    // text is the same search as the JSON, printed otherwise).
+    for args in [
+        &["payload", "--json"][..],
+        &["payload", "--body", "kerbin", "--drag", "--tolerance", "10km", "--resolution", "10kg", "--json"],
+    ] {
         let a = ascent().args(args).output().unwrap();
         let b = ascent().args(args).output().unwrap();
         assert!(a.status.success(), "{args:?}");
