@@ -22,6 +22,10 @@ use crate::{ascent, repo};
 use serde_json::Value;
 use std::fs;
 
+mod benchmarks;
+mod validation;
+mod vehicles;
+
 fn read(path: &str) -> String {
     fs::read_to_string(repo(path)).unwrap_or_else(|e| panic!("cannot read {path}: {e}"))
 }
@@ -136,19 +140,59 @@ fn lines_not_in_order(block: &[String], output: &str) -> Vec<String> {
     missing
 }
 
-#[test]
-fn readme_output_blocks_are_what_the_binary_prints() {
-    let blocks = command_blocks("README.md");
-    assert!(blocks.len() >= 6, "README.md has only {} `$ ascent` text blocks", blocks.len());
+/// The documents whose `$ ascent` blocks are run: README.md, BENCHMARKS.md,
+/// VALIDATION.md and docs/*.md.
+fn documents() -> Vec<String> {
+    let mut docs: Vec<String> = ["README.md", "BENCHMARKS.md", "VALIDATION.md"].map(String::from).into();
+    let mut more: Vec<String> = fs::read_dir(repo("docs"))
+        .expect("docs/")
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".md"))
+        .map(|n| format!("docs/{n}"))
+        .collect();
+    more.sort();
+    docs.extend(more);
+    docs
+}
+
+/// Commands too slow for the default `cargo test` (issue 21 item 6): their
+/// blocks and quotes are checked by `.ci/run` (`-- --ignored`).
+fn is_heavy(args: &[&str]) -> bool {
+    matches!(args.first(), Some(&("payload" | "tune" | "optimize" | "sweep")))
+}
+
+/// Run every `$ ascent` block of every document whose command is heavy (or not).
+fn check_blocks(heavy: bool) -> usize {
     let mut wrong = Vec::new();
-    for (n, block) in &blocks {
-        let args: Vec<&str> = block[0].split_whitespace().skip(2).collect();
-        let output = run(&args);
-        for line in lines_not_in_order(block, &output) {
-            wrong.push(format!("README.md:{n} `{}`: not printed (in this order): {line:?}", block[0]));
+    let mut count = 0;
+    for doc in documents() {
+        for (n, block) in command_blocks(&doc) {
+            let args: Vec<&str> = block[0].split_whitespace().skip(2).collect();
+            if is_heavy(&args) != heavy {
+                continue;
+            }
+            count += 1;
+            let output = run(&args);
+            for line in lines_not_in_order(&block, &output) {
+                wrong.push(format!("{doc}:{n} `{}`: not printed (in this order): {line:?}", block[0]));
+            }
         }
     }
     assert!(wrong.is_empty(), "{wrong:#?}");
+    count
+}
+
+#[test]
+fn output_blocks_are_what_the_binary_prints() {
+    let count = check_blocks(false);
+    assert!(count >= 6, "only {count} cheap `$ ascent` text blocks in the documents");
+}
+
+#[test]
+#[ignore = "heavy: run by .ci/run"]
+fn heavy_output_blocks_are_what_the_binary_prints() {
+    let count = check_blocks(true);
+    assert!(count >= 3, "only {count} heavy `$ ascent` text blocks in the documents");
 }
 
 #[test]
@@ -175,32 +219,31 @@ fn a_changed_line_or_order_is_caught() {
     assert_eq!(after("gravity loss   596.6\n", "gravity loss"), 596.6);
 }
 
-/// The README's prose around `simulate`, `budget` and `tune`.
-#[test]
-fn readme_tour_and_tune_prose_quote_the_binary() {
-    let sim = run(&["simulate"]);
-    let drag = run(&["simulate", "--drag"]);
-    let budget = run(&["budget"]);
-    let tune = run(&["tune"]);
-    let gt = run(&["tune", "--guidance", "gravity-turn"]);
-    let dir = tempfile::tempdir().unwrap();
+/// The slim Z-MAP of the README (`diameter_m = 1.25`), written into `dir`.
+fn slim_zmap(dir: &tempfile::TempDir) -> String {
     let slim = dir.path().join("slim.toml");
     let zmap = read("vehicles/zmap.toml");
     let line = zmap.lines().find(|l| l.starts_with("diameter_m")).expect("zmap.toml has diameter_m");
     fs::write(&slim, zmap.replacen(line, "diameter_m = 1.25", 1)).unwrap();
-    let slim_tune = run(&["tune", slim.to_str().unwrap(), "--body", "kerbin", "--drag"]);
-    let fat = run(&["tune", "--body", "kerbin", "--drag"]);
+    slim.to_str().unwrap().to_string()
+}
 
-    let left = |out: &str, stage: &str| {
-        let row = out.lines().find(|l| l.trim_start().starts_with(stage)).expect("stage row");
-        let cells: Vec<&str> = row.split_whitespace().collect();
-        (cells[2].parse::<f64>().unwrap(), cells[3].parse::<f64>().unwrap())
-    };
-    let (upper_loaded, upper_left) = left(&sim, "3 upper");
-    let (_, kick_left) = left(&sim, "4 kick");
-    let (slim_loaded, slim_left) = left(&slim_tune, "3 upper");
-    let f = |x: f64, d: usize| format!("{x:.d$}");
-    assert_eq!(upper_loaded, slim_loaded);
+/// (loaded, left) of the stage row starting `stage` of a text summary.
+fn stage_left(out: &str, stage: &str) -> (f64, f64) {
+    let row = out.lines().find(|l| l.trim_start().starts_with(stage)).expect("stage row");
+    let cells: Vec<&str> = row.split_whitespace().collect();
+    (cells[2].parse::<f64>().unwrap(), cells[3].parse::<f64>().unwrap())
+}
+
+fn f(x: f64, d: usize) -> String {
+    format!("{x:.d$}")
+}
+
+/// The README's prose around `simulate` and `budget` (cheap).
+#[test]
+fn readme_tour_prose_quotes_the_binary() {
+    let sim = run(&["simulate"]);
+    let drag = run(&["simulate", "--drag"]);
     let quotes = vec![
         // The tour.
         format!(
@@ -213,7 +256,34 @@ fn readme_tour_and_tune_prose_quote_the_binary() {
             f(after(&sim, "ideal dv (integral of T/m)"), 0),
             f(after(&sim, "gravity loss"), 0)
         ),
-        // Tune.
+        // Speed.
+        format!(
+            "The default flight takes {} right-hand-side evaluations at rtol 1e-9 ({} accepted and {} rejected steps",
+            after(&sim, "rtol 1e-9:"),
+            after(&sim, "evaluations,"),
+            after(&sim, "accepted and")
+        ),
+        format!("{} with `--drag`", after(&drag, "rtol 1e-9:")),
+    ];
+    assert_quoted("README.md", &quotes);
+}
+
+/// The README's prose around `tune` (heavy).
+#[test]
+#[ignore = "heavy: run by .ci/run"]
+fn readme_tune_prose_quotes_the_binary() {
+    let sim = run(&["simulate"]);
+    let budget = run(&["budget"]);
+    let tune = run(&["tune"]);
+    let gt = run(&["tune", "--guidance", "gravity-turn"]);
+    let dir = tempfile::tempdir().unwrap();
+    let slim_tune = run(&["tune", &slim_zmap(&dir), "--body", "kerbin", "--drag"]);
+    let fat = run(&["tune", "--body", "kerbin", "--drag"]);
+    let (upper_loaded, upper_left) = stage_left(&sim, "3 upper");
+    let (_, kick_left) = stage_left(&sim, "4 kick");
+    let (slim_loaded, slim_left) = stage_left(&slim_tune, "3 upper");
+    assert_eq!(upper_loaded, slim_loaded);
+    let quotes = vec![
         format!(
             "The seed's τ = 170 s reaches {} × 80 km with {} kg left; the tuned τ = {} s spends {} m/s of ideal Δv \
              (gravity loss {}, steering {}) against the seed flight's {} ({}, {}) and `ascent budget`'s V_ch = {} m/s.",
@@ -243,14 +313,6 @@ fn readme_tour_and_tune_prose_quote_the_binary() {
             f(after(&fat, "short by"), 0),
             f(after(&fat, "(about"), 0)
         ),
-        // Speed.
-        format!(
-            "The default flight takes {} right-hand-side evaluations at rtol 1e-9 ({} accepted and {} rejected steps",
-            after(&sim, "rtol 1e-9:"),
-            after(&sim, "evaluations,"),
-            after(&sim, "accepted and")
-        ),
-        format!("{} with `--drag`", after(&drag, "rtol 1e-9:")),
         format!(
             "`ascent tune` flies {} flights, with `--guidance gravity-turn` {}",
             after(&tune, "atmospheric phase:"),
@@ -262,16 +324,14 @@ fn readme_tour_and_tune_prose_quote_the_binary() {
 
 /// The README's payload section: its prose and the Z-MAP rows of its table.
 #[test]
+#[ignore = "heavy: run by .ci/run"]
 fn readme_payload_figures_quote_the_binary() {
     let dir = tempfile::tempdir().unwrap();
-    let slim = dir.path().join("slim.toml");
-    let zmap = read("vehicles/zmap.toml");
-    let line = zmap.lines().find(|l| l.starts_with("diameter_m")).expect("zmap.toml has diameter_m");
-    fs::write(&slim, zmap.replacen(line, "diameter_m = 1.25", 1)).unwrap();
+    let slim = slim_zmap(&dir);
     let seed = json(&["payload", "--json"]);
     let kd = json(&["payload", "--body", "kerbin", "--drag", "--json"]);
     let kd10 = json(&["payload", "--body", "kerbin", "--drag", "--tolerance", "10km", "--json"]);
-    let sl = json(&["payload", slim.to_str().unwrap(), "--body", "kerbin", "--drag", "--json"]);
+    let sl = json(&["payload", &slim, "--body", "kerbin", "--drag", "--json"]);
     let text = run(&["payload"]);
     let n = |v: &Value, p: &str| v.pointer(p).and_then(Value::as_f64).unwrap_or_else(|| panic!("no number at {p}"));
     let row = |v: &Value| {
@@ -329,79 +389,6 @@ fn readme_timings_name_their_machine_and_command() {
     }
 }
 
-/// docs/vehicles.md's summary table: the orbit and the mass in orbit (Saturn V),
-/// the orbit and the propellant left (Atlas V, Falcon 9, Soyuz).
-#[test]
-fn vehicle_summary_table_quotes_the_binary() {
-    let orbit = |v: &Value| {
-        (
-            format!("{:.1}", n0(v, "/final_orbit/apoapsis_altitude_m") / 1000.0),
-            format!("{:.1}", n0(v, "/final_orbit/periapsis_altitude_m") / 1000.0),
-        )
-    };
-    let mut quotes = Vec::new();
-    let s = json(&["simulate", "vehicles/saturn-v.toml", "--json"]);
-    let (a, p) = orbit(&s);
-    quotes.push(format!("| reaches {a} × {p} km; {} kg in orbit |", grouped(n0(&s, "/end_mass_kg"), 0)));
-    quotes.push(format!("{} kg in a {a} × {p} km orbit", grouped(n0(&s, "/end_mass_kg"), 0)));
-    let s = json(&["simulate", "vehicles/atlas-v-401.toml", "--json"]);
-    let (a, p) = orbit(&s);
-    let left = n0(&s, "/stages/1/propellant_left_kg");
-    quotes.push(format!("| reaches {a} × {p} km with it, {left:.1} kg of propellant left |"));
-    quotes.push(format!("| orbit {a} × {p} km, {left:.1} kg left |"));
-    let s = json(&["simulate", "vehicles/delta-ii-7920.toml", "--json"]);
-    let (a, p) = orbit(&s);
-    let left = n0(&s, "/stages/3/propellant_left_kg");
-    quotes.push(format!("| reaches {a} × {p} km, i 28.70°, with it, {left:.1} kg of propellant left;"));
-    quotes.push(format!("| orbit {a} × {p} km, i 28.70°, {left:.1} kg left;"));
-    let s = json(&["simulate", "vehicles/delta-iv-heavy.toml", "--json"]);
-    let (a, p) = orbit(&s);
-    let left = grouped(n0(&s, "/stages/2/propellant_left_kg"), 1);
-    quotes.push(format!("| reaches {a} × {p} km, i 28.53°, with it, {left} kg left;"));
-    quotes.push(format!("orbit {a} × {p} km, i 28.53°, with the published 28,790 kg"));
-    quotes.push(format!("and {left} kg of DCSS propellant left"));
-    let s = json(&["simulate", "vehicles/ariane5-eca.toml", "--json"]);
-    let a = grouped(n0(&s, "/final_orbit/apoapsis_altitude_m") / 1000.0, 1);
-    let p = format!("{:.1}", n0(&s, "/final_orbit/periapsis_altitude_m") / 1000.0);
-    let left = grouped(n0(&s, "/stages/2/propellant_left_kg"), 1);
-    quotes.push(format!("| orbit {a} × {p} km, i 6.00°, {left} kg left (the optimiser's table"));
-    quotes.push(format!("| reaches {a} × {p} km, i 6.00°, with it, {left} kg left (the optimiser's table);"));
-    for file in ["falcon9", "soyuz-2.1b"] {
-        let s = json(&["simulate", &format!("vehicles/{file}.toml"), "--json"]);
-        let (a, p) = orbit(&s);
-        quotes.push(format!("{a} × {p} km"));
-    }
-    assert_quoted("docs/vehicles.md", &quotes);
-}
-
 fn n0(v: &Value, p: &str) -> f64 {
     v.pointer(p).and_then(Value::as_f64).unwrap_or_else(|| panic!("no number at {p} in {v:.200}"))
-}
-
-/// BENCHMARKS.md's evaluations per tolerance (tools/wp_methods.py's table).
-#[test]
-fn benchmarks_work_precision_table_is_the_binarys() {
-    let flight = |m: &str, rtol: &str| json(&["simulate", "--json", "--integrator", m, "--rtol", rtol]);
-    let end = |v: &Value| -> Vec<f64> {
-        v["end_position_m"].as_array().expect("end_position_m").iter().map(|x| x.as_f64().unwrap()).collect()
-    };
-    let reference = end(&flight("dop853", "1e-13"));
-    let dist = |a: &[f64]| a.iter().zip(&reference).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt();
-    // Python's "{:.2e}": two decimals, a signed two-digit exponent.
-    let sci = |x: f64| {
-        let s = format!("{x:.2e}");
-        let (m, e) = s.split_once('e').unwrap();
-        let e: i32 = e.parse().unwrap();
-        format!("{m}e{}{:02}", if e < 0 { '-' } else { '+' }, e.abs())
-    };
-    let mut quotes = Vec::new();
-    for rtol in ["1e-06", "1e-07", "1e-08", "1e-09", "1e-10", "1e-11", "1e-12"] {
-        let mut row = format!("| {rtol} |");
-        for m in ["dopri5", "dop853"] {
-            let f = flight(m, rtol);
-            row += &format!(" {} | {} m |", f["solver"]["rhs_evaluations"], sci(dist(&end(&f))));
-        }
-        quotes.push(row);
-    }
-    assert_quoted("BENCHMARKS.md", &quotes);
 }

@@ -1,0 +1,229 @@
+//! docs/vehicles.md: the summary table, each vehicle's **Flight** and
+//! **Budget** paragraphs (cheap: `simulate`, `budget`), and the payloads by
+//! flight (heavy: `payload`, run by .ci/run).
+
+use super::{after, grouped, json, n0, run};
+use serde_json::Value;
+
+const DOC: &str = "docs/vehicles.md";
+
+/// The figures of one `simulate --json` flight, formatted as the document writes them.
+struct Flight(Value);
+
+impl Flight {
+    fn of(file: &str) -> Flight {
+        Flight(json(&["simulate", &format!("vehicles/{file}.toml"), "--json"]))
+    }
+    fn n(&self, p: &str) -> f64 {
+        n0(&self.0, p)
+    }
+    fn km(&self, p: &str, d: usize) -> String {
+        grouped(self.n(p) / 1000.0, d)
+    }
+    /// "A × P km" with `d` decimals.
+    fn orbit(&self, d: usize) -> String {
+        format!(
+            "{} × {} km",
+            self.km("/final_orbit/apoapsis_altitude_m", d),
+            self.km("/final_orbit/periapsis_altitude_m", d)
+        )
+    }
+    fn incl(&self) -> String {
+        format!("{:.2}°", self.n("/final_orbit/inclination_deg"))
+    }
+    fn left(&self, stage: usize, d: usize) -> String {
+        grouped(self.n(&format!("/stages/{stage}/propellant_left_kg")), d)
+    }
+    fn max_q(&self) -> String {
+        format!("Max Q {:.1} kPa at {:.1} s", self.n("/max_q/q_pa") / 1000.0, self.n("/max_q/t_s"))
+    }
+    /// "Ideal Δv I m/s: gravity G, steering S, drag D m/s" (I with `d` decimals).
+    fn losses(&self, d: usize) -> String {
+        let g = |p: &str| grouped(self.n(&format!("/delta_v/{p}")), 0);
+        format!(
+            "Ideal Δv {} m/s: gravity {}, steering {}, drag {} m/s",
+            grouped(self.n("/delta_v/ideal_m_s"), d),
+            g("gravity_loss_m_s"),
+            g("steering_loss_m_s"),
+            g("drag_loss_m_s")
+        )
+    }
+    fn cutoff(&self) -> String {
+        format!("cut-off at {} s", grouped(self.n("/cutoff/t_s"), 1))
+    }
+    /// The time of the `nth` event called `name`.
+    fn event(&self, name: &str, nth: usize) -> f64 {
+        let events = self.0["events"].as_array().expect("events");
+        let e = events.iter().filter(|e| e["name"] == name).nth(nth).unwrap_or_else(|| panic!("no event {name}"));
+        e["t_s"].as_f64().unwrap()
+    }
+}
+
+/// `budget` text's figure after `label`, formatted with `d` decimals.
+fn b(text: &str, label: &str, d: usize) -> String {
+    grouped(after(text, label), d)
+}
+
+/// The budget's total vacuum Δv (the phases table's `total` row).
+fn vacuum_dv(text: &str) -> String {
+    let row = text.lines().find(|l| l.trim_start().starts_with("total ")).expect("a total row");
+    grouped(row.split_whitespace().nth(2).unwrap().parse().unwrap(), 1)
+}
+
+fn budget(file: &str) -> String {
+    run(&["budget", &format!("vehicles/{file}.toml")])
+}
+
+#[test]
+fn vehicle_flight_paragraphs_quote_the_binary() {
+    let mut q = Vec::new();
+    let f = Flight::of("falcon9");
+    q.push(format!(
+        "orbit, {}, i = {}, {} at {} km and {} m/s, {} kg of usable second-stage propellant left",
+        f.orbit(2),
+        f.incl(),
+        f.cutoff(),
+        f.km("/cutoff/altitude_m", 1),
+        grouped(f.n("/cutoff/speed_m_s"), 0),
+        f.left(1, 0)
+    ));
+    q.push(f.losses(1));
+    q.push(format!("the flight needs {} m/s", grouped(f.n("/delta_v/ideal_m_s"), 0)));
+    let f = Flight::of("saturn-v");
+    q.push(format!(
+        "orbit, {}, i = {}, {} with **{} kg in orbit",
+        f.orbit(2),
+        f.incl(),
+        f.cutoff(),
+        grouped(f.n("/end_mass_kg"), 0)
+    ));
+    q.push(format!("{}. {}", f.max_q(), f.losses(0)));
+    q.push(format!(
+        "top ({:.1} s, {:.2} km)",
+        f.n("/guidance/engaged_at_s"),
+        f.n("/guidance/engaged_altitude_m") / 1000.0
+    ));
+    let f = Flight::of("soyuz-2.1b");
+    q.push(format!("orbit, {}, i = {}, {} (payload", f.orbit(2), f.incl(), f.cutoff()));
+    q.push(format!("{} km, {} kg of usable Block I propellant left", f.km("/cutoff/altitude_m", 1), f.left(2, 0)));
+    q.push(format!("{} (72 s", f.max_q()));
+    q.push(f.losses(1));
+    let f = Flight::of("atlas-v-401");
+    q.push(format!("orbit, {}, i = {}, {} kg of Centaur propellant left", f.orbit(2), f.incl(), f.left(1, 1)));
+    q.push(format!("{}.", f.cutoff()));
+    q.push(format!("{} (no bucket", f.max_q()));
+    q.push(f.losses(0));
+    let f = Flight::of("falcon9-gto");
+    let (seco, restart, end) = (f.event("cut-off", 0), f.event("restart", 0), f.event("cut-off", 1));
+    q.push(format!(
+        "orbit, {}, i {}, ω {:.2}°, {} kg of usable propellant left; SECO-1 at {} s, the restart at {} s (a {:.1} min coast",
+        f.orbit(2),
+        f.incl(),
+        f.n("/final_orbit/argument_of_periapsis_deg"),
+        f.left(1, 1),
+        grouped(seco, 1),
+        grouped(restart, 1),
+        (restart - seco) / 60.0
+    ));
+    q.push(format!("{} (a {:.1} s burn", f.cutoff(), end - restart));
+    let f = Flight::of("delta-ii-7920");
+    q.push(format!("orbit, {}, i = {}, with the published payload and {} kg", f.orbit(1), f.incl(), f.left(3, 1)));
+    q.push(format!("{}: no throttle", f.max_q()));
+    q.push(f.losses(0));
+    let f = Flight::of("delta-iv-heavy");
+    q.push(format!("{} kg of DCSS propellant left. {}.", f.left(2, 1), f.max_q()));
+    super::assert_quoted(DOC, &q);
+}
+
+#[test]
+fn vehicle_budget_paragraphs_quote_the_binary() {
+    let mut q = Vec::new();
+    let t = budget("falcon9");
+    q.push(format!(
+        "{} m/s of effective Δv; margin {} m/s; **largest payload {} kg",
+        b(&t, "effective dv, the figure the margin uses", 1),
+        b(&t, "margin = available - required", 1),
+        b(&t, "largest payload for a zero margin", 0)
+    ));
+    q.push(format!(
+        "W_s = {} all the way, which at this low W_s gives a ballistic efficiency of {} (S2-4.15) and {} m/s to circular speed",
+        b(&t, "(S2-4.11)", 3),
+        b(&t, "(S2-4.15)", 4),
+        b(&t, "(S2-4.9)", 0)
+    ));
+    let t = budget("saturn-v");
+    q.push(format!(
+        "{} m/s of vacuum Δv ({} effective); V_ch = {} m/s; margin {} m/s; largest payload {} kg",
+        vacuum_dv(&t),
+        b(&t, "effective dv, the figure the margin uses", 1),
+        b(&t, "required V_ch", 1),
+        b(&t, "margin = available - required", 1),
+        b(&t, "largest payload for a zero margin", 0)
+    ));
+    let t = budget("soyuz-2.1b");
+    q.push(format!(
+        "{} m/s of effective Δv; V_ch = {} m/s to circular speed; margin {} m/s; **largest payload {} kg",
+        b(&t, "effective dv, the figure the margin uses", 1),
+        b(&t, "(S2-4.9)", 1),
+        b(&t, "margin = available - required", 1),
+        b(&t, "largest payload for a zero margin", 0)
+    ));
+    q.push(format!("W_s = {}, the Block I", b(&t, "(S2-4.11)", 3)));
+    let t = budget("atlas-v-401");
+    q.push(format!(
+        "{} m/s of vacuum Δv ({} effective;",
+        vacuum_dv(&t),
+        b(&t, "effective dv, the figure the margin uses", 1)
+    ));
+    q.push(format!(
+        "V_ch = {} m/s; margin {} m/s; largest payload {} kg",
+        b(&t, "required V_ch", 1),
+        b(&t, "margin = available - required", 1),
+        b(&t, "largest payload for a zero margin", 1)
+    ));
+    q.push(format!("W_s = {} is the lowest", b(&t, "(S2-4.11)", 3)));
+    let t = budget("falcon9-gto");
+    q.push(format!("a largest payload of {} kg against", b(&t, "largest payload for a zero margin", 0)));
+    let t = budget("delta-ii-7920");
+    q.push(format!(
+        "{} m/s of vacuum Δv, a largest payload of {} kg",
+        vacuum_dv(&t),
+        b(&t, "largest payload for a zero margin", 0)
+    ));
+    let t = budget("delta-iv-heavy");
+    q.push(format!("(margin {} m/s with the published payload)", b(&t, "margin = available - required", 0)));
+    super::assert_quoted(DOC, &q);
+}
+
+/// The summary table: the orbit and the mass in orbit (Saturn V), the orbit
+/// and the propellant left (Atlas V, Delta II, Delta IV Heavy, Ariane 5,
+/// Falcon 9, Soyuz).
+#[test]
+fn vehicle_summary_table_quotes_the_binary() {
+    let mut quotes = Vec::new();
+    let s = Flight::of("saturn-v");
+    let (o, m) = (s.orbit(1), grouped(s.n("/end_mass_kg"), 0));
+    quotes.push(format!("| reaches {o}; {m} kg in orbit |"));
+    quotes.push(format!("{m} kg in a {o} orbit"));
+    let s = Flight::of("atlas-v-401");
+    let (o, left) = (s.orbit(1), s.left(1, 1));
+    quotes.push(format!("| reaches {o} with it, {left} kg of propellant left |"));
+    quotes.push(format!("| orbit {o}, {left} kg left |"));
+    let s = Flight::of("delta-ii-7920");
+    let (o, left) = (s.orbit(1), s.left(3, 1));
+    quotes.push(format!("| reaches {o}, i 28.70°, with it, {left} kg of propellant left;"));
+    quotes.push(format!("| orbit {o}, i 28.70°, {left} kg left;"));
+    let s = Flight::of("delta-iv-heavy");
+    let (o, left) = (s.orbit(1), s.left(2, 1));
+    quotes.push(format!("| reaches {o}, i 28.53°, with it, {left} kg left;"));
+    quotes.push(format!("orbit {o}, i 28.53°, with the published 28,790 kg"));
+    quotes.push(format!("and {left} kg of DCSS propellant left"));
+    let s = Flight::of("ariane5-eca");
+    let (o, left) = (s.orbit(1), s.left(2, 1));
+    quotes.push(format!("| orbit {o}, i 6.00°, {left} kg left (the optimiser's table"));
+    quotes.push(format!("| reaches {o}, i 6.00°, with it, {left} kg left (the optimiser's table);"));
+    for file in ["falcon9", "soyuz-2.1b"] {
+        quotes.push(Flight::of(file).orbit(1));
+    }
+    super::assert_quoted(DOC, &quotes);
+}
