@@ -107,7 +107,8 @@ fn benchmarks_tune_flights_are_the_binarys() {
     let dir = tempfile::tempdir().unwrap();
     let slim = super::slim_zmap(&dir);
     let q = vec![format!(
-        "2.34 ms, {} flights (exponential); 11.2 ms, {} flights (gravity turn); 4.03 ms, {} flights (slim Z-MAP",
+        "2.34 ms, {} flights (exponential); 11.2 ms, 246 flights (gravity turn; `ascent tune --guidance \
+         gravity-turn` flies {} today); 4.03 ms, {} flights (slim Z-MAP",
         flights(&[]),
         flights(&["--guidance", "gravity-turn"]),
         flights(&[&slim, "--body", "kerbin", "--drag"])

@@ -222,8 +222,142 @@ fn vehicle_summary_table_quotes_the_binary() {
     let (o, left) = (s.orbit(1), s.left(2, 1));
     quotes.push(format!("| orbit {o}, i 6.00°, {left} kg left (the optimiser's table"));
     quotes.push(format!("| reaches {o}, i 6.00°, with it, {left} kg left (the optimiser's table);"));
-    for file in ["falcon9", "soyuz-2.1b"] {
-        quotes.push(Flight::of(file).orbit(1));
-    }
+    quotes.push(format!("| reaches {} with 22.8 t;", Flight::of("falcon9").orbit(1)));
+    quotes.push(format!("| reaches a {}, 51.6° orbit with it;", Flight::of("soyuz-2.1b").orbit(1)));
+    let s = Flight::of("falcon9");
+    quotes.push(format!("| orbit {} with 22.8 t ({} kg usable propellant left)", s.orbit(1), s.left(1, 0)));
+    let s = Flight::of("soyuz-2.1b");
+    quotes.push(format!("| orbit {}, i 51.6°, {} kg usable left;", s.orbit(1), s.left(2, 0)));
     super::assert_quoted(DOC, &quotes);
+}
+
+/// The README's table of library vehicles: the flight's orbit and
+/// propellant left, the budget's largest payload.
+#[test]
+fn readme_vehicle_table_quotes_the_binary() {
+    let lp = |file: &str| b(&budget(file), "largest payload for a zero margin", 1);
+    let mut q = Vec::new();
+    let f = Flight::of("falcon9");
+    q.push(format!("| orbit, {}, i {}, {} kg left (1 % residuals", f.orbit(2), f.incl(), f.left(1, 1)));
+    q.push(format!("docs/vehicles.md) | {} kg |", lp("falcon9")));
+    let f = Flight::of("saturn-v");
+    q.push(format!(
+        "| orbit, {}, i {:.1}°, {} kg in orbit (+4.9 %) with {:.1} t still in the S-IVB",
+        f.orbit(1),
+        f.n("/final_orbit/inclination_deg"),
+        grouped(f.n("/end_mass_kg"), 0),
+        f.n("/stages/2/propellant_left_kg") / 1000.0
+    ));
+    q.push(format!("| {} kg above the S-IVB |", lp("saturn-v")));
+    for (file, stage, d) in [
+        ("soyuz-2.1b", 2, 2),
+        ("atlas-v-401", 1, 1),
+        ("delta-ii-7920", 3, 1),
+        ("delta-iv-heavy", 2, 1),
+        ("ariane5-eca", 2, 1),
+    ] {
+        let f = Flight::of(file);
+        q.push(format!("| orbit, {}, i {}, {} kg left | {} kg |", f.orbit(d), f.incl(), f.left(stage, 1), lp(file)));
+    }
+    let f = Flight::of("falcon9-gto");
+    let coast = (f.event("restart", 0) - f.event("cut-off", 0)) / 60.0;
+    q.push(format!("a {coast:.1} min coast, the restart |"));
+    q.push(format!(
+        "| orbit, {}, i {}, ω {:.2}°, {} kg left | {} kg |",
+        f.orbit(1),
+        f.incl(),
+        f.n("/final_orbit/argument_of_periapsis_deg"),
+        f.left(1, 1),
+        lp("falcon9-gto")
+    ));
+    super::assert_quoted("README.md", &q);
+}
+
+/// `ascent payload vehicles/FILE.toml ARGS --json`: (payload, optimisations, flights).
+fn payload(file: &str, args: &[&str]) -> (f64, f64, f64) {
+    let path = format!("vehicles/{file}.toml");
+    let mut a = vec!["payload", path.as_str(), "--json"];
+    a.extend_from_slice(args);
+    let v = json(&a);
+    (n0(&v, "/payload_kg"), n0(&v, "/tunes"), n0(&v, "/flights_flown"))
+}
+
+/// "+7.7" or "−3.2": `p` against `published`, in per cent, one decimal.
+fn pct(p: f64, published: f64) -> String {
+    let x = (p / published - 1.0) * 100.0;
+    if x < 0.0 {
+        format!("−{:.1}", -x)
+    } else {
+        format!("+{x:.1}")
+    }
+}
+
+/// The payloads by flight: the README's table of the library and
+/// docs/vehicles.md's sections and tables (a `payload` run each: heavy).
+#[test]
+#[ignore = "heavy: run by .ci/run"]
+fn vehicle_payloads_quote_the_binary() {
+    let kg = |x: f64| grouped(x, 1);
+    let tune = ["--ascent", "tune"];
+    let (mut readme, mut doc) = (Vec::new(), Vec::new());
+    for (file, published) in [("falcon9", 22800.0), ("soyuz-2.1b", 8180.0), ("atlas-v-401", 9797.0)] {
+        let (p, t, fl) = payload(file, &[]);
+        let (pt, ..) = payload(file, &tune);
+        readme.push(format!("| {} kg ({} %", kg(p), pct(p, published)));
+        readme.push(format!("| {} kg | {t} / {} /", kg(pt), grouped(fl, 0)));
+        match file {
+            "falcon9" => {
+                doc.push(format!("{} kg now ({} %;", kg(p), pct(p, 22800.0)));
+                doc.push(format!("`ascent payload` {} kg ({} %;", grouped(p, 0), pct(p, 22800.0)));
+                doc.push(format!("`ascent payload` {} kg ({} %) |", grouped(p, 0), pct(p, 22800.0)));
+                doc.push(format!("({} kg against 22,800 kg", kg(pt)));
+                doc.push(format!("already {} % over its published figure", pct(pt, 22800.0)));
+                doc.push(format!("the LEO file's {} % and", pct(pt, 22800.0)));
+                doc.push(format!("(2,068 kg, at the table's 24,867.9 kg; {} % today)", pct(p, 22800.0)));
+            }
+            "soyuz-2.1b" => {
+                doc.push(format!("{} kg now ({} %;", kg(p), pct(p, 8180.0)));
+                doc.push(format!("`ascent payload` {} kg ({} %", grouped(p, 0), pct(p, 8180.0)));
+                doc.push(format!("\"8.25 tonnes\" maximum, {} %.", pct(p, 8250.0)));
+                doc.push(format!("(494 kg, at the table's 8,674.0 kg; {} % today)", pct(p, 8180.0)));
+            }
+            _ => doc.push(format!("{} kg now; the optimal ascent's {} kg", kg(pt), kg(p))),
+        }
+    }
+    let (p, t, fl) = payload("saturn-v", &[]);
+    let (pt, ..) = payload("saturn-v", &tune);
+    readme.push(format!(
+        "| {} kg above the S-IVB; in orbit with its 15,200 kg dry: {} kg ({} %) | {} kg | {t} / {} /",
+        kg(p),
+        kg(p + 15200.0),
+        pct(p + 15200.0, 141136.0),
+        kg(pt),
+        grouped(fl, 0)
+    ));
+    let (pt, _, fl) = payload("falcon9-gto", &tune);
+    readme.push(format!("| {} kg ({} %: flown at 28.5°", kg(pt), pct(pt, 8300.0)));
+    readme.push(format!("| — / {} / ", grouped(fl, 0)));
+    doc.push(format!("{} kg, {} % over the published 8,300 kg", kg(pt), pct(pt, 8300.0)));
+    doc.push(format!("`ascent payload --ascent tune` {} kg ({} %", kg(pt), pct(pt, 8300.0)));
+    let (p, t, fl) = payload("delta-iv-heavy", &[]);
+    readme.push(format!("| {} kg ({} %: reserves", kg(p), pct(p, 28790.0)));
+    readme.push(format!("| not measured | {t} / {} /", grouped(fl, 0)));
+    doc.push(format!("`ascent payload` {} kg ({} %, below)", kg(p), pct(p, 28790.0)));
+    doc.push(format!("(`ascent payload`): {} kg, **{} %** on the published", kg(p), pct(p, 28790.0)));
+    super::assert_quoted("README.md", &readme);
+    super::assert_quoted(DOC, &doc);
+}
+
+/// The two slowest payloads (Delta II, Ariane 5: about a minute of CPU together).
+#[test]
+#[ignore = "heavy: run by .ci/run"]
+fn slow_vehicle_payloads_quote_the_binary() {
+    let kg = |x: f64| grouped(x, 1);
+    let mut doc = Vec::new();
+    let (p, ..) = payload("delta-ii-7920", &[]);
+    doc.push(format!("{} kg with the optimal ascent, **{} %** on the published 5,089 kg", kg(p), pct(p, 5089.0)));
+    doc.push(format!("`ascent payload` {} kg ({} %)", grouped(p, 0), pct(p, 5089.0)));
+    let (p, ..) = payload("ariane5-eca", &[]);
+    doc.push(format!("`ascent payload` on this file answers {} kg", kg(p)));
+    super::assert_quoted(DOC, &doc);
 }
