@@ -1,22 +1,27 @@
 //! The documents' figures against what the binary prints (issue 21, part 4).
 //!
-//! - Every ```text block of README.md that starts with a `$ ascent …` line is
-//!   run, and each of its lines must appear in the command's output, in order
-//!   (a `...` line stands for lines left out). A line that states a work
-//!   estimate ("estimated … CPU time") is a timing: only what comes before
-//!   "estimated" is compared.
-//! - The figures quoted in prose next to those blocks (the tune's τ and Δv,
-//!   the budget's comparison, the payload tables, the Speed section's
-//!   counts, docs/vehicles.md's summary table) are rebuilt from the binary's
-//!   output, formatted as the document writes them, and must be found in the
-//!   document (whitespace and line breaks aside).
-//! - BENCHMARKS.md's table of evaluations per tolerance is rebuilt from
-//!   `simulate --json`.
+//! - Every ```text block of README.md, BENCHMARKS.md, VALIDATION.md and
+//!   docs/*.md that starts with a `$ ascent …` line is run, and each of its
+//!   lines must appear in the command's output, in order (a `...` line stands
+//!   for lines left out). A line that states a work estimate ("estimated …
+//!   CPU time") is a timing: only what comes before "estimated" is compared.
+//! - The figures quoted in prose and tables (the tour's counts, the tune's τ
+//!   and Δv, the payload tables, the vehicle library's flights, budgets and
+//!   payloads in README.md and docs/vehicles.md, BENCHMARKS.md's evaluation
+//!   counts and tolerance table, VALIDATION.md's drop zones) are rebuilt from
+//!   the binary's output, formatted as the document writes them, and must be
+//!   found in the document (whitespace and line breaks aside): this file and
+//!   `docs_figures/` (benchmarks.rs, validation.rs, vehicles.rs).
+//! - Heavy checks (blocks and quotes that run `payload`, `tune`, `optimize`
+//!   or `sweep`) are `#[ignore]`d, so that `cargo test` stays short (issue 21
+//!   item 6); `.ci/run` runs them: `cargo test --workspace --locked --test
+//!   cli docs_figures -- --ignored`.
 //! - Timings (µs, ms, seconds of wall time) cannot be checked: the README's
 //!   Speed section must point to BENCHMARKS.md for them, and the README's
 //!   wall-time table must name the processor, the command and the date.
 //!
-//! A number that changes fails here until the document is updated.
+//! A number that changes fails here (or in `.ci/run`) until the document is
+//! updated.
 
 use crate::{ascent, repo};
 use serde_json::Value;

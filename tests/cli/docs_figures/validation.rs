@@ -23,7 +23,7 @@ fn validation_drop_zones_quote_the_binary() {
         d(1, "range_m") / 1000.0,
         d(1, "speed_m_s"),
     );
-    assert_quoted("VALIDATION.md", &[quote.clone()]);
+    assert_quoted("VALIDATION.md", std::slice::from_ref(&quote));
     // tools/validation.py writes the section: the same words there.
     let script = super::squash(&super::read("tools/validation.py"));
     assert!(script.contains(&super::squash(&quote)), "tools/validation.py's DROP_ZONES does not say {quote:?}");

@@ -59,6 +59,66 @@ impl Flight {
     }
 }
 
+impl Flight {
+    /// (time, altitude in km) of the `nth` event called `name`.
+    fn at(&self, name: &str, nth: usize) -> (f64, f64) {
+        let events = self.0["events"].as_array().expect("events");
+        let e = events.iter().filter(|e| e["name"] == name).nth(nth).unwrap_or_else(|| panic!("no event {name}"));
+        (e["t_s"].as_f64().unwrap(), e["altitude_m"].as_f64().unwrap() / 1000.0)
+    }
+    /// "T s at H km" of an event, with `dt` and `dh` decimals.
+    fn when(&self, name: &str, nth: usize, dt: usize, dh: usize) -> String {
+        let (t, h) = self.at(name, nth);
+        format!("{t:.dt$} s at {h:.dh$} km")
+    }
+}
+
+/// The events tables' "flown at (time, altitude)" column.
+#[test]
+fn vehicle_event_tables_quote_the_binary() {
+    let mut q = Vec::new();
+    let f = Flight::of("falcon9");
+    q.push(format!(
+        "| {}; {} (max Q {:.1} kPa at {:.1} s, inside) |",
+        f.when("throttle-step", 0, 1, 2),
+        f.when("throttle-step", 1, 1, 2),
+        f.n("/max_q/q_pa") / 1000.0,
+        f.n("/max_q/t_s")
+    ));
+    q.push(format!("| {} (the bucket's", f.when("burnout", 0, 1, 1)));
+    let ((t0, h0), (t1, h1)) = (f.at("burnout", 0), f.at("ignition", 1));
+    q.push(format!("| {t0:.1} → {t1:.1} s, {h0:.1} → {h1:.1} km |"));
+    q.push(format!("| {} |", f.when("jettison", 0, 1, 1)));
+    let f = Flight::of("saturn-v");
+    q.push(format!("| {} |", f.when("engine-cutoff", 0, 1, 1)));
+    q.push(format!("| {} |", f.when("burnout", 0, 1, 1)));
+    q.push(format!("| {} |", f.when("jettison", 0, 1, 1)));
+    let (t, _) = f.at("ignition", 1);
+    q.push(format!("| {} ({:.1} s after S-II ignition", f.when("jettison", 1, 1, 1), f.at("jettison", 1).0 - t));
+    q.push(format!("| {} |", f.when("engine-cutoff", 1, 1, 1)));
+    q.push(format!("| {} |", f.when("burnout", 1, 1, 1)));
+    let f = Flight::of("soyuz-2.1b");
+    q.push(format!("| {} |", f.when("burnout", 0, 1, 1)));
+    q.push(format!("| {} |", f.when("jettison", 0, 1, 1)));
+    q.push(format!("| {} |", f.when("burnout", 1, 1, 1)));
+    q.push(format!("| {} |", f.when("jettison", 1, 1, 1)));
+    let f = Flight::of("atlas-v-401");
+    q.push(format!("| {} |", f.when("throttle-step", 0, 2, 1)));
+    q.push(format!("| {} (the full-flow", f.when("burnout", 0, 2, 1)));
+    let ((t0, h0), (t1, h1)) = (f.at("burnout", 0), f.at("ignition", 1));
+    q.push(format!("| {t0:.2} → {t1:.2} s, {h0:.1} → {h1:.1} km |"));
+    q.push(format!("| {} |", f.when("jettison", 0, 1, 1)));
+    let (t, h) = f.at("apex", 0);
+    q.push(format!(
+        "today the booster burns out at {:.1} km, the closed loop takes the Centaur up to an apex of {h:.1} km at \
+         {t:.0} s and down to its cut-off at {} km at {} s",
+        f.at("burnout", 0).1,
+        f.km("/cutoff/altitude_m", 1),
+        grouped(f.n("/cutoff/t_s"), 1)
+    ));
+    super::assert_quoted(DOC, &q);
+}
+
 /// `budget` text's figure after `label`, formatted with `d` decimals.
 fn b(text: &str, label: &str, d: usize) -> String {
     grouped(after(text, label), d)
@@ -357,7 +417,11 @@ fn slow_vehicle_payloads_quote_the_binary() {
     let (p, ..) = payload("delta-ii-7920", &[]);
     doc.push(format!("{} kg with the optimal ascent, **{} %** on the published 5,089 kg", kg(p), pct(p, 5089.0)));
     doc.push(format!("`ascent payload` {} kg ({} %)", grouped(p, 0), pct(p, 5089.0)));
-    let (p, ..) = payload("ariane5-eca", &[]);
-    doc.push(format!("`ascent payload` on this file answers {} kg", kg(p)));
+    let v = json(&["payload", "vehicles/ariane5-eca.toml", "--json"]);
+    doc.push(format!(
+        "`ascent payload` on this file answers {} kg, with {} kg of propellant left, and says it is not the largest",
+        kg(n0(&v, "/payload_kg")),
+        kg(n0(&v, "/margin/propellant_left_kg"))
+    ));
     super::assert_quoted(DOC, &doc);
 }
