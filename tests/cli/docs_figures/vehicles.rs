@@ -384,6 +384,18 @@ fn vehicle_payloads_quote_the_binary() {
             _ => doc.push(format!("{} kg now; the optimal ascent's {} kg", kg(pt), kg(p))),
         }
     }
+    super::assert_quoted("README.md", &readme);
+    super::assert_quoted(DOC, &doc);
+}
+
+/// The same for the Saturn V, the Falcon 9 to GTO and the Delta IV Heavy
+/// (a test of its own, so that the two halves run side by side).
+#[test]
+#[ignore = "heavy: run by .ci/run"]
+fn more_vehicle_payloads_quote_the_binary() {
+    let kg = |x: f64| grouped(x, 1);
+    let tune = ["--ascent", "tune"];
+    let (mut readme, mut doc) = (Vec::new(), Vec::new());
     let (p, t, fl) = payload("saturn-v", &[]);
     let (pt, ..) = payload("saturn-v", &tune);
     readme.push(format!(
