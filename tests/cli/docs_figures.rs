@@ -273,6 +273,27 @@ fn readme_tour_prose_quotes_the_binary() {
     assert_quoted("README.md", &quotes);
 }
 
+/// The figures in the comments of the README's command lists.
+#[test]
+fn readme_command_comments_quote_the_binary() {
+    let seed = run(&["simulate"]);
+    let closed = run(&["simulate", "--upper", "closed-loop"]);
+    let dry = run(&["simulate", "--upper", "closed-loop", "--target-apoapsis", "250km", "--target-periapsis", "80km"]);
+    let kerbin = run(&["budget", "--body", "kerbin", "--target-altitude", "80km"]);
+    let quotes = vec![
+        format!(
+            "# {} x {} km instead of the seed's {} x {} km",
+            f(after(&closed, "final orbit: apoapsis"), 2),
+            f(after(&closed, "km, periapsis"), 2),
+            f(after(&seed, "final orbit: apoapsis"), 0),
+            f(after(&seed, "km, periapsis"), 0)
+        ),
+        format!("# runs dry: short by about {} m/s", f(after(&dry, "short by about"), 0)),
+        format!("# rotation saves {} m/s", f(-after(&kerbin, "(S2-4.20)"), 0)),
+    ];
+    assert_quoted("README.md", &quotes);
+}
+
 /// The README's prose around `tune` (heavy).
 #[test]
 #[ignore = "heavy: run by .ci/run"]

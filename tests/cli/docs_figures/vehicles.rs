@@ -192,6 +192,16 @@ fn vehicle_flight_paragraphs_quote_the_binary() {
     q.push(f.losses(0));
     let f = Flight::of("delta-iv-heavy");
     q.push(format!("{} kg of DCSS propellant left. {}.", f.left(2, 1), f.max_q()));
+    // The file's cutoff_s counts from lift-off (README, "upper").
+    let f = Flight::of("ariane5-eca");
+    let (t, h) = f.at("cut-off", 0);
+    let events = f.0["events"].as_array().unwrap();
+    let speed = events.iter().find(|e| e["name"] == "cut-off").unwrap()["speed_m_s"].as_f64().unwrap();
+    q.push(format!(
+        "its timed cut-off at {} s, at {h:.1} km and {} m/s",
+        grouped(t - f.event("lift-off", 0), 1),
+        grouped(speed, 1)
+    ));
     super::assert_quoted(DOC, &q);
 }
 
