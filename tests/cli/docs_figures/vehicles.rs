@@ -207,6 +207,11 @@ fn vehicle_flight_paragraphs_quote_the_binary() {
 
 #[test]
 fn vehicle_budget_paragraphs_quote_the_binary() {
+    // "| T s full flow (T / published) |"
+    let ratio = |t: &str, stage: &str, published: f64, words: &str| {
+        let x = full_flow(t, stage);
+        format!("| {x:.1} s{words} ({:.3}) |", x / published)
+    };
     let mut q = Vec::new();
     let t = budget("falcon9");
     q.push(format!(
@@ -446,4 +451,42 @@ fn slow_vehicle_payloads_quote_the_binary() {
         kg(n0(&v, "/margin/propellant_left_kg"))
     ));
     super::assert_quoted(DOC, &doc);
+}
+
+/// Full-flow burn time of `stage` by the budget's walk: the sum of its
+/// phases' burns (a phase is split where something is jettisoned).
+fn full_flow(text: &str, stage: &str) -> f64 {
+    text.lines()
+        .skip_while(|l| !l.trim_start().starts_with("phase "))
+        .take_while(|l| !l.trim_start().starts_with("total "))
+        .filter_map(|l| {
+            let rest = l.trim_start().strip_prefix(stage)?;
+            let cells: Vec<&str> = rest.split_whitespace().collect();
+            (cells.len() == 9).then(|| cells[1].parse::<f64>().unwrap())
+        })
+        .sum()
+}
+
+/// The mass models' full-flow burn times (the budget's walk).
+#[test]
+fn vehicle_model_burn_times_quote_the_binary() {
+    // "| T s full flow (T / published) |"
+    let ratio = |t: &str, stage: &str, published: f64, words: &str| {
+        let x = full_flow(t, stage);
+        format!("| {x:.1} s{words} ({:.3}) |", x / published)
+    };
+    let mut q = Vec::new();
+    let t = budget("falcon9");
+    q.push(ratio(&t, "first stage", 162.0, " full flow"));
+    q.push(format!("full flow {:.1} s; 162 s published", full_flow(&t, "first stage")));
+    q.push(ratio(&t, "second stage", 397.0, " full flow"));
+    let t = budget("saturn-v");
+    q.push(ratio(&t, "S-IC", 168.0, " full flow"));
+    q.push(ratio(&t, "S-IVB", 165.0 + 335.0, ""));
+    let t = budget("soyuz-2.1b");
+    q.push(ratio(&t, "boosters + core", 117.7, " full flow"));
+    let t = budget("atlas-v-401");
+    q.push(ratio(&t, "booster", 253.0, " full flow"));
+    q.push(format!("(the full-flow {:.2} s + 11.3 × 0.53 s)", full_flow(&t, "booster")));
+    super::assert_quoted(DOC, &q);
 }
