@@ -207,11 +207,6 @@ fn vehicle_flight_paragraphs_quote_the_binary() {
 
 #[test]
 fn vehicle_budget_paragraphs_quote_the_binary() {
-    // "| T s full flow (T / published) |"
-    let ratio = |t: &str, stage: &str, published: f64, words: &str| {
-        let x = full_flow(t, stage);
-        format!("| {x:.1} s{words} ({:.3}) |", x / published)
-    };
     let mut q = Vec::new();
     let t = budget("falcon9");
     q.push(format!(
