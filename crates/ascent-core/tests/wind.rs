@@ -93,7 +93,15 @@ fn a_profile_is_flown_across_its_points_without_failing_steps_and_a_zero_scale_i
     // the step that reaches it to end just past it, each a rejected step).
     assert!(w <= c + 3 * 40, "rejected steps: windy {w}, calm {c}");
     mission.wind.scale = 0.0;
-    let still = simulate(&f.vehicle, &mission, &Options::default()).unwrap();
+    // Compared at rtol 1e-11: max-Q falls on the tropopause (11,019 m, a
+    // kink of US76), so its q is the speed there, whose global error at
+    // rtol 1e-9 is ~1e-6 relative (q 32,768.25 against 32,768.30 at 1e-12),
+    // and two flights stepped differently (the still wind's points are
+    // events) differ by that much: 1.7e-6 once the pitch table's points
+    // were stepped onto, 8e-8 before, by luck.
+    let tight = Options { rtol: 1e-11, ..Options::default() };
+    let still = simulate(&f.vehicle, &mission, &tight).unwrap();
+    let calm = simulate(&f.vehicle, &f.mission, &tight).unwrap();
     let (a, b) = (still.max_q.unwrap(), calm.max_q.unwrap());
-    assert!((a.q_pa - b.q_pa).abs() < 1e-6 * b.q_pa);
+    assert!((a.q_pa - b.q_pa).abs() < 1e-7 * b.q_pa, "{a:?} against {b:?}");
 }

@@ -179,9 +179,12 @@ pub(super) fn solve_embedded<T: Tableau<N>, const N: usize, P: System<N>>(
             return Err(IntegrateError::StepSizeUnderflow { t_s: t });
         }
         // A known kink ahead within the step: end the step on it (a kink
-        // within a few ulps is stepped over; it cannot be stepped to).
+        // within a few ulps is stepped over; it cannot be stepped to). The
+        // step is only ever shortened: stretched to a kink just beyond it,
+        // a step redone to end just past an event's kink would reach
+        // across that kink again.
         let kink = p.next_kink_after(t);
-        let on_kink = kink < t + h * 1.0001 && kink < t_end && kink - t > 64.0 * f64::EPSILON * t.abs().max(1.0);
+        let on_kink = kink <= t + h && kink < t_end && kink - t > 64.0 * f64::EPSILON * t.abs().max(1.0);
         if on_kink {
             h = kink - t;
         }
