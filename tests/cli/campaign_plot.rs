@@ -24,6 +24,15 @@ mod on {
             .collect()
     }
 
+    /// Every campaign page's panel titles.
+    const PANELS: [&str; 5] = [
+        "Final orbit of each flight",
+        "Propellant margin (propellant_left_kg)",
+        "Final inclination",
+        "Final apoapsis",
+        "Final periapsis",
+    ];
+
     fn has(t: &[String], s: &str) -> bool {
         t.iter().any(|x| x == s)
     }
@@ -71,12 +80,7 @@ mod on {
         // circularisation fix), the others reach orbit: both outcomes on the page.
         let (csv, svg) = run(dir.path(), "s", "sweep", &["--vary", "mission.guidance.tau_s=20:200:5"]);
         let t = texts(&svg);
-        for want in [
-            "Final orbit of each flight",
-            "Propellant margin (propellant_left_kg)",
-            "Final inclination",
-            "Final apoapsis",
-            "Final periapsis",
+        for want in PANELS.iter().copied().chain([
             // The key as typed in the panel's title, in words and unit on its axis.
             "Propellant margin against mission.guidance.tau_s",
             "guidance tau (s) [mission.guidance.tau_s]",
@@ -90,7 +94,7 @@ mod on {
             // below the surface): counted in the scatter's note, not drawn.
             "1 outside the range",
             "target",
-        ] {
+        ]) {
             assert!(has(&t, want), "{want:?} missing from {t:?}");
         }
         assert!(t.iter().any(|x| x.starts_with("ascent sweep: Z-MAP") && x.contains("over mission.guidance.tau_s")));
@@ -141,12 +145,7 @@ mod on {
         assert_eq!(csv1, csv2);
         assert!(svg1 == svg2 && svg2 == again, "the same campaign draws the same bytes");
         let t = texts(&svg1);
-        for want in [
-            "Final orbit of each flight",
-            "Propellant margin (propellant_left_kg)",
-            "Final inclination",
-            "Final apoapsis",
-            "Final periapsis",
+        for want in PANELS.iter().copied().chain([
             "Outcomes",
             "flights",
             "target",
@@ -161,7 +160,7 @@ mod on {
             "payload.mass_kg: normal, σ 10 kg",
             "aero.drag_coefficient: normal, σ 5 % of the nominal",
             "mission.guidance.tau_s: uniform, -3 s to 3 s",
-        ] {
+        ]) {
             assert!(has(&t, want), "{want:?} missing from {t:?}");
         }
         assert!(!t.iter().any(|x| x.starts_with("Dispersions") && !x.contains("6 fields")));

@@ -78,17 +78,9 @@ pub(super) fn histogram(area: &DrawingArea<SVGBackend, Shift>, spec: &Spec, h: &
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::texts;
     use super::super::{CampaignPlot, CampaignPoint, CampaignSetup, FIRST_PASS};
     use ascent_core::Outcome;
-
-    fn texts(svg: &str) -> Vec<String> {
-        let doc = roxmltree::Document::parse(svg).unwrap();
-        doc.descendants()
-            .filter(|n| n.has_tag_name("text"))
-            .filter_map(|n| n.text())
-            .map(|t| t.trim().to_string())
-            .collect()
-    }
 
     fn flight(i: u64, inclination_deg: f64, apoapsis_m: f64) -> CampaignPoint<'static> {
         CampaignPoint {

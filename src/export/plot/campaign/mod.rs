@@ -560,7 +560,8 @@ mod tests {
         }
     }
 
-    fn texts(svg: &str) -> Vec<String> {
+    /// The page's text elements, trimmed (the panels' tests read them).
+    pub(super) fn texts(svg: &str) -> Vec<String> {
         let doc = roxmltree::Document::parse(svg).unwrap();
         doc.descendants()
             .filter(|n| n.has_tag_name("text"))
