@@ -144,7 +144,7 @@ fn hermite_indexed(keys: &[Key], starts: &[u8; BUCKETS], x: f64) -> (f64, f64) {
     if x <= first.0 {
         return (first.1, 0.0);
     }
-    if x >= last.0 || !(x < TOP_M) {
+    if x >= last.0 || x.is_nan() {
         return hermite(keys, x);
     }
     let mut i = starts[((x / BUCKET_M) as usize).min(BUCKETS - 1)] as usize;
