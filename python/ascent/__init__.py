@@ -246,13 +246,15 @@ def optimize(
     vertical_rise_s: float = 5.0,
     knots: int = 12,
     knots_last: int = 8,
-    max_iterations: int = 60,
+    max_iterations: int = 100,
     **solver: Any,
 ) -> Tuple[Vehicle, Flight]:
     """The optimal ascent to the target (``ascent optimize``): the optimal
     vehicle (its mission the optimum's pitch table by time and its timed
     cut-off) and the optimum's flight (``flight.optimization``: the final
-    mass, the SQP's end, iterations and flights, ``reached``)."""
+    mass, the SQP's end, iterations and flights, ``reached``). The defaults
+    are the command's (``--max-iterations 100``): the same call gives the
+    same optimum."""
     optimal, doc, columns = _ascent.optimize(
         _vehicle(vehicle), _solver(**solver), float(vertical_rise_s), int(knots), int(knots_last), int(max_iterations)
     )
