@@ -252,7 +252,8 @@ def optimize(
     """The optimal ascent to the target (``ascent optimize``): the optimal
     vehicle (its mission the optimum's pitch table by time and its timed
     cut-off) and the optimum's flight (``flight.optimization``: the final
-    mass, the SQP's end, iterations and flights, ``reached``). The defaults
+    mass, the SQP's end, iterations and flights, ``reached``, and for a
+    target not reached its ``shortfall``). The defaults
     are the command's (``--max-iterations 100``): the same call gives the
     same optimum."""
     optimal, doc, columns = _ascent.optimize(

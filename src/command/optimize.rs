@@ -73,10 +73,13 @@ pub fn run(r: &Optimizing) -> Result<()> {
     }
     // The result is printed (its document says `reached: false`): the
     // message goes to stderr, never a second document on stdout.
-    let why = if verdict.reached {
+    let mut why = if verdict.reached {
         "the optimiser ended with the constraints unmet (the path's)".to_string()
     } else {
         format!("the optimiser ended with the constraints unmet: {}", verdict.missed())
     };
+    if let Some(sh) = o.shortfall.filter(|sh| sh.dv_m_s > 0.0) {
+        why = format!("{why}; {}", crate::export::tuning::short_by(&sh, "optimum"));
+    }
     f.judge.not_reached(format!("target not reached: {why}"), "optimize", 1)
 }

@@ -12,6 +12,7 @@ fn end_words(e: SqpEnd) -> &'static str {
         SqpEnd::MaxIterations => "iteration limit reached",
         SqpEnd::LineSearch => "no further decrease along the search direction",
         SqpEnd::Subproblem => "the QP subproblem had no solution",
+        SqpEnd::Infeasible => "the constraints are out of reach: the violation stopped falling",
     }
 }
 
@@ -68,7 +69,13 @@ pub fn text(o: &Optimum) -> String {
             }
         }
     }
-    let _ = writeln!(t, "  {}", if o.reached { "target reached" } else { "target not reached" });
+    match o.shortfall.filter(|sh| sh.dv_m_s > 0.0) {
+        _ if o.reached => t.push_str("  target reached\n"),
+        Some(sh) => {
+            let _ = writeln!(t, "  target not reached: {}", super::tuning::short_by(&sh, "optimum"));
+        }
+        None => t.push_str("  target not reached\n"),
+    }
     t
 }
 

@@ -2,7 +2,7 @@
 //! miss distances, and the answer — reached, or short by how much Δv and
 //! payload.
 
-use ascent_core::{tune::ShortfallBasis, tune::Tuning, PathConstraint, PathStatus};
+use ascent_core::{tune::Shortfall, tune::ShortfallBasis, tune::Tuning, PathConstraint, PathStatus};
 use std::fmt::Write;
 
 /// A number to `digits` significant digits, without trailing zeros.
@@ -21,6 +21,20 @@ fn sig(x: f64, digits: usize) -> String {
     } else {
         t
     }
+}
+
+/// "short by … m/s of Δv (about … kg of payload), from the `flight`'s
+/// final orbit": a shortfall in words (`tune`'s and `optimize`'s).
+pub fn short_by(sh: &Shortfall, flight: &str) -> String {
+    let from = match sh.basis {
+        ShortfallBasis::FinalOrbit => format!("from the {flight}'s final orbit"),
+        ShortfallBasis::EndState => format!("estimated from the {flight}'s end state"),
+    };
+    let payload = match sh.payload_kg {
+        Some(p) => format!("about {} kg of payload", sig(p, 4)),
+        None => "more than the whole payload".into(),
+    };
+    format!("short by {} m/s of Δv ({payload}), {from}", sig(sh.dv_m_s, 4))
 }
 
 /// A signed distance in m, `+93.8 m`.
@@ -65,12 +79,14 @@ fn path_line(s: &mut String, t: &Tuning) {
 
 /// The tuning section, appended after the flight's summary.
 pub fn text(t: &Tuning) -> String {
+    titled(t, "Tuning of the atmospheric phase", "refinement iterations")
+}
+
+/// [`text`] under another heading: a payload probe's optimisation is no
+/// tune of the atmospheric phase.
+pub fn titled(t: &Tuning, heading: &str, iterations: &str) -> String {
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "\nTuning of the atmospheric phase: {} flights flown, {} refinement iterations",
-        t.flights_flown, t.iterations
-    );
+    let _ = writeln!(s, "\n{heading}: {} flights flown, {} {iterations}", t.flights_flown, t.iterations);
     for p in &t.parameters {
         let _ = writeln!(
             s,
@@ -114,17 +130,8 @@ pub fn text(t: &Tuning) -> String {
             let _ = writeln!(s, "  target reached, {} kg of propellant left", sig(t.propellant_left_kg, 6));
         }
         Some(sh) => {
-            let from = match sh.basis {
-                ShortfallBasis::FinalOrbit => "from the best flight's final orbit",
-                ShortfallBasis::EndState => "estimated from the best flight's end state",
-            };
             if sh.dv_m_s > 0.0 {
-                let payload = match sh.payload_kg {
-                    Some(p) => format!("about {} kg of payload", sig(p, 4)),
-                    None => "more than the whole payload".into(),
-                };
-                let _ =
-                    writeln!(s, "  target unreachable: short by {} m/s of Δv ({payload}), {from}", sig(sh.dv_m_s, 4));
+                let _ = writeln!(s, "  target unreachable: {}", short_by(sh, "best flight"));
             } else if t.bounds.met {
                 let _ = writeln!(
                     s,

@@ -148,6 +148,15 @@ fn python_optimize_defaults_are_the_cores() {
     assert_eq!(value("max_iterations"), core.sqp.max_iterations as f64);
 }
 
+/// `ascent optimize ARGS --payload PAYLOAD --json` in the repository: its
+/// output and its one JSON document.
+fn optimize_in_repo(args: &[&str], payload: &str) -> (std::process::Output, Value) {
+    let out = ascent().current_dir(repo("")).arg("optimize").args(args).args(["--payload", payload, "--json"]).output();
+    let out = out.unwrap();
+    let o = serde_json::from_slice(&out.stdout).expect("one document");
+    (out, o)
+}
+
 /// A flight that comes down keeps its propellant, and counted as mass it
 /// looked better than any orbit: from its own guess (the tuned closed loop,
 /// 11.6 t in orbit) the SQP walked the Ariane 5 to a 400 km equatorial
@@ -156,15 +165,54 @@ fn python_optimize_defaults_are_the_cores() {
 /// in orbit in the plane (within 1.4 km of the periapsis at 100 iterations).
 #[test]
 fn the_optimiser_does_not_trade_the_orbit_for_a_crash_with_full_tanks() {
-    let out = ascent()
-        .current_dir(repo(""))
-        .args(["optimize", "vehicles/ariane5-eca.toml", "--target-altitude", "400km", "--inclination", "0"])
-        .args(["--payload", "4701kg", "--json"])
-        .output()
-        .unwrap();
-    let o: Value = serde_json::from_slice(&out.stdout).expect("one document");
+    let (out, o) =
+        optimize_in_repo(&["vehicles/ariane5-eca.toml", "--target-altitude", "400km", "--inclination", "0"], "4701kg");
     assert_eq!(o["outcome"], "orbit", "{}", String::from_utf8_lossy(&out.stderr));
     assert!(o["end_mass_kg"].as_f64().unwrap() < 20_000.0, "{}", o["end_mass_kg"]);
     let i = o["final_orbit"]["inclination_deg"].as_f64().unwrap();
     assert!(i.abs() < 0.05, "the dogleg flown: i = {i}");
+}
+
+/// A plane out of reach is answered, not broken off (issue 18 items 7 and
+/// "converges or reports why not"). The Delta II from the Cape to an
+/// equatorial 400 km orbit with half its payload needs some 24° of plane
+/// change that its second stage cannot give: the SQP used to end at its
+/// 16th iteration with "the QP subproblem had no solution" (its penalty
+/// grown to 1e10, the interior point defeated). Now a subproblem that fails
+/// twice is solved rescaled, the iteration ends at the nearest point it finds ("the
+/// constraints are out of reach"), and the answer is the shortfall from
+/// that optimum's flight, in Δv and payload, never 0 m/s.
+#[test]
+fn an_out_of_reach_plane_ends_infeasible_with_its_shortfall() {
+    let (out, o) = optimize_in_repo(
+        &["vehicles/delta-ii-7920.toml", "--target-altitude", "400km", "--inclination", "0"],
+        "2544kg",
+    );
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    let opt = &o["optimization"];
+    assert_eq!(opt["end"], "infeasible", "{opt}");
+    assert_eq!(opt["reached"], false);
+    let short = &opt["shortfall"];
+    let dv = short["dv_m_s"].as_f64().expect("a shortfall in m/s");
+    // The plane change alone, 2·v·sin(Δi/2) at 7.67 km/s for the 24° left,
+    // is some 3.2 km/s; the propellant left is none.
+    assert!(dv > 2000.0 && dv < 4500.0, "{short}");
+    assert_eq!(short["reason"], "delta-v");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("short by") && stderr.contains("m/s of Δv"), "{stderr}");
+}
+
+/// A guess that falls is lifted before the SQP starts. The Delta IV
+/// Heavy's tuned closed loop to GTO holds its DCSS's altitude by pointing
+/// some 29° below the horizon; that pitch sampled at the knots and flown
+/// open-loop dived into the ground, the SQP's first point was an impact,
+/// and it ended there (its QP subproblem failed, 667 t "in orbit"). Lifted, the same
+/// start ends in orbit near the target.
+#[test]
+fn a_guess_that_falls_is_lifted_into_space() {
+    let gto = ["vehicles/delta-iv-heavy.toml", "--target-apoapsis", "35786km", "--target-periapsis", "250km"];
+    let (out, o) = optimize_in_repo(&gto, "5758kg");
+    assert_eq!(o["outcome"], "orbit", "{}", String::from_utf8_lossy(&out.stderr));
+    let m = o["end_mass_kg"].as_f64().unwrap();
+    assert!(m > 10_000.0 && m < 40_000.0, "{m}");
 }

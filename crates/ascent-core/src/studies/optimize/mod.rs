@@ -34,11 +34,12 @@ pub use path::PathLimits;
 pub use problem::{Ascent, Constraint, EvalError, MAX_YAW_RAD, MIN_PITCH_RAD, TIME_SCALE_S};
 pub use sqp::{minimise, Nlp, Point, SqpEnd, SqpResult, SqpSettings};
 
-use crate::flight::{self, EventName, Flight, FlightError};
+use crate::flight::{self, EventName, Flight, FlightError, Outcome as End};
 use crate::guidance::interpolate;
 use crate::mission::{ClosedLoop, Mission, Options, Upper};
-use crate::studies::tune::{self, TuneError, TuneOptions};
+use crate::studies::tune::{self, Shortfall, TuneError, TuneOptions};
 use crate::vehicle::Vehicle;
+use std::f64::consts::PI;
 use thiserror::Error;
 
 /// The largest miss of a targeted angle (inclination with a node, node,
@@ -186,6 +187,14 @@ pub struct Optimum {
     /// The SQP's last point meets every constraint within
     /// [`FEASIBLE_TOLERANCE`] (the orbit exactly, not within 1 km).
     pub exact: bool,
+    /// For a target not reached, how far short the optimum's flight is,
+    /// judged as `tune` judges its best flight: the impulsive Δv from its
+    /// final orbit (or end state) to the target's apsides and plane, less
+    /// what its propellant left gives, and the payload that Δv is worth
+    /// (issue 18 item 7: an unreachable target answered with the shortfall
+    /// from the optimum). `None` when reached, or when the miss is within
+    /// the tune's tolerances but not the optimiser's.
+    pub shortfall: Option<Shortfall>,
 }
 
 /// The optimisation's figures under the JSON documents' names (the
@@ -210,6 +219,8 @@ pub struct Figures {
     pub constraint_names: Vec<&'static str>,
     /// The target reached, the path constraints held.
     pub reached: bool,
+    /// How far short, for a target not reached ([`Optimum::shortfall`]).
+    pub shortfall: Option<Shortfall>,
 }
 
 impl Optimum {
@@ -225,6 +236,7 @@ impl Optimum {
             constraints: self.constraints.clone(),
             constraint_names: self.constraint_kinds.iter().map(|k| k.key()).collect(),
             reached: self.reached,
+            shortfall: self.shortfall,
         }
     }
 }
@@ -319,6 +331,7 @@ fn cold_start<'a>(
         let n = knots.0 + knots.1;
         x0.splice(n..n, std::iter::repeat_n(0.0, problem.yaw_knots));
     }
+    lift_a_falling_guess(&problem, &mut x0, knots);
     Ok(Start {
         problem,
         x0,
@@ -328,13 +341,44 @@ fn cold_start<'a>(
     })
 }
 
+/// How far the last stage's knots of a guess that falls are lifted, in
+/// turn, until its flight stays up, rad (5°, 10°, 20°, 30°).
+const GUESS_LIFTS_RAD: [f64; 4] = [PI / 36.0, PI / 18.0, PI / 9.0, PI / 6.0];
+
+/// A guess that flies into the ground, lifted. The closed loop can hold a
+/// weak upper stage's altitude by pointing below the horizon (the Delta IV
+/// Heavy's DCSS to GTO, some −29°) and correct as it goes; the same pitch
+/// sampled at the knots and flown open-loop dives, and an SQP started at an
+/// impact sees no gradient to the orbit. The last stage's knots are raised
+/// by each of [`GUESS_LIFTS_RAD`] in turn, and the first guess whose flight
+/// ends in space is kept (the guess unchanged when none does, or when it
+/// already stays up: every other start is the same as before).
+fn lift_a_falling_guess(problem: &Ascent, x0: &mut [f64], (before, last): (usize, usize)) {
+    let stays_up =
+        |x: &[f64]| problem.fly(x).is_ok_and(|f| matches!(f.outcome, End::Orbit | End::Suborbital | End::Escape));
+    if stays_up(x0) {
+        return;
+    }
+    for lift in GUESS_LIFTS_RAD {
+        let mut x = x0.to_vec();
+        x[before..before + last].iter_mut().for_each(|p| *p = (*p + lift).min(std::f64::consts::FRAC_PI_2));
+        if stays_up(&x) {
+            x0.copy_from_slice(&x);
+            return;
+        }
+    }
+}
+
 /// The SQP from `x0`; a stalled SQP (its box shrunk to nothing after
 /// refused steps, its curvature misled) is started afresh from where it
 /// stopped, with a new curvature and the full box, while that still gains.
 fn solve<P: Nlp<Error = EvalError>>(problem: &P, x0: &[f64], settings: &SqpSettings) -> Result<SqpResult, EvalError> {
     let mut sqp = minimise(problem, x0, settings)?;
     for _ in 0..RESTARTS {
-        if sqp.end == SqpEnd::Converged || sqp.iterations >= settings.max_iterations {
+        // Nor is a violation at its minimum started again: the constraints
+        // are out of reach from here, and a fresh curvature would walk back
+        // to the same point.
+        if matches!(sqp.end, SqpEnd::Converged | SqpEnd::Infeasible) || sqp.iterations >= settings.max_iterations {
             break;
         }
         let left = SqpSettings { max_iterations: settings.max_iterations - sqp.iterations, ..*settings };
@@ -455,6 +499,11 @@ fn finish(
     let reached = path_ok && flight::Verdict::of(&flight, mission, &REACHED).reached;
     let end_mass_kg = flight.end_mass_kg;
     let exact = meets(&point, problem.inequalities());
+    let shortfall = if reached {
+        None
+    } else {
+        tune::judged(vehicle, &m, &TuneOptions::default(), flight.clone(), 0, 0).ok().and_then(|t| t.shortfall)
+    };
     Ok(Optimum {
         mission: m,
         flight,
@@ -473,5 +522,6 @@ fn finish(
         tune_flights,
         reached,
         exact,
+        shortfall,
     })
 }

@@ -74,9 +74,29 @@ impl Columns {
     }
 }
 
+/// The slacks' cost in the retry of a failed subproblem ([`solve_rescaled`]).
+const PENALTY_SCALE: f64 = 1e4;
+
 /// Solve the subproblem; `None` when clarabel finds no solution (or the
 /// input is not finite).
 pub(super) fn solve(sp: &Subproblem) -> Option<Step> {
+    solve_scaled(sp, 1.0)
+}
+
+/// Solve the subproblem with its objective divided by `w = penalty /
+/// PENALTY_SCALE`; `None` when that is no larger penalty, or clarabel fails
+/// again. A large penalty (the SQP raises it where the linearisation
+/// cannot be met, up to some 1e10) can defeat the interior point; divided,
+/// the slacks weigh a moderate number: the minimiser is the same, and the
+/// multipliers are scaled back by `w`. The SQP's last resort before it
+/// gives up on a subproblem.
+pub(super) fn solve_rescaled(sp: &Subproblem) -> Option<Step> {
+    let w = sp.penalty / PENALTY_SCALE;
+    (w > 1.0).then(|| solve_scaled(sp, w)).flatten()
+}
+
+/// [`solve`] with the objective divided by `w` (≥ 1).
+fn solve_scaled(sp: &Subproblem, w: f64) -> Option<Step> {
     let n = sp.g.len();
     let m = sp.c.len();
     let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
@@ -95,14 +115,14 @@ pub(super) fn solve(sp: &Subproblem) -> Option<Step> {
     for j in 0..nv {
         if j < n {
             for i in 0..=j {
-                p.push(i, 0.5 * (sp.b[i * n + j] + sp.b[j * n + i]));
+                p.push(i, 0.5 * (sp.b[i * n + j] + sp.b[j * n + i]) / w);
             }
         }
         p.end_column();
     }
     let p = p.build(nv);
-    let mut q = sp.g.to_vec();
-    q.extend(std::iter::repeat_n(sp.penalty, 2 * me + mi));
+    let mut q: Vec<f64> = sp.g.iter().map(|g| g / w).collect();
+    q.extend(std::iter::repeat_n(sp.penalty / w, 2 * me + mi));
     // Rows: me equalities; then the nonnegative cone: mi inequalities,
     // p ≥ 0 (me), q ≥ 0 (me), s ≥ 0 (mi), d ≤ hi (n), −d ≤ −lo (n).
     let (ineq, p_row, q_row, s_row, box_row) = (me, m, m + me, m + 2 * me, m + 2 * me + mi);
@@ -148,7 +168,7 @@ pub(super) fn solve(sp: &Subproblem) -> Option<Step> {
         return None;
     }
     let d: Vec<f64> = sol.x[..n].to_vec();
-    let lambda: Vec<f64> = sol.z[..m].to_vec();
+    let lambda: Vec<f64> = sol.z[..m].iter().map(|z| z * w).collect();
     (finite(&d) && finite(&lambda)).then_some(Step { d, lambda })
 }
 
@@ -192,6 +212,14 @@ mod tests {
         };
         let s = solve(&sp).unwrap();
         assert!((s.d[0] - 1.0).abs() < 1e-6);
+        // The same with the penalty an infeasible SQP grows to (the merit's
+        // weight at its cap): scaled, the interior point still solves it,
+        // and the multiplier is the penalty's.
+        let sp = Subproblem { penalty: 1e10, ..sp };
+        for s in [solve(&sp).unwrap(), solve_rescaled(&sp).unwrap()] {
+            assert!((s.d[0] - 1.0).abs() < 1e-6, "{s:?}");
+            assert!((s.lambda[0].abs() / 1e10 - 1.0).abs() < 1e-3, "{s:?}");
+        }
     }
 
     #[test]

@@ -2,12 +2,17 @@
 //! subproblem (`qp.rs`), a damped BFGS approximation of the Lagrangian's
 //! Hessian (Powell's damping, Nocedal & Wright §18.3, procedure 18.2), the ℓ1
 //! merit function with a backtracking (Armijo) line search (§18.4, §18.5) and
-//! a box on each step (a trust region in the variables' own scale). Gradients
+//! a box on each step (a trust region in the variables' own scale). A
+//! subproblem the interior point cannot solve is retried with a fresh
+//! curvature and a smaller box, then rescaled (`qp::solve_rescaled`); a
+//! problem whose constraints are out of reach ends at a local minimum of
+//! their violation ([`SqpEnd::Infeasible`]) instead of running out of
+//! iterations. Gradients
 //! by forward finite differences, their columns on worker threads: each
 //! column is the same computation whichever thread makes it, so the result
 //! does not depend on the thread count.
 
-use super::qp::{solve as solve_qp, Subproblem};
+use super::qp::{solve as solve_qp, solve_rescaled, Subproblem};
 
 /// A problem: minimise f(x) subject to c(x) = 0 (the first constraints),
 /// c(x) ≤ 0 (the last [`Nlp::inequalities`]) and lower ≤ x ≤ upper.
@@ -69,6 +74,13 @@ pub enum SqpEnd {
     LineSearch,
     /// The QP subproblem had no solution.
     Subproblem,
+    /// The constraints cannot be met from here: with the merit's weight
+    /// at its cap (the merit is then the violation, in effect), the
+    /// violation stopped falling for [`STALLED_ITERATIONS`] iterations — a
+    /// local minimum of the violation, the nearest the iteration gets to
+    /// the constraints (Nocedal & Wright §18.5, the elastic mode's answer
+    /// to an infeasible problem).
+    Infeasible,
 }
 
 impl SqpEnd {
@@ -79,6 +91,7 @@ impl SqpEnd {
             SqpEnd::MaxIterations => "max-iterations",
             SqpEnd::LineSearch => "line-search",
             SqpEnd::Subproblem => "subproblem",
+            SqpEnd::Infeasible => "infeasible",
         }
     }
 }
@@ -159,6 +172,15 @@ fn differences<P: Nlp>(p: &P, x: &[f64], at: &Point, s: &SqpSettings) -> Result<
 /// problems here are scaled: objective and constraints of order 1).
 const MAX_MERIT_WEIGHT: f64 = 1e6;
 
+/// Iterations without a 0.1 % fall of the violation, the merit's weight at
+/// its cap, after which the constraints count as out of reach
+/// ([`SqpEnd::Infeasible`]).
+pub const STALLED_ITERATIONS: usize = 12;
+
+/// The largest violation (as [`violation`]) below which a stall is not
+/// taken for infeasibility: near the constraints the iteration may crawl.
+const STALL_FLOOR: f64 = 1e-4;
+
 /// The ℓ1 violation: |c| of the equalities, max(0, c) of the last `k`
 /// (inequalities).
 fn l1(v: &[f64], k: usize) -> f64 {
@@ -223,6 +245,7 @@ pub fn minimise<P: Nlp>(problem: &P, x0: &[f64], s: &SqpSettings) -> Result<SqpR
     let mut iterations = 0;
     // The curvature was just reset (after a failed subproblem).
     let mut fresh = false;
+    let mut stall = Stall::new();
     while iterations < s.max_iterations {
         iterations += 1;
         let c = &it.point.constraints;
@@ -231,9 +254,11 @@ pub fn minimise<P: Nlp>(problem: &P, x0: &[f64], s: &SqpSettings) -> Result<SqpR
         let penalty = 1e3 * (1.0 + max_abs(&it.g)).max(10.0 * mu);
         let inequalities = problem.inequalities();
         let sp = Subproblem { b: &b, g: &it.g, jac: &it.jac, c, lo: &dlo, hi: &dhi, penalty, inequalities };
-        let Some(step) = solve_qp(&sp) else {
-            // An ill-conditioned curvature can defeat the interior point:
-            // once, start it afresh with a smaller box before giving up.
+        // An ill-conditioned curvature can defeat the interior point: once,
+        // start it afresh with a smaller box; when that fails too, solve it
+        // rescaled (a penalty grown large) before giving up.
+        let step = solve_qp(&sp).or_else(|| if fresh { solve_rescaled(&sp) } else { None });
+        let Some(step) = step else {
             if fresh {
                 end = SqpEnd::Subproblem;
                 break;
@@ -260,6 +285,10 @@ pub fn minimise<P: Nlp>(problem: &P, x0: &[f64], s: &SqpSettings) -> Result<SqpR
             // Start the curvature afresh with a smaller box; give up when
             // that box is already tiny.
             evaluations += 20;
+            if stall.after(mu, &it.point.constraints, inequalities) {
+                end = SqpEnd::Infeasible;
+                break;
+            }
             if trust < 1e-6 * s.trust {
                 end = SqpEnd::LineSearch;
                 break;
@@ -284,8 +313,37 @@ pub fn minimise<P: Nlp>(problem: &P, x0: &[f64], s: &SqpSettings) -> Result<SqpR
             trust = (2.0 * trust).min(s.trust);
         }
         it = Iterate { x: xt, point: pt, g: gt, jac: jt };
+        if stall.after(mu, &it.point.constraints, inequalities) {
+            end = SqpEnd::Infeasible;
+            break;
+        }
     }
     Ok(SqpResult { x: it.x, point: it.point, iterations, evaluations, end })
+}
+
+/// The watch on the violation for [`SqpEnd::Infeasible`].
+struct Stall {
+    best: f64,
+    count: usize,
+}
+
+impl Stall {
+    fn new() -> Stall {
+        Stall { best: f64::INFINITY, count: 0 }
+    }
+
+    /// After an iteration ending at constraints `c` with merit weight `mu`:
+    /// whether the violation has stalled long enough.
+    fn after(&mut self, mu: f64, c: &[f64], k: usize) -> bool {
+        let v = l1(c, k);
+        if mu < MAX_MERIT_WEIGHT || violation(c, k) <= STALL_FLOOR || v < (1.0 - 1e-3) * self.best {
+            self.best = self.best.min(v);
+            self.count = 0;
+            return false;
+        }
+        self.count += 1;
+        self.count >= STALLED_ITERATIONS
+    }
 }
 
 /// Backtrack along `d` from the iterate until the ℓ1 merit f + μ‖c‖₁
@@ -416,6 +474,31 @@ mod tests {
             let c = vec![x.iter().map(|v| v * v).sum::<f64>() - 40.0, x[0] * x[1] * x[2] * x[3] - 25.0];
             Ok(Point { objective: f, constraints: c })
         }
+    }
+
+    /// Out of reach: min Σx², x0 + x1 = 5 within 0 ≤ x ≤ 1. The nearest
+    /// point is (1, 1), 3 short.
+    struct OutOfReach;
+    impl Nlp for OutOfReach {
+        type Error = ();
+        fn lower(&self) -> &[f64] {
+            &[0.0, 0.0]
+        }
+        fn upper(&self) -> &[f64] {
+            &[1.0, 1.0]
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Point, ()> {
+            Ok(Point { objective: x[0] * x[0] + x[1] * x[1], constraints: vec![x[0] + x[1] - 5.0] })
+        }
+    }
+
+    #[test]
+    fn an_out_of_reach_constraint_ends_infeasible_at_the_nearest_point() {
+        let r = minimise(&OutOfReach, &[0.2, 0.1], &SqpSettings { trust: 0.3, ..Default::default() }).unwrap();
+        assert_eq!(r.end, SqpEnd::Infeasible, "{r:?}");
+        assert!((r.x[0] - 1.0).abs() < 1e-6 && (r.x[1] - 1.0).abs() < 1e-6, "{:?}", r.x);
+        assert!((r.point.constraints[0] + 3.0).abs() < 1e-6);
+        assert!(r.iterations < 40, "{}", r.iterations);
     }
 
     #[test]
