@@ -144,12 +144,16 @@ pub fn json(source: &str, vehicle: &str, mission: &Mission, search: &PayloadSear
 /// Why the empty vehicle's best flight is short: its Δv, or (when no Δv
 /// is missing) the tolerance or the constraints it breaks, never a bare
 /// 0 m/s.
-fn shortfall_line(s: &mut String, sh: &Shortfall, t: &Tuning) {
+fn shortfall_line(s: &mut String, sh: &Shortfall, t: &Tuning, method: PayloadMethod) {
+    let best = match method {
+        PayloadMethod::Optimal => "optimised",
+        PayloadMethod::Tune => "tuned",
+    };
     match sh.reason {
         ShortfallReason::DeltaV => {
             let _ = writeln!(
                 s,
-                "  shortfall of the empty vehicle's best tuned flight: {:.1} m/s of Δv{}",
+                "  shortfall of the empty vehicle's best {best} flight: {:.1} m/s of Δv{}",
                 sh.dv_m_s,
                 match sh.payload_kg {
                     Some(x) => format!(" (about {x:.1} kg of payload on the vehicle as loaded)"),
@@ -160,7 +164,7 @@ fn shortfall_line(s: &mut String, sh: &Shortfall, t: &Tuning) {
         ShortfallReason::Tolerance => {
             let _ = writeln!(
                 s,
-                "  shortfall of the empty vehicle's best tuned flight: no Δv; its {:.1} kg of propellant left would give the {:.1} m/s still needed, but its flight ends outside the tolerance",
+                "  shortfall of the empty vehicle's best {best} flight: no Δv; its {:.1} kg of propellant left would give the {:.1} m/s still needed, but its flight ends outside the tolerance",
                 t.propellant_left_kg, t.miss.dv_m_s
             );
         }
@@ -176,7 +180,7 @@ fn shortfall_line(s: &mut String, sh: &Shortfall, t: &Tuning) {
             let which = if broken.is_empty() { "a rejection bound".to_string() } else { broken.join(", ") };
             let _ = writeln!(
                 s,
-                "  shortfall of the empty vehicle's best tuned flight: no Δv is missing, but its flight breaks {which} (the Path block below)"
+                "  shortfall of the empty vehicle's best {best} flight: no Δv is missing, but its flight breaks {which} (the Path block below)"
             );
         }
     }
@@ -227,7 +231,7 @@ pub fn text(source: &str, vehicle: &str, mission: &Mission, p: &PayloadSearch) -
     } else {
         let _ = writeln!(s, "  payload: 0 kg — the target is unreachable even without payload");
         if let Some(sh) = &p.shortfall {
-            shortfall_line(&mut s, sh, &p.tuning);
+            shortfall_line(&mut s, sh, &p.tuning, p.method);
         }
     }
     let _ = writeln!(s, "  search: {} {}, {} flights flown", p.tunes, words(p.method).1, p.flights_flown);
@@ -251,7 +255,12 @@ pub fn text(source: &str, vehicle: &str, mission: &Mission, p: &PayloadSearch) -
         d.residual_m_s
     );
     s.push_str(&estimate_text(p));
-    s.push_str(&tuning::text(&p.tuning));
+    s.push_str(&match p.method {
+        PayloadMethod::Optimal => {
+            tuning::titled(&p.tuning, "The optimal ascent flown (its pitch table)", "SQP iterations")
+        }
+        PayloadMethod::Tune => tuning::text(&p.tuning),
+    });
     super::text::path_block(&mut s, &p.tuning.flight.path);
     s
 }

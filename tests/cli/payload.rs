@@ -38,7 +38,8 @@ fn payload_reports_the_payload_its_margin_and_the_budget_beside_it() {
         .stdout(predicate::str::contains(format!("payload: {kg:.1} kg reaches the target")))
         .stdout(predicate::str::contains(format!("largest payload {est:.1} kg")))
         .stdout(predicate::str::contains("What it counts differently"))
-        .stdout(predicate::str::contains("Tuning of the atmospheric phase:"));
+        .stdout(predicate::str::contains("The optimal ascent flown (its pitch table):"))
+        .stdout(predicate::str::contains("SQP iterations"));
 }
 
 #[test]
@@ -105,7 +106,7 @@ fn a_vehicle_short_of_orbit_even_empty_is_answered_with_zero_and_the_shortfall()
         .assert()
         .success()
         .stdout(predicate::str::contains("the target is unreachable even without payload"))
-        .stdout(predicate::str::contains("shortfall of the empty vehicle's best tuned flight"));
+        .stdout(predicate::str::contains("shortfall of the empty vehicle's best optimised flight"));
 }
 
 #[test]
