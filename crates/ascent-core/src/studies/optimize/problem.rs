@@ -51,8 +51,11 @@ pub const KNOT_POWER: f64 = 2.0;
 /// Lowest pitch a knot may take, rad (−30°).
 pub const MIN_PITCH_RAD: f64 = -0.5235987755982988;
 
-/// Largest yaw a knot may take either way, rad (30°).
-pub const MAX_YAW_RAD: f64 = 0.5235987755982988;
+/// Largest yaw a knot may take either way, rad (70°). It was 30°, which
+/// held far doglegs short of their closest approach: the Saturn V to 0°
+/// from the Cape ended at i 21.8° with its knots at the bound, at 70° it
+/// ends at 10.7° (the shortfall then the vehicle's, not the box's).
+pub const MAX_YAW_RAD: f64 = 1.2217304763960306;
 
 /// The signed difference `a − b` of two angles, rad, in (−π, π].
 pub(super) fn angle_difference(a: f64, b: f64) -> f64 {
