@@ -326,17 +326,20 @@ fn cold_start<'a>(
         let (Some(i), Some(o)) = (mission.targeting.inclination_rad, &f.final_orbit) else { return false };
         (o.inclination_deg - i.to_degrees()).abs() > PLANE_TOLERANCE_DEG
     };
-    if problem.yaw_knots == 0 && problem.fly(&x0).is_ok_and(|f| missed(&f)) {
+    // The guess flown once: whether it misses the plane, and whether it
+    // stays up (zero yaw knots added below do not move it).
+    let first = problem.fly(&x0).ok();
+    if problem.yaw_knots == 0 && first.as_ref().is_some_and(missed) {
         problem = problem.with_plane();
         let n = knots.0 + knots.1;
         x0.splice(n..n, std::iter::repeat_n(0.0, problem.yaw_knots));
     }
-    lift_a_falling_guess(&problem, &mut x0, knots);
+    let lifts = if first.as_ref().is_some_and(stays_up) { 0 } else { lift_a_falling_guess(&problem, &mut x0, knots) };
     Ok(Start {
         problem,
         x0,
         initial_mass_kg: guess.mass_kg,
-        tune_flights: guess.flights + 1,
+        tune_flights: guess.flights + 1 + lifts,
         guess: Some((guess.stage, guess.reached)),
     })
 }
@@ -345,28 +348,31 @@ fn cold_start<'a>(
 /// turn, until its flight stays up, rad (5°, 10°, 20°, 30°).
 const GUESS_LIFTS_RAD: [f64; 4] = [PI / 36.0, PI / 18.0, PI / 9.0, PI / 6.0];
 
+/// A flight that ends in space (in orbit, short of it above the ground, or
+/// escaping): where an SQP can start.
+fn stays_up(f: &Flight) -> bool {
+    matches!(f.outcome, End::Orbit | End::Suborbital | End::Escape)
+}
+
 /// A guess that flies into the ground, lifted. The closed loop can hold a
 /// weak upper stage's altitude by pointing below the horizon (the Delta IV
 /// Heavy's DCSS to GTO, some −29°) and correct as it goes; the same pitch
 /// sampled at the knots and flown open-loop dives, and an SQP started at an
 /// impact sees no gradient to the orbit. The last stage's knots are raised
 /// by each of [`GUESS_LIFTS_RAD`] in turn, and the first guess whose flight
-/// ends in space is kept (the guess unchanged when none does, or when it
-/// already stays up: every other start is the same as before).
-fn lift_a_falling_guess(problem: &Ascent, x0: &mut [f64], (before, last): (usize, usize)) {
-    let stays_up =
-        |x: &[f64]| problem.fly(x).is_ok_and(|f| matches!(f.outcome, End::Orbit | End::Suborbital | End::Escape));
-    if stays_up(x0) {
-        return;
-    }
-    for lift in GUESS_LIFTS_RAD {
+/// stays up is kept (the guess unchanged when none does). Returns the
+/// flights flown. Called only for a guess that falls: every other start is
+/// the same as before.
+fn lift_a_falling_guess(problem: &Ascent, x0: &mut [f64], (before, last): (usize, usize)) -> usize {
+    for (k, lift) in GUESS_LIFTS_RAD.into_iter().enumerate() {
         let mut x = x0.to_vec();
         x[before..before + last].iter_mut().for_each(|p| *p = (*p + lift).min(std::f64::consts::FRAC_PI_2));
-        if stays_up(&x) {
+        if problem.fly(&x).is_ok_and(|f| stays_up(&f)) {
             x0.copy_from_slice(&x);
-            return;
+            return k + 1;
         }
     }
+    GUESS_LIFTS_RAD.len()
 }
 
 /// The SQP from `x0`; a stalled SQP (its box shrunk to nothing after
