@@ -334,12 +334,14 @@ fn cold_start<'a>(
         let n = knots.0 + knots.1;
         x0.splice(n..n, std::iter::repeat_n(0.0, problem.yaw_knots));
     }
-    let lifts = if first.as_ref().is_some_and(stays_up) { 0 } else { lift_a_falling_guess(&problem, &mut x0, knots) };
+    if !first.as_ref().is_some_and(stays_up) {
+        lift_a_falling_guess(&problem, &mut x0, knots);
+    }
     Ok(Start {
         problem,
         x0,
         initial_mass_kg: guess.mass_kg,
-        tune_flights: guess.flights + 1 + lifts,
+        tune_flights: guess.flights + 1,
         guess: Some((guess.stage, guess.reached)),
     })
 }
@@ -360,19 +362,18 @@ fn stays_up(f: &Flight) -> bool {
 /// sampled at the knots and flown open-loop dives, and an SQP started at an
 /// impact sees no gradient to the orbit. The last stage's knots are raised
 /// by each of [`GUESS_LIFTS_RAD`] in turn, and the first guess whose flight
-/// stays up is kept (the guess unchanged when none does). Returns the
-/// flights flown. Called only for a guess that falls: every other start is
-/// the same as before.
-fn lift_a_falling_guess(problem: &Ascent, x0: &mut [f64], (before, last): (usize, usize)) -> usize {
-    for (k, lift) in GUESS_LIFTS_RAD.into_iter().enumerate() {
+/// stays up is kept (the guess unchanged when none does). Called only for a
+/// guess that falls: every other start is the same as before. (Its flights
+/// are not counted in `tune_flights`.)
+fn lift_a_falling_guess(problem: &Ascent, x0: &mut [f64], (before, last): (usize, usize)) {
+    for lift in GUESS_LIFTS_RAD {
         let mut x = x0.to_vec();
         x[before..before + last].iter_mut().for_each(|p| *p = (*p + lift).min(std::f64::consts::FRAC_PI_2));
         if problem.fly(&x).is_ok_and(|f| stays_up(&f)) {
             x0.copy_from_slice(&x);
-            return k + 1;
+            return;
         }
     }
-    GUESS_LIFTS_RAD.len()
 }
 
 /// The SQP from `x0`; a stalled SQP (its box shrunk to nothing after
