@@ -92,6 +92,7 @@ pub use wind::{
 
 // The mission: target, site, guidance and the numerical options.
 pub use guidance::law::{self, Law};
+pub use guidance::DEFAULT_CYCLE_FRACTION;
 pub use guidance::{exponential_pitch, interpolate, null_radial_pitch, CIRCULARISATION_MAX_PITCH_RAD, Q_LIMITER_GAIN};
 pub use guidance::{Exponential, GravityTurn, PitchTable, Seed, Steer, UpperLaw, MAX_PITCH_TABLE_POINTS};
 pub use mission::{AltitudeFloor, PathConstraints, RISE_TILT_TOLERANCE_DEG};

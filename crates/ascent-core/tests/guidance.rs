@@ -291,3 +291,67 @@ fn the_coast_plan_inserts_into_a_transfer_and_circularises_at_its_apoapsis() {
     assert_eq!(f1.stages[3].ignition_t_s, Some(start));
     assert!(f1.stages[2].propellant_left_kg > 100.0, "{} kg", f1.stages[2].propellant_left_kg);
 }
+
+/// The library's Falcon 9 (its own pitch table, the closed loop from the
+/// atmosphere's top), with the closed loop's cadence set.
+fn library_falcon(cycle_s: f64, cycle_fraction: f64) -> (Vehicle, Mission) {
+    let f = ascent_core::load_str(include_str!("../../../vehicles/falcon9.toml")).expect("falcon9.toml loads");
+    let mut m = f.mission.clone();
+    let Upper::ClosedLoop(c) = &mut m.targeting.upper else { panic!("falcon9.toml flies the closed loop") };
+    c.cycle_s = cycle_s;
+    c.cycle_fraction = cycle_fraction;
+    (f.vehicle, m)
+}
+
+fn apsis_miss(f: &Flight, m: &Mission) -> f64 {
+    let o = f.final_orbit.as_ref().expect("an orbit");
+    (o.apoapsis_altitude_m - m.target.apoapsis_altitude_m)
+        .abs()
+        .max((o.periapsis_altitude_m - m.target.periapsis_altitude_m).abs())
+}
+
+#[test]
+fn the_burns_are_planned_from_the_propellant_left_at_the_cycle_whatever_the_cycle() {
+    // The closed loop planned its burns from the propellant left when the
+    // segment began, not at the cycle: a cycle's worth of burnt propellant
+    // too much. At a fixed cycle of 1, 2, 4 and 8 s the Falcon 9 missed
+    // 200 km by 2.4, 16, 123 and 813 m, and its end mass moved by 4 kg with
+    // the cycle. Planned from what is left, the miss is under 0.1 m at
+    // every cycle and the end mass the same within 0.1 kg.
+    let mut masses = Vec::new();
+    for cycle_s in [1.0, 2.0, 4.0, 8.0] {
+        let (v, m) = library_falcon(cycle_s, 0.0);
+        let f = ascent_core::simulate(&v, &m, &options()).expect("flies");
+        assert_eq!(f.outcome, Outcome::Orbit, "cycle {cycle_s} s");
+        assert!(apsis_miss(&f, &m) < 0.1, "cycle {cycle_s} s: missed by {} m", apsis_miss(&f, &m));
+        masses.push(f.end_mass_kg);
+    }
+    let (lo, hi) = masses.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+    assert!(hi - lo < 0.1, "end masses {masses:?}");
+}
+
+#[test]
+fn cycles_lengthen_while_the_solutions_agree_and_the_flight_is_the_same() {
+    let (v, m) = library_falcon(1.0, 0.0);
+    let fixed = ascent_core::simulate(&v, &m, &options()).expect("flies");
+    let (v, m) = library_falcon(1.0, ascent_core::DEFAULT_CYCLE_FRACTION);
+    let adaptive = ascent_core::simulate(&v, &m, &options()).expect("flies");
+    assert_eq!(adaptive.outcome, Outcome::Orbit);
+    assert!(apsis_miss(&adaptive, &m) < 1.0, "missed by {} m", apsis_miss(&adaptive, &m));
+    let di = (adaptive.final_orbit.unwrap().inclination_deg - fixed.final_orbit.unwrap().inclination_deg).abs();
+    assert!(di < 1e-6, "inclinations differ by {di}°");
+    assert!(
+        (adaptive.end_mass_kg - fixed.end_mass_kg).abs() < 1.0,
+        "{} / {} kg",
+        adaptive.end_mass_kg,
+        fixed.end_mass_kg
+    );
+    let cycles = |f: &Flight| f.guidance.as_ref().expect("guided").cycles;
+    // Measured: 301 cycles and 2,426 evaluations fixed, 47 and 648 adaptive.
+    assert!(4 * cycles(&adaptive) < cycles(&fixed), "{} / {} cycles", cycles(&adaptive), cycles(&fixed));
+    assert!(2 * adaptive.solver.rhs_evaluations < fixed.solver.rhs_evaluations);
+    // The last seconds before the cut-off run at cycle_s either way: the
+    // cut-off is at the same time within a millisecond.
+    let (ta, tf) = (adaptive.cutoff.unwrap().t_s, fixed.cutoff.unwrap().t_s);
+    assert!((ta - tf).abs() < 1e-3, "cut-off at {ta} / {tf} s");
+}

@@ -701,9 +701,20 @@ fn orbit_of(fl: &ascent_core::Flight) -> &ascent_core::FinalOrbit {
 }
 
 /// The names of the flight's events from the first cut-off on.
+/// The events from the first cut-off on, without an apex at a cut-off's
+/// instant: the closed loop inserts at the periapsis, where the radial
+/// speed is zero by design, and whether it crosses zero a hair before the
+/// cut-off or after it is the last cycle's rounding (the transfer burn of
+/// the Hohmann test below shows it with the adaptive cycle, not the fixed).
 fn names_from_cutoff(fl: &ascent_core::Flight) -> Vec<&'static str> {
     let first = fl.events.iter().position(|e| e.name == EventName::CutOff).expect("a cut-off");
-    fl.events[first..].iter().map(|e| e.name.as_str()).collect()
+    let cutoffs: Vec<f64> = fl.events.iter().filter(|e| e.name == EventName::CutOff).map(|e| e.t_s).collect();
+    let at_a_cutoff = |t: f64| cutoffs.iter().any(|&c| (c - t).abs() < 1e-3);
+    fl.events[first..]
+        .iter()
+        .filter(|e| !(e.name == EventName::Apex && at_a_cutoff(e.t_s)))
+        .map(|e| e.name.as_str())
+        .collect()
 }
 
 #[test]

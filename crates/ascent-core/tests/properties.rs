@@ -386,9 +386,14 @@ fn mission() -> impl Strategy<Value = Mission> {
 /// without the coast), a target inclination as a fraction of the reachable
 /// band (half the cases), and the launch direction.
 fn targeting() -> impl Strategy<Value = (Upper, Option<f64>, bool)> {
-    let closed = (prop::option::of(log_range(100.0, 3e5)), prop_oneof![Just(1.0), 0.2f64..=20.0], prop::bool::ANY)
-        .prop_map(|(engage_altitude_m, cycle_s, coast)| {
-            Upper::ClosedLoop(ClosedLoop { engage_altitude_m, cycle_s, coast })
+    let closed = (
+        prop::option::of(log_range(100.0, 3e5)),
+        prop_oneof![Just(1.0), 0.2f64..=20.0],
+        prop_oneof![Just(ascent_core::DEFAULT_CYCLE_FRACTION), Just(0.0), 0.0f64..=1.0],
+        prop::bool::ANY,
+    )
+        .prop_map(|(engage_altitude_m, cycle_s, cycle_fraction, coast)| {
+            Upper::ClosedLoop(ClosedLoop { engage_altitude_m, cycle_s, cycle_fraction, coast })
         });
     (prop_oneof![3 => Just(Upper::Seed), 1 => closed], prop::option::of(0.0f64..=1.0), prop::bool::ANY)
 }

@@ -968,7 +968,12 @@ fn regress_rk4_step_longer_than_the_burn_puts_an_event_under_the_ground() {
         drag: true,
         cutoff: Cutoff::Keplerian,
         targeting: Targeting {
-            upper: Upper::ClosedLoop(ClosedLoop { engage_altitude_m: None, cycle_s: 1.0, coast: false }),
+            upper: Upper::ClosedLoop(ClosedLoop {
+                engage_altitude_m: None,
+                cycle_s: 1.0,
+                coast: false,
+                ..ClosedLoop::default()
+            }),
             ..Default::default()
         },
         yaw: Default::default(),

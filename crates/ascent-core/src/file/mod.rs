@@ -218,7 +218,7 @@ mod tests {
             }
         }
         let fields = law_table::fields_of_type("RawUpper").unwrap();
-        assert_eq!(fields, ["mode", "engage_altitude_m", "cycle_s", "coast", "cutoff_s"]);
+        assert_eq!(fields, ["mode", "engage_altitude_m", "cycle_s", "cycle_fraction", "coast", "cutoff_s"]);
         kinds.clear();
         for u in Upper::registered() {
             for k in u.law().keys() {

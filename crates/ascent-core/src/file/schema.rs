@@ -155,6 +155,7 @@ pub enum Access {
     RaanMeanMotion,
     EngageAltitude,
     UpperCycle,
+    UpperCycleFraction,
     UpperCutoff,
     /// `mission.parking.*`: the parking orbit's apsides and fixed coast.
     ParkingPeriapsis,
@@ -415,6 +416,13 @@ pub const KEYS: &[Key] = &[
         "Altitude where the closed loop engages.",
     ),
     num("mission.upper.cycle_s", "s", Range(0.01, 100.0), A::UpperCycle, "Guidance cycle of the closed loop."),
+    num(
+        "mission.upper.cycle_fraction",
+        "1",
+        Range(0.0, 1.0),
+        A::UpperCycleFraction,
+        "Longest guidance cycle while the solutions agree, as a fraction of the time to go (0: every cycle cycle_s).",
+    ),
     num("mission.upper.cutoff_s", "s", Positive, A::UpperCutoff, "Cut-off time of the timed mode, after lift-off."),
     other("mission.upper.coast", Kind::Flag, "Whether the closed loop may coast."),
     num("mission.parking.periapsis_m", "m", Positive, A::ParkingPeriapsis, "Parking orbit's periapsis altitude."),

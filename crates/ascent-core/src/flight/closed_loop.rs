@@ -26,6 +26,46 @@ pub const CUTOFF_WINDOW_S: f64 = 20.0;
 /// singular as T → 0); the last coefficients are flown to the cut-off, s.
 pub const FREEZE_T_GO_S: f64 = 4.0;
 
+/// The time to the next guidance cycle after a solution `new` at `t_s`
+/// (time since lift-off), s, with `last` the solution flown until now and
+/// the interval it was flown for.
+///
+/// `cycle_s` with `cycle_fraction` = 0 (or no solution, or one that cannot
+/// reach the insertion). Otherwise a cycle whose command agrees with the
+/// last one's, carried to now ([`peg::command_change`] at most
+/// [`AGREEMENT`]), doubles the interval, up to `cycle_fraction` × the time
+/// to go, and never past the opening of the cut-off's window (the cut-off
+/// is armed by the cycle there); one that disagrees goes back to `cycle_s`.
+/// The interval follows the solutions alone, never the integrator's steps,
+/// so a flight converges as the tolerance tightens.
+pub fn next_interval(
+    c: &crate::mission::ClosedLoop,
+    last: Option<(&peg::Solution, f64)>,
+    new: Option<&peg::Solution>,
+    t_s: f64,
+) -> f64 {
+    let (Some(new), Some((last, interval))) = (new, last) else {
+        return c.cycle_s;
+    };
+    if !(c.cycle_fraction > 0.0 && new.reachable && new.converged && last.reachable) {
+        return c.cycle_s;
+    }
+    let change = peg::command_change(&last.command, &new.command, t_s, new.t_go_s);
+    if change > AGREEMENT {
+        return c.cycle_s;
+    }
+    let longest = (c.cycle_fraction * new.t_go_s).min(new.t_go_s - CUTOFF_WINDOW_S);
+    (2.0 * interval).min(longest).max(c.cycle_s)
+}
+
+/// Two cycles' commands agree when their steering fractions differ by at
+/// most this over the burn left (about 0.1°): the longer cycles of
+/// `cycle_fraction` are taken only then. At 5e-4 the library's flights took
+/// 1.3–3.5 times the cycles of 2e-3 (the Saturn V 248 against 137, the
+/// PSLV-XL 417 against 240) for the same misses and end masses within
+/// 2.5 kg.
+pub const AGREEMENT: f64 = 2e-3;
+
 impl Sequencer<'_> {
     /// The closed loop's settings, when it is selected.
     pub(super) fn closed_loop(&self) -> Option<crate::mission::ClosedLoop> {
@@ -70,7 +110,7 @@ impl Sequencer<'_> {
     pub(super) fn next_cycle_t(&self) -> Option<f64> {
         let c = self.closed_loop()?;
         let frozen = self.peg.as_ref().is_some_and(|g| g.t_go_s <= FREEZE_T_GO_S);
-        (!frozen).then_some(self.last_cycle_t + c.cycle_s)
+        (!frozen).then_some(self.last_cycle_t + self.cycle_interval_s.max(c.cycle_s))
     }
 
     /// Time to go now, by the last solution, s.
@@ -154,6 +194,9 @@ impl Sequencer<'_> {
     /// Solve a guidance cycle from the current state; keeps the last
     /// solution when none is found.
     pub(super) fn guidance_cycle(&mut self) {
+        // The propellant burnt since the segment began is taken off first:
+        // the burns are planned from what is left now.
+        self.rebase();
         let r = position(&self.y);
         let v = velocity(&self.y);
         let normal = self.guided_plane(&r, &v);
@@ -169,6 +212,10 @@ impl Sequencer<'_> {
             report.cycles += 1;
         }
         let solved = peg::solve(&start, &self.insertion(), &tl, warm);
+        self.cycle_interval_s = self.closed_loop().map_or(0.0, |c| {
+            let last = self.peg.as_ref().map(|p| (p, self.cycle_interval_s.max(c.cycle_s)));
+            next_interval(&c, last, solved.as_ref(), start.t_s)
+        });
         match solved {
             Some(sol) => {
                 if let Some(report) = &mut self.guidance {
@@ -329,5 +376,57 @@ impl Sequencer<'_> {
         if let (Some(el), Some(i)) = (el, inclination) {
             g.inclination_error_deg = Some((el.inclination_rad - i).to_degrees());
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::guidance::peg::{Command, Solution};
+    use crate::mission::ClosedLoop;
+
+    fn solution(t0_s: f64, a: f64, b: f64, t_go_s: f64) -> Solution {
+        let command = Command { t0_s, a, b, e: 0.0, f: 0.0, normal: Vec3::z() };
+        Solution { command, t_go_s, reachable: true, converged: true, shortfall_m_s: 0.0, slope: 1.0 }
+    }
+
+    const ADAPTIVE: ClosedLoop =
+        ClosedLoop { engage_altitude_m: None, cycle_s: 1.0, cycle_fraction: 0.1, coast: false };
+
+    #[test]
+    fn an_agreeing_solution_doubles_the_cycle_up_to_its_bounds() {
+        // The same steering line, solved 2 s later: it agrees.
+        let last = solution(100.0, -0.2, 1e-3, 302.0);
+        let new = solution(102.0, -0.2 + 2e-3, 1e-3, 300.0);
+        assert_eq!(next_interval(&ADAPTIVE, Some((&last, 2.0)), Some(&new), 102.0), 4.0);
+        // Up to the fraction of the time to go...
+        assert_eq!(next_interval(&ADAPTIVE, Some((&last, 20.0)), Some(&new), 102.0), 30.0);
+        // ... and never past the cut-off window's opening.
+        let near = solution(102.0, -0.2 + 2e-3, 1e-3, 30.0);
+        assert_eq!(next_interval(&ADAPTIVE, Some((&last, 8.0)), Some(&near), 102.0), 3.0);
+        let window = solution(102.0, -0.2 + 2e-3, 1e-3, CUTOFF_WINDOW_S + 1.5);
+        let w = next_interval(&ADAPTIVE, Some((&last, 8.0)), Some(&window), 102.0);
+        assert_eq!(w, 1.5, "the next cycle is at the window's opening");
+        let closing = solution(102.0, -0.2 + 2e-3, 1e-3, 20.5);
+        assert_eq!(next_interval(&ADAPTIVE, Some((&last, 8.0)), Some(&closing), 102.0), 1.0);
+    }
+
+    #[test]
+    fn a_disagreeing_or_doubtful_solution_goes_back_to_cycle_s() {
+        let last = solution(100.0, -0.2, 1e-3, 302.0);
+        let turned = solution(102.0, -0.2 + 2e-3 + 3.0 * AGREEMENT, 1e-3, 300.0);
+        assert_eq!(next_interval(&ADAPTIVE, Some((&last, 8.0)), Some(&turned), 102.0), 1.0);
+        let mut short = solution(102.0, -0.2 + 2e-3, 1e-3, 300.0);
+        short.reachable = false;
+        assert_eq!(next_interval(&ADAPTIVE, Some((&last, 8.0)), Some(&short), 102.0), 1.0);
+        let mut unconverged = solution(102.0, -0.2 + 2e-3, 1e-3, 300.0);
+        unconverged.converged = false;
+        assert_eq!(next_interval(&ADAPTIVE, Some((&last, 8.0)), Some(&unconverged), 102.0), 1.0);
+        assert_eq!(next_interval(&ADAPTIVE, None, Some(&unconverged), 102.0), 1.0);
+        assert_eq!(next_interval(&ADAPTIVE, Some((&last, 8.0)), None, 102.0), 1.0);
+        // cycle_fraction = 0 is the fixed cycle of before.
+        let fixed = ClosedLoop { cycle_fraction: 0.0, ..ADAPTIVE };
+        let agreeing = solution(102.0, -0.2 + 2e-3, 1e-3, 300.0);
+        assert_eq!(next_interval(&fixed, Some((&last, 8.0)), Some(&agreeing), 102.0), 1.0);
     }
 }

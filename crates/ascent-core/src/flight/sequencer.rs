@@ -73,9 +73,12 @@ pub(super) struct Sequencer<'a> {
     pub guidance: Option<GuidanceReport>,
     /// With `coast`: the transfer orbit's periapsis radius, m (set at engage).
     pub transfer_periapsis_m: Option<f64>,
-    /// Time of the last guidance cycle, s (the next is `cycle_s` later, also
-    /// when the last one found no solution).
+    /// Time of the last guidance cycle, s (the next is
+    /// `cycle_interval_s` later, also when the last one found no solution).
     pub last_cycle_t: f64,
+    /// Time from the last guidance cycle to the next, s: `cycle_s`, or
+    /// longer while the solutions agree (`cycle_fraction`).
+    pub cycle_interval_s: f64,
     /// What the flight does beyond the ascent (`simulate_extended`).
     pub extras: super::Extras,
     /// The items dropped so far, at separation (with `drop_zones`).
@@ -157,6 +160,7 @@ impl<'a> Sequencer<'a> {
             guidance: None,
             transfer_periapsis_m: None,
             last_cycle_t: 0.0,
+            cycle_interval_s: 0.0,
             extras: super::Extras::default(),
             separated: Vec::new(),
             falling: false,

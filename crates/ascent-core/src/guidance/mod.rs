@@ -39,7 +39,7 @@ mod turn;
 pub mod upper;
 
 pub use circularise::{null_radial_pitch, MAX_PITCH_RAD as CIRCULARISATION_MAX_PITCH_RAD};
-pub use closed_loop::ClosedLoop;
+pub use closed_loop::{ClosedLoop, DEFAULT_CYCLE_FRACTION};
 pub use exponential::Exponential;
 pub use gravity_turn::GravityTurn;
 pub use law::Law;

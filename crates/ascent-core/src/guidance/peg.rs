@@ -240,6 +240,35 @@ pub struct Command {
     pub normal: Vec3,
 }
 
+/// How far two commands' steering differs over the burn left: the largest
+/// difference of their radial and out-of-plane coefficients (a + b·τ and
+/// e + f·τ, each from its own solution's time) at `t_s` and `t_go_s` later,
+/// as fractions of the thrust (1e-3 is about 0.06°). The gravity term is the
+/// same for both and cancels; the fractions are linear in time, so the ends
+/// bound the difference. Infinite when either is not finite.
+pub fn command_change(old: &Command, new: &Command, t_s: f64, t_go_s: f64) -> f64 {
+    let at = |c: &Command, t: f64| {
+        let tau = t - c.t0_s;
+        (c.a + c.b * tau, c.e + c.f * tau)
+    };
+    let mut worst = (old.normal - new.normal).norm();
+    for t in [t_s, t_s + t_go_s] {
+        let (ro, no) = at(old, t);
+        let (rn, nn) = at(new, t);
+        for d in [(ro - rn).abs(), (no - nn).abs()] {
+            if !d.is_finite() {
+                return f64::INFINITY;
+            }
+            worst = worst.max(d);
+        }
+    }
+    if worst.is_finite() {
+        worst
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// A solution of one cycle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Solution {
@@ -634,6 +663,26 @@ mod tests {
     use approx::assert_relative_eq;
 
     const COLD: Warm = Warm { t_go_s: 0.0, slope: f64::NAN };
+
+    #[test]
+    fn the_command_change_is_the_steering_difference_over_the_burn_left() {
+        let c = |t0_s: f64, a: f64, b: f64, e: f64, f: f64| Command { t0_s, a, b, e, f, normal: Vec3::z() };
+        let old = c(10.0, -0.2, 1e-3, 0.01, -1e-4);
+        // The same lines, written from a later time: no change.
+        let same = c(12.0, -0.2 + 2e-3, 1e-3, 0.01 - 2e-4, -1e-4);
+        assert!(command_change(&old, &same, 12.0, 100.0) < 1e-15);
+        // A radial offset of 1e-3 now and a slope that adds 1e-3 at the end.
+        let moved = c(12.0, -0.2 + 2e-3 + 1e-3, 1e-3 + 1e-5, 0.01 - 2e-4, -1e-4);
+        assert_relative_eq!(command_change(&old, &moved, 12.0, 100.0), 2e-3, max_relative = 1e-9);
+        // The out-of-plane line counts the same way.
+        let yawed = c(12.0, -0.2 + 2e-3, 1e-3, 0.01 - 2e-4 + 5e-4, -1e-4);
+        assert_relative_eq!(command_change(&old, &yawed, 12.0, 100.0), 5e-4, max_relative = 1e-9);
+        // A new plane is a change.
+        let tilted = Command { normal: Vec3::new(0.0, 0.01, 1.0).normalize(), ..same };
+        assert!(command_change(&old, &tilted, 12.0, 100.0) > 9e-3);
+        let broken = Command { a: f64::NAN, ..same };
+        assert_eq!(command_change(&old, &broken, 12.0, 100.0), f64::INFINITY);
+    }
 
     #[test]
     fn timeline_matches_tsiolkovsky_and_the_limit() {

@@ -92,7 +92,12 @@ mod tests {
 
     fn each() -> Vec<Upper> {
         let mut v = Upper::registered();
-        v.push(Upper::ClosedLoop(ClosedLoop { engage_altitude_m: Some(40e3), cycle_s: 2.0, coast: true }));
+        v.push(Upper::ClosedLoop(ClosedLoop {
+            engage_altitude_m: Some(40e3),
+            cycle_s: 2.0,
+            cycle_fraction: 0.0,
+            coast: true,
+        }));
         v
     }
 
@@ -109,7 +114,7 @@ mod tests {
         assert_eq!(serde_json::to_string(&Upper::Seed).unwrap(), r#"{"mode":"seed"}"#);
         assert_eq!(
             serde_json::to_string(&Upper::ClosedLoop(ClosedLoop::default())).unwrap(),
-            r#"{"mode":"closed-loop","engage_altitude_m":null,"cycle_s":1.0,"coast":false}"#
+            r#"{"mode":"closed-loop","engage_altitude_m":null,"cycle_s":1.0,"cycle_fraction":0.1,"coast":false}"#
         );
         assert_eq!(
             serde_json::to_string(&Upper::Timed(Timed { cutoff_s: 250.5 })).unwrap(),

@@ -83,7 +83,12 @@ fn uppers() -> Vec<Upper> {
     vec![
         Upper::Seed,
         Upper::ClosedLoop(ClosedLoop::default()),
-        Upper::ClosedLoop(ClosedLoop { engage_altitude_m: Some(30_000.5), cycle_s: 2.5, coast: true }),
+        Upper::ClosedLoop(ClosedLoop {
+            engage_altitude_m: Some(30_000.5),
+            cycle_s: 2.5,
+            cycle_fraction: 0.25,
+            coast: true,
+        }),
         Upper::Timed(crate::mission::Timed { cutoff_s: 250.25 }),
     ]
 }

@@ -220,6 +220,7 @@ impl Access {
             Access::PeriapsisArgument => mission.targeting.periapsis_argument_rad.map_or(f64::NAN, f64::to_degrees),
             Access::EngageAltitude => closed_loop.and_then(|c| c.engage_altitude_m).unwrap_or(f64::NAN),
             Access::UpperCycle => closed_loop.map_or(f64::NAN, |c| c.cycle_s),
+            Access::UpperCycleFraction => closed_loop.map_or(f64::NAN, |c| c.cycle_fraction),
             Access::UpperCutoff => match mission.targeting.upper {
                 Upper::Timed(t) => t.cutoff_s,
                 _ => f64::NAN,
@@ -275,6 +276,7 @@ impl Access {
     fn set_upper(self, mission: &mut Mission, value: f64) {
         match (&mut mission.targeting.upper, self) {
             (Upper::ClosedLoop(c), Access::UpperCycle) => c.cycle_s = value,
+            (Upper::ClosedLoop(c), Access::UpperCycleFraction) => c.cycle_fraction = value,
             (Upper::ClosedLoop(c), Access::EngageAltitude) => c.engage_altitude_m = Some(value),
             (Upper::Timed(t), Access::UpperCutoff) => t.cutoff_s = value,
             _ => {}
@@ -371,14 +373,9 @@ impl Access {
             Access::DragCoefficient => vehicle.aero.drag_coefficient = value,
             Access::ReferenceArea => vehicle.aero.reference_area_m2 = value,
             Access::Diameter => vehicle.aero.reference_area_m2 = std::f64::consts::PI * value * value / 4.0,
-            Access::DryMass => {
+            Access::DryMass | Access::Propellant => {
                 if let Some(s) = vehicle.stages.get_mut(at.stage) {
-                    s.dry_mass_kg = value;
-                }
-            }
-            Access::Propellant => {
-                if let Some(s) = vehicle.stages.get_mut(at.stage) {
-                    s.propellant_kg = value;
+                    *(if self == Access::DryMass { &mut s.dry_mass_kg } else { &mut s.propellant_kg }) = value;
                 }
             }
             Access::Engine(k) => {
@@ -410,7 +407,9 @@ impl Access {
                     *a = Some(value.to_radians());
                 }
             }
-            Access::EngageAltitude | Access::UpperCycle | Access::UpperCutoff => self.set_upper(mission, value),
+            Access::EngageAltitude | Access::UpperCycle | Access::UpperCycleFraction | Access::UpperCutoff => {
+                self.set_upper(mission, value)
+            }
             Access::TargetApoapsis => mission.target.apoapsis_altitude_m = value,
             Access::TargetPeriapsis => mission.target.periapsis_altitude_m = value,
             Access::TargetAltitude => {

@@ -126,7 +126,7 @@ fn inapplicable(a: Access, m: &Mission) -> Option<String> {
         Access::PeriapsisArgument if m.targeting.periapsis_argument_rad.is_none() => {
             Some("the mission sets no target.argument_of_periapsis_deg".into())
         }
-        Access::EngageAltitude | Access::UpperCycle if !matches!(m.targeting.upper, Upper::ClosedLoop(_)) => {
+        Access::EngageAltitude | Access::UpperCycle | Access::UpperCycleFraction if !matches!(m.targeting.upper, Upper::ClosedLoop(_)) => {
             Some(format!("the mission's upper-stage mode is {}, not closed-loop", m.targeting.upper.law().mode()))
         }
         Access::UpperCutoff if !matches!(m.targeting.upper, Upper::Timed(_)) => {
