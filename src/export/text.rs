@@ -210,7 +210,9 @@ fn what_was_flown(s: &mut String, source: &str, vehicle: &Vehicle, m: &Mission) 
         let dogleg = m.dogleg_rad();
         if dogleg > 0.0 {
             let closed = matches!(m.targeting.upper, ascent_core::Upper::ClosedLoop(_));
-            let steer = if closed {
+            let steer = if closed && m.targeting.parking.is_some() {
+                "the ascent flies to the parking orbit due east or west and the transfer burn turns the plane"
+            } else if closed {
                 "the closed loop turns the plane on the way up"
             } else if !m.yaw.is_empty() {
                 "the yaw table ([mission.yaw]) turns the plane"

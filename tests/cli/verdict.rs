@@ -152,8 +152,21 @@ fn a_broken_path_constraint_is_not_reached_and_a_parking_mission_gets_no_false_r
     let unmet = v["verdict"]["unmet"].as_array().unwrap();
     assert!(unmet.iter().any(|u| u["kind"] == "path" && u["constraint"] == "max-q-alpha"), "{unmet:?}");
     assert_eq!(v["verdict"]["remedy"], "optimize");
+    // The Falcon 9 GTO reaches its ω since it turns the plane in the
+    // transfer burn (179.99° for 180°; 179.94° before, a miss): a fixed
+    // coast puts the perigee elsewhere, a miss no mode is named for.
     let (_, out, _) = run(&["simulate", "vehicles/falcon9-gto.toml", "--json"]);
     let v: Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v["verdict"]["unmet"][0]["kind"], "periapsis-argument");
+    assert_eq!(v["verdict"]["reached"], true, "{}", v["verdict"]);
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(repo("vehicles/falcon9-gto.toml")).unwrap();
+    let fixed =
+        text.replace("parking = { altitude_m = 185000.0 }", "parking = { altitude_m = 185000.0, coast_s = 600.0 }");
+    assert_ne!(fixed, text, "the file's parking line");
+    let path = dir.path().join("falcon9-gto-fixed-coast.toml");
+    std::fs::write(&path, fixed).unwrap();
+    let (_, out, _) = run(&["simulate", path.to_str().unwrap(), "--json"]);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["verdict"]["unmet"][0]["kind"], "periapsis-argument", "{}", v["verdict"]);
     assert!(v["verdict"]["remedy"].is_null(), "{}", v["verdict"]);
 }

@@ -719,8 +719,9 @@ fn names_from_cutoff(fl: &ascent_core::Flight) -> Vec<&'static str> {
 
 #[test]
 fn falcon9_gto_flies_its_parking_orbit_and_restart() {
-    // [SXG] 8,300 kg to GTO, expended; GTO-1800's apogee 35,786 km, perigee 185 km;
-    // the Cape's 28.5 deg (27 deg needs a dogleg, not flown yet); omega 180 deg.
+    // [SXG] 8,300 kg to GTO at 27 deg, expended; GTO-1800's apogee 35,786 km,
+    // perigee 185 km; omega 180 deg. The Cape is at 28.5 deg: the plane is
+    // turned in the transfer burn (the next test).
     let f = load("falcon9-gto.toml");
     assert_eq!(f.vehicle.payload_kg, 8_300.0);
     let t = f.mission.target;
@@ -734,8 +735,8 @@ fn falcon9_gto_flies_its_parking_orbit_and_restart() {
     let o = orbit_of(&fl);
     assert!((o.apoapsis_altitude_m - 35_786e3).abs() < 1e3, "apoapsis {}", o.apoapsis_altitude_m);
     assert!((o.periapsis_altitude_m - 185e3).abs() < 1e3, "periapsis {}", o.periapsis_altitude_m);
-    assert!((o.inclination_deg - 28.5).abs() < 0.05, "inclination {}", o.inclination_deg);
-    assert!((o.argument_of_periapsis_deg - 180.0).abs() < 0.5, "omega {}", o.argument_of_periapsis_deg);
+    assert!((o.inclination_deg - 27.0).abs() < 0.05, "inclination {}", o.inclination_deg);
+    assert!((o.argument_of_periapsis_deg - 180.0).abs() < 0.05, "omega {}", o.argument_of_periapsis_deg);
     assert_eq!(names_from_cutoff(&fl), ["cut-off", "coast-start", "restart", "cut-off"]);
     // [ES23]: SECO-1 at T+9 min, the restart at T+26 min: a coast of about 17 min.
     let coast = fl.burns[1].start_t_s - fl.burns[0].end_t_s;
@@ -748,12 +749,46 @@ fn falcon9_gto_flies_its_parking_orbit_and_restart() {
 }
 
 #[test]
+fn below_the_latitude_a_parking_orbit_turns_the_plane_in_the_transfer_burn() {
+    // Issue 19 item 4: the ascent flies to the parking orbit due east, at
+    // the Cape's 28.5 deg, and the transfer burn turns the last 1.5 deg at
+    // the parking orbit's descending node, where omega = 180 deg puts it.
+    // Combined with the burn's 2.5 km/s the turn is cheap: impulsively
+    // sqrt(dv^2 + 2 v1 v2 (1 - cos 1.5 deg)) - dv = 11 m/s with v1 =
+    // 7,793 and v2 = 10,252 m/s; the finite burn's plane-change loss was
+    // measured at 45.4 m/s. Flown on the way up instead (the closed loop's
+    // dogleg, before 2026-12-25) the same 1.5 deg cost 472 m/s and the
+    // transfer burn ran dry 15,470 km short of the apogee.
+    let f = load("falcon9-gto.toml");
+    let fl = fly(&f);
+    let o = orbit_of(&fl);
+    assert!((o.inclination_deg - 27.0).abs() < 0.05, "inclination {}", o.inclination_deg);
+    assert!((o.apoapsis_altitude_m - 35_786e3).abs() < 1e3, "apoapsis {}", o.apoapsis_altitude_m);
+    // The parking orbit is the site's plane: the ascent did not yaw.
+    let ascent = &fl.burns[0];
+    let transfer = &fl.burns[1];
+    assert!(ascent.end_argument_of_latitude_deg < 150.0);
+    assert!((transfer.end_argument_of_latitude_deg - 180.0).abs() < 0.05, "{}", transfer.end_argument_of_latitude_deg);
+    let plane = fl.delta_v.plane_change_loss_m_s.expect("the plane change is counted");
+    assert!(plane > 11.0 && plane < 100.0, "plane change {plane} m/s");
+    // The parking orbit's inclination is the latitude's: the plane change is
+    // the transfer's (its steering loss holds it), the ascent's none of it.
+    assert!(transfer.steering_loss_m_s > 0.9 * plane, "{} of {plane} m/s", transfer.steering_loss_m_s);
+}
+
+#[test]
 fn a_fixed_coast_restarts_on_time_and_reaches_the_apsides() {
     let mut f = load("falcon9-gto.toml");
     f.mission.targeting.parking.as_mut().unwrap().coast_s = Some(600.0);
     let fl = fly(&f);
     let o = orbit_of(&fl);
     assert!((o.apoapsis_altitude_m - 35_786e3).abs() < 1e3 && (o.periapsis_altitude_m - 185e3).abs() < 1e3);
+    // Off the node the plane is the target inclination's through the
+    // vehicle (a plane about the parking orbit's nodes lay 96 km aside and
+    // the transfer ran dry, 717 m/s of plane change): 37.6 m/s measured.
+    assert!((o.inclination_deg - 27.0).abs() < 0.05, "inclination {}", o.inclination_deg);
+    let plane = fl.delta_v.plane_change_loss_m_s.expect("the plane change is counted");
+    assert!(plane < 100.0, "plane change {plane} m/s");
     let at = |n: EventName| fl.events.iter().find(|e| e.name == n).unwrap().t_s;
     assert!((at(EventName::Restart) - at(EventName::CutOff) - 600.0).abs() < 1e-6);
     // Not at the free coast's point: the perigee lies elsewhere.

@@ -450,7 +450,7 @@ fn vehicle_payloads_quote_the_binary() {
                 doc.push(format!("`ascent payload` {} kg ({} %) |", grouped(p, 0), pct(p, 22800.0)));
                 doc.push(format!("({} kg against 22,800 kg", kg(pt)));
                 doc.push(format!("already {} % over its published figure", pct(pt, 22800.0)));
-                doc.push(format!("the LEO file's {} % and", pct(pt, 22800.0)));
+                doc.push(format!("the LEO file's {} %", pct(pt, 22800.0)));
                 doc.push(format!("(2,068 kg, at the table's 24,867.9 kg; {} % today)", pct(p, 22800.0)));
             }
             "soyuz-2.1b" => {
@@ -485,7 +485,7 @@ fn more_vehicle_payloads_quote_the_binary() {
         grouped(fl, 0)
     ));
     let (pt, _, fl) = payload("falcon9-gto", &tune);
-    readme.push(format!("| {} kg ({} %: flown at 28.5°", kg(pt), pct(pt, 8300.0)));
+    readme.push(format!("| {} kg ({} %: the plane turned to 27°", kg(pt), pct(pt, 8300.0)));
     readme.push(format!("| — / {} / ", grouped(fl, 0)));
     doc.push(format!("{} kg, {} % over the published 8,300 kg", kg(pt), pct(pt, 8300.0)));
     doc.push(format!("`ascent payload --ascent tune` {} kg ({} %", kg(pt), pct(pt, 8300.0)));

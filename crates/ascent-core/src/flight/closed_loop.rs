@@ -167,16 +167,55 @@ impl Sequencer<'_> {
     /// Whether the closed loop flies to a fixed plane, nulling the distance
     /// from it too (a dogleg's): a named node, or a target inclination the
     /// site cannot launch into directly.
+    ///
+    /// With a parking orbit the plane change is the transfer burn's, with
+    /// the burn's Δv (issue 19 item 4), and the ascent flies to the nearest
+    /// plane the site reaches, due east or west. A transfer burn placed to
+    /// end at a node of the parking orbit (the free coast, with no argument
+    /// of periapsis or one of 0° or 180°) steers to the target inclination's
+    /// plane about the parking orbit's line of nodes: the orbit's own motion
+    /// closes the distance to it by the burn's end. Any other burn (a fixed
+    /// coast, another argument) steers to the target inclination's plane
+    /// through the vehicle, as a direct launch does: a plane about the
+    /// parking orbit's nodes would lie tens of kilometres aside there.
     fn flies_dogleg(&self) -> bool {
-        self.node_plane().is_some()
-            || (self.mission.targeting.inclination_rad.is_some() && self.mission.dogleg_rad() > 0.0)
+        let t = &self.mission.targeting;
+        let below = t.inclination_rad.is_some() && self.mission.dogleg_rad() > 0.0;
+        let Some(parking) = t.parking else {
+            return self.node_plane().is_some() || below;
+        };
+        if self.node_plane().is_some() {
+            return true;
+        }
+        let at_node = parking.coast_s.is_none()
+            && t.periapsis_argument_rad.is_none_or(|w| {
+                (w.rem_euclid(std::f64::consts::PI)).min(std::f64::consts::PI - w.rem_euclid(std::f64::consts::PI))
+                    < 1e-9
+            });
+        below && !self.parking_leg && at_node
+    }
+
+    /// The inclination the closed loop steers to when it flies no fixed
+    /// plane: on the way to a parking orbit before a plane change, the one
+    /// the site reaches nearest the target's; otherwise the target's (the
+    /// nearest reachable plane when it does not pass over the vehicle).
+    fn leg_inclination(&self, i: f64) -> f64 {
+        if !(self.parking_leg && self.mission.targeting.parking.is_some()) {
+            return i;
+        }
+        let change = self.mission.dogleg_rad();
+        if i < 0.5 * std::f64::consts::PI {
+            i + change
+        } else {
+            i - change
+        }
     }
 
     /// The plane the closed loop steers to: the target's when a node is
     /// named; a dogleg's, chosen once at engagement (the nearest plane of
     /// the target inclination about the current line of nodes) and kept;
-    /// otherwise the target inclination's plane nearest the vehicle, or the
-    /// current plane when no inclination is asked.
+    /// otherwise the plane of [`Sequencer::leg_inclination`] nearest the
+    /// vehicle, or the current plane when no inclination is asked.
     fn guided_plane(&self, r: &Vec3, v: &Vec3) -> Vec3 {
         if let Some(n) = self.node_plane() {
             return n;
@@ -186,7 +225,7 @@ impl Sequencer<'_> {
                 Some(p) => p.command.normal,
                 None => peg::dogleg_plane(r, v, i),
             },
-            Some(i) => peg::target_plane(r, v, i),
+            Some(i) => peg::target_plane(r, v, self.leg_inclination(i)),
             None => peg::current_plane(r, v),
         }
     }

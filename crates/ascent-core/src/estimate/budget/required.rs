@@ -95,7 +95,10 @@ pub struct RotationEstimate {
     pub dogleg_rad: f64,
     /// That change made impulsively at the target's periapsis,
     /// 2·V_P·sin(Δi/2), m/s (0 without one): an upper bound of the flight's
-    /// dogleg, which yaws while the speed is still low.
+    /// dogleg, which yaws while the speed is still low. With a parking
+    /// orbit, the change made with the restart burn (the flight turns the
+    /// plane there): what it adds to that burn, √(v₁² + v₂² − 2·v₁·v₂·cos Δi)
+    /// − |v₂ − v₁|, with v₁ the parking orbit's speed and v₂ the transfer's.
     pub plane_change_m_s: f64,
 }
 
@@ -367,6 +370,17 @@ fn ascent_apsides(mission: &Mission) -> (f64, f64) {
     }
 }
 
+/// What a plane change of `di` rad adds to the restart burn `t` from a
+/// parking orbit whose speed there is `v1`, m/s: the vector difference of
+/// the two velocities at the node, √(v₁² + v₂² − 2·v₁·v₂·cos Δi), less the
+/// burn's own |v₂ − v₁|.
+fn with_the_restart(t: &Transfer, v1: f64, di: f64) -> f64 {
+    let raise = t.arrival_radius_m >= t.departure_radius_m;
+    let v2 = if raise { v1 + t.dv1_m_s } else { (v1 - t.dv1_m_s).max(0.0) };
+    let combined = (v1 * v1 + v2 * v2 - 2.0 * v1 * v2 * di.cos()).max(0.0).sqrt();
+    (combined - t.dv1_m_s).max(0.0)
+}
+
 /// The transfer from the parking orbit P × A (radii) to the target: at P onto
 /// the ellipse P × A_t, then at A_t onto the target's ellipse P_t × A_t.
 /// Each burn is the difference of the two ellipses' speeds at the common
@@ -442,6 +456,32 @@ fn state_at(phases: &[BurnPhase], d: f64) -> (String, f64, f64, bool) {
     }
 }
 
+/// The impulsive burns after the ascent, in order: (kind, Δv m/s, radius m).
+fn impulsive_burns(
+    launch: &gravity_turn::EllipticLaunch,
+    rot: &RotationEstimate,
+    p: f64,
+    [parking, transfer]: [&Option<Transfer>; 2],
+) -> Vec<(ImpulsiveBurn, f64, f64)> {
+    let mut burns: Vec<(ImpulsiveBurn, f64, f64)> = vec![
+        (ImpulsiveBurn::IntermediateOrbit, launch.dv_ch1_m_s, launch.turn.radius_m),
+        (ImpulsiveBurn::Apoapsis, launch.dv_ch2_m_s, p),
+    ];
+    if rot.dogleg_rad > 0.0 {
+        burns.push((ImpulsiveBurn::PlaneChange, rot.plane_change_m_s, p));
+    }
+    for (t, kinds) in [
+        (parking, (ImpulsiveBurn::ParkingDeparture, ImpulsiveBurn::ParkingArrival)),
+        (transfer, (ImpulsiveBurn::TransferDeparture, ImpulsiveBurn::TransferArrival)),
+    ] {
+        if let Some(t) = t {
+            burns.push((kinds.0, t.dv1_m_s, t.departure_radius_m));
+            burns.push((kinds.1, t.dv2_m_s, t.arrival_radius_m));
+        }
+    }
+    burns
+}
+
 pub(super) fn required(
     vehicle: &Vehicle,
     mission: &Mission,
@@ -460,30 +500,17 @@ pub(super) fn required(
     drag.loss_m_s = launch.turn.v_ch_m_s - no_drag.v_ch_m_s;
     let (eta_lower, _) = gravity_turn::ballistic_efficiency_bounds(w_s)?;
     let v_p = rotation::pericentre_speed(mu, p, a)?;
-    let rot = rotation_estimate(mission, options, v_p)?;
+    let mut rot = rotation_estimate(mission, options, v_p)?;
     let transfer = match options.transfer_to_altitude_m {
         Some(h) => Some(transfer(mission, h)?),
         None => None,
     };
     let parking_transfer = mission.targeting.parking.map(|_| from_parking(mission, p, a)).transpose()?;
+    if let Some(t) = &parking_transfer {
+        rot.plane_change_m_s = with_the_restart(t, v_p, rot.dogleg_rad);
+    }
 
-    // The impulsive burns after the ascent, in order.
-    let mut burns: Vec<(ImpulsiveBurn, f64, f64)> = vec![
-        (ImpulsiveBurn::IntermediateOrbit, launch.dv_ch1_m_s, launch.turn.radius_m),
-        (ImpulsiveBurn::Apoapsis, launch.dv_ch2_m_s, p),
-    ];
-    if rot.dogleg_rad > 0.0 {
-        burns.push((ImpulsiveBurn::PlaneChange, rot.plane_change_m_s, p));
-    }
-    for (t, kinds) in [
-        (&parking_transfer, (ImpulsiveBurn::ParkingDeparture, ImpulsiveBurn::ParkingArrival)),
-        (&transfer, (ImpulsiveBurn::TransferDeparture, ImpulsiveBurn::TransferArrival)),
-    ] {
-        if let Some(t) = t {
-            burns.push((kinds.0, t.dv1_m_s, t.departure_radius_m));
-            burns.push((kinds.1, t.dv2_m_s, t.arrival_radius_m));
-        }
-    }
+    let burns = impulsive_burns(&launch, &rot, p, [&parking_transfer, &transfer]);
     let mut cum = (launch.turn.v_ch_m_s + rot.correction_m_s).max(0.0);
     let mut v_ch = launch.turn.v_ch_m_s + rot.correction_m_s;
     let mut v_imp = v_ch;
@@ -623,6 +650,23 @@ mod tests {
         // same launch into i = φ.
         let grown = rd.v_ch_m_s - east.required.as_ref().unwrap().v_ch_m_s;
         assert_relative_eq!(grown, plane.impulsive_dv_m_s * plane.factor, max_relative = 1e-9);
+        // With a parking orbit the restart burn turns the plane: the change
+        // costs what it adds to that burn's Δv, the vector difference of the
+        // parking orbit's speed and the transfer's at the node (far less
+        // than 2·V_P·sin(Δi/2) alone).
+        let mut parked = north.clone();
+        parked.target = crate::Target { periapsis_altitude_m: 80e3, apoapsis_altitude_m: 2_000e3 };
+        parked.targeting.parking =
+            Some(crate::Parking { periapsis_altitude_m: 80e3, apoapsis_altitude_m: 80e3, coast_s: None });
+        parked.targeting.upper = crate::Upper::ClosedLoop(crate::ClosedLoop::default());
+        let bp = budget(&v, &parked, &opts).unwrap();
+        let rp = bp.required.as_ref().unwrap();
+        let t = rp.parking_transfer.as_ref().unwrap();
+        let v1 = rp.rotation.pericentre_speed_m_s;
+        let v2 = v1 + t.dv1_m_s;
+        let combined = (v1 * v1 + v2 * v2 - 2.0 * v1 * v2 * 0.2f64.cos()).sqrt();
+        assert_relative_eq!(rp.rotation.plane_change_m_s, combined - t.dv1_m_s, max_relative = 1e-12);
+        assert!(rp.rotation.plane_change_m_s < 2.0 * v1 * 0.1f64.sin());
 
         // Drag on: Q_a of (S2-4.27) inside (S2-4.9), a positive loss.
         let mut dragged = m.clone();
