@@ -548,6 +548,10 @@ pub struct SearchArgs {
     #[arg(long, value_parser = units::parse_g, value_name = "G", allow_hyphen_values = true)]
     pub reject_accel: Option<f64>,
 
+    /// Worker threads for the independent flights (default: the machine's cores); the answer does not depend on it.
+    #[arg(long, value_parser = parse_threads, value_name = "N")]
+    pub threads: Option<usize>,
+
     #[command(flatten)]
     pub work: WorkArgs,
 }
@@ -573,6 +577,10 @@ pub struct OptimizeArgs {
     /// Largest number of SQP iterations.
     #[arg(long, default_value_t = ascent_core::optimize::OptimizeOptions::default().sqp.max_iterations, value_name = "N")]
     pub max_iterations: usize,
+
+    /// Worker threads for the independent flights (default: the machine's cores); the answer does not depend on it.
+    #[arg(long, value_parser = parse_threads, value_name = "N")]
+    pub threads: Option<usize>,
 }
 
 /// Help of `-o` for `ascent optimize`.

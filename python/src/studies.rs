@@ -63,6 +63,8 @@ impl Search {
             reject_dynamic_pressure_pa: self.reject_dynamic_pressure_pa,
             reject_acceleration_g: self.reject_acceleration_g,
             solver: Options { sample_interval_s: None, ..solver },
+            // The core's default: its scans on two threads (the answer is the same).
+            ..TuneOptions::default()
         }
     }
 }

@@ -354,7 +354,13 @@ fn tune_options(s: &SearchArgs, solver: &Solver) -> TuneOptions {
         reject_dynamic_pressure_pa: s.reject_q,
         reject_acceleration_g: s.reject_accel,
         solver: solver.unsampled(),
+        threads: threads(s.threads),
     }
+}
+
+/// `--threads`, or the machine's cores.
+fn threads(flag: Option<usize>) -> usize {
+    flag.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
 }
 
 fn tune(a: &FlightArgs, s: &SearchArgs, source: Source<'_>) -> Result<Search<TuneOptions>> {
@@ -387,6 +393,7 @@ fn optimizing(a: &OptimizeArgs, source: Source<'_>) -> Result<Optimizing> {
         ..Default::default()
     };
     options.sqp.max_iterations = a.max_iterations.clamp(1, 10_000);
+    options.sqp.threads = threads(a.threads);
     Ok(Optimizing { flying, options })
 }
 
@@ -400,9 +407,13 @@ fn payload(a: &PayloadArgs, source: Source<'_>) -> Result<Search<PayloadOptions>
             PayloadMethodArg::Tune => PayloadMethod::Tune,
         },
         // The optimiser's vertical rise is the mission's, as `optimize`'s.
-        optimize: OptimizeOptions {
-            vertical_rise_s: flying.setup.mission.path.vertical_rise_s.unwrap_or(0.0),
-            ..defaults.optimize
+        optimize: {
+            let mut o = OptimizeOptions {
+                vertical_rise_s: flying.setup.mission.path.vertical_rise_s.unwrap_or(0.0),
+                ..defaults.optimize
+            };
+            o.sqp.threads = threads(a.search.threads);
+            o
         },
         resolution_kg: a.resolution.unwrap_or(defaults.resolution_kg),
         relative_resolution: if a.resolution.is_some() { 0.0 } else { defaults.relative_resolution },

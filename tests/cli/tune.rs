@@ -222,3 +222,34 @@ fn a_tune_of_tiny_fixed_steps_is_estimated_before_it_flies() {
     let out = ascent().args(["tune", "--max-flights", "8", "--dry-run", "--quiet"]).output().unwrap();
     assert!(String::from_utf8_lossy(&out.stderr).contains("up to 8 flights"));
 }
+
+/// `--threads` (issue 22 item 5): the tune's scans fly on the threads asked
+/// for, and the optimiser's difference columns too; the answer is the same
+/// byte for byte whatever the count. A gravity turn (its 7 × 17 grid scan)
+/// and a pitch table (its family scan); `optimize` and `payload` share the
+/// flag.
+#[test]
+fn the_answer_is_the_same_on_every_thread_count() {
+    let run = |args: &[&str]| {
+        let out = ascent().current_dir(repo("")).args(args).output().unwrap();
+        assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        out.stdout
+    };
+    for case in [
+        &["tune", "--guidance", "gravity-turn", "--json"][..],
+        &["tune", "vehicles/falcon9.toml", "--json"],
+        &["optimize", "--json"],
+    ] {
+        let one = run(&[case, &["--threads", "1"]].concat());
+        for threads in ["2", "3"] {
+            assert!(run(&[case, &["--threads", threads]].concat()) == one, "{case:?}: --threads {threads} differs");
+        }
+    }
+    for cmd in ["tune", "payload", "optimize"] {
+        ascent()
+            .args([cmd, "--threads", "0"])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains("must be a whole number from 1 to 256"));
+    }
+}

@@ -10,6 +10,7 @@
 //! | [`tune`] | `tune.rs` | tuning of the atmospheric phase's open-loop guidance parameters for the target orbit, and the shortfall when it is out of reach (`ascent tune`) |
 //! | [`payload`] | `payload.rs` | the largest payload by flight: a search over the payload mass that re-tunes at every step (`ascent payload`) |
 //! | [`gravity_turn`] | `table_4_1.rs` | seed 002's table 4.1: a pure gravity turn at constant thrust acceleration from a vertical start, on the book's airless, non-rotating Earth, shot onto circular speed |
+//! | `parallel` | `parallel.rs` | independent work (difference columns, scans) on worker threads, the answers in order: the same for every thread count |
 //! | [`work_precision`] | `work_precision.rs` | final-state error of a whole flight against a very tight reference, versus right-hand-side evaluations, per integrator |
 //!
 //! Each has its own error type ([`batch::BatchError`], [`tune::TuneError`],
@@ -24,6 +25,7 @@ use thiserror::Error;
 
 pub mod batch;
 pub mod optimize;
+mod parallel;
 pub mod payload;
 mod table_4_1;
 pub mod tune;

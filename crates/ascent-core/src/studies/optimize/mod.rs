@@ -105,7 +105,8 @@ pub struct OptimizeOptions {
     /// Relative tolerance of every flight (tight, so that the finite
     /// differences see little integration noise).
     pub rtol: f64,
-    /// The SQP's settings.
+    /// The SQP's settings (its `threads` also fly the initial guess's
+    /// tune scans).
     pub sqp: SqpSettings,
 }
 
@@ -255,7 +256,7 @@ struct Guess {
     reached: bool,
 }
 
-fn initial_guess(vehicle: &Vehicle, mission: &Mission) -> Result<Guess, OptimizeError> {
+fn initial_guess(vehicle: &Vehicle, mission: &Mission, threads: usize) -> Result<Guess, OptimizeError> {
     let mut m = mission.clone();
     // The guess flies the plane through the site, as before the closed
     // loop targeted a node: the optimiser reaches the node by its own yaw.
@@ -263,7 +264,8 @@ fn initial_guess(vehicle: &Vehicle, mission: &Mission) -> Result<Guess, Optimize
     if !matches!(m.targeting.upper, Upper::ClosedLoop(_)) {
         m.targeting.upper = Upper::ClosedLoop(ClosedLoop::default());
     }
-    let tuned = tune::tune(vehicle, &m, &TuneOptions::default())?;
+    // Its scans on the optimiser's threads (the answer is the same).
+    let tuned = tune::tune(vehicle, &m, &TuneOptions { threads, ..TuneOptions::default() })?;
     let f = flight::simulate(vehicle, &tuned.mission, &Options::default())?;
     let t0 = f.events.iter().find(|e| e.name == EventName::LiftOff).map_or(0.0, |e| e.t_s);
     // The last stage the guess lights burns to the cut-off (a vehicle
@@ -308,7 +310,7 @@ fn cold_start<'a>(
         return Err(OptimizeError::ParkingOrbit);
     }
     let knots = (settings.knots_before.max(1), settings.knots_last.max(1));
-    let guess = initial_guess(vehicle, mission)?;
+    let guess = initial_guess(vehicle, mission, settings.sqp.threads)?;
     let burn_s = vehicle.stages.get(guess.stage).map_or(1.0, |s| s.burn_time());
     let rise_s = settings.vertical_rise_s.clamp(0.0, (0.5 * guess.last_ignition_s).max(0.0));
     let grid = (rise_s, guess.last_ignition_s, knots.0, knots.1);

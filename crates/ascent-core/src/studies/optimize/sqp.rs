@@ -127,39 +127,12 @@ fn differences<P: Nlp>(p: &P, x: &[f64], at: &Point, s: &SqpSettings) -> Result<
         let dc = q.constraints.iter().zip(&at.constraints).map(|(a, b)| (a - b) / h).collect();
         Ok(((q.objective - at.objective) / h, dc))
     };
-    let threads = s.threads.clamp(1, n.max(1));
-    let mut cols: Vec<Option<Column<P::Error>>> = (0..n).map(|_| None).collect();
-    if threads > 1 {
-        std::thread::scope(|scope| {
-            let mut handles = Vec::new();
-            for w in 1..threads {
-                let column = &column;
-                let b = std::thread::Builder::new();
-                let work = move || (w..n).step_by(threads).map(|j| (j, column(j))).collect::<Vec<_>>();
-                if let Ok(h) = b.spawn_scoped(scope, work) {
-                    handles.push(h);
-                }
-            }
-            for j in (0..n).step_by(threads) {
-                cols[j] = Some(column(j));
-            }
-            for h in handles {
-                if let Ok(done) = h.join() {
-                    for (j, r) in done {
-                        cols[j] = Some(r);
-                    }
-                }
-            }
-        });
-    }
+    let columns: Vec<usize> = (0..n).collect();
+    let cols = crate::studies::parallel::map(&columns, s.threads, |&j| column(j));
     let mut g = vec![0.0; n];
     let mut jac = vec![0.0; m * n];
     for (j, c) in cols.into_iter().enumerate() {
-        // A column no worker made (a thread that could not start) is made here.
-        let (gj, dc) = match c {
-            Some(r) => r?,
-            None => column(j)?,
-        };
+        let (gj, dc) = c?;
         g[j] = gj;
         for i in 0..m.min(dc.len()) {
             jac[i * n + j] = dc[i];

@@ -84,6 +84,34 @@ pub use types::*;
 /// How the search flies a candidate.
 pub(crate) type Fly = fn(&Vehicle, &Mission, &Options, &mut dyn TelemetrySink) -> Result<Flight, FlightError>;
 
+/// What flies a candidate, shared by the threads of a scan.
+struct Flier<'a> {
+    vehicle: &'a Vehicle,
+    solver: Options,
+    peak_interval_s: f64,
+    /// Judge the peak sensed acceleration (samples made).
+    peak: bool,
+    fly: Fly,
+}
+
+impl Flier<'_> {
+    /// The flight of mission `m`, and its peak sensed acceleration (g0; 0
+    /// when not judged).
+    fn fly(&self, m: &Mission) -> (Result<Flight, FlightError>, f64) {
+        if self.peak {
+            // The flight records no samples at all with telemetry off; the
+            // peak comes at an event (a burnout, a limit engaging), and events
+            // are sampled whenever samples are recorded.
+            let mut sink = PeakAcceleration::default();
+            let sampled = Options { sample_interval_s: Some(self.peak_interval_s), ..self.solver };
+            let r = (self.fly)(self.vehicle, m, &sampled, &mut sink);
+            (r, sink.peak_g)
+        } else {
+            ((self.fly)(self.vehicle, m, &self.solver, &mut Discard), 0.0)
+        }
+    }
+}
+
 /// The search state: flights flown, the best found.
 struct Search<'a> {
     vehicle: &'a Vehicle,
@@ -107,6 +135,8 @@ struct Search<'a> {
     step_limited: bool,
     /// Told the flights flown after each flight ([`tune_observed`]).
     observe: &'a mut dyn FnMut(usize),
+    /// Threads for the scans' flights ([`TuneOptions::threads`]).
+    threads: usize,
 }
 
 impl Search<'_> {
@@ -119,26 +149,60 @@ impl Search<'_> {
         (!self.exhausted()).then(|| self.eval(u))
     }
 
+    /// How a candidate is flown: the part of a search that shares nothing
+    /// between candidates (the scans fly it on worker threads).
+    fn flier(&self) -> Flier<'_> {
+        Flier {
+            vehicle: self.vehicle,
+            solver: self.solver,
+            peak_interval_s: self.peak_interval_s,
+            peak: self.judge.options.reject_acceleration_g.is_some(),
+            fly: self.fly,
+        }
+    }
+
     /// Fly the candidate at scaled point `u`; its merit (−∞ when it could
     /// not be flown or the budget is spent).
     fn eval(&mut self, u: &[f64]) -> f64 {
         if self.exhausted() {
             return f64::NEG_INFINITY;
         }
-        self.flown += 1;
         let x = self.space.values(u);
         let m = self.space.mission(self.base, &x);
-        let (result, peak) = if self.judge.options.reject_acceleration_g.is_some() {
-            // The flight records no samples at all with telemetry off; the
-            // peak comes at an event (a burnout, a limit engaging), and events
-            // are sampled whenever samples are recorded.
-            let mut sink = PeakAcceleration::default();
-            let sampled = Options { sample_interval_s: Some(self.peak_interval_s), ..self.solver };
-            let r = (self.fly)(self.vehicle, &m, &sampled, &mut sink);
-            (r, sink.peak_g)
-        } else {
-            ((self.fly)(self.vehicle, &m, &self.solver, &mut Discard), 0.0)
-        };
+        let flown = self.flier().fly(&m);
+        self.record(x, m, flown)
+    }
+
+    /// [`Search::eval`] of every point of `us`, in order, the flights flown
+    /// on `threads` threads: the same merits, bests and flight count as
+    /// evaluating them one by one (the points the budget leaves unflown in
+    /// turn are flown and dropped).
+    fn eval_all(&mut self, us: &[Vec<f64>]) -> Vec<f64> {
+        if self.threads <= 1 || us.len() < 2 {
+            return us.iter().map(|u| self.eval(u)).collect();
+        }
+        let room = self.cap.saturating_sub(self.flown).min(us.len());
+        let candidates: Vec<(Vec<f64>, Mission)> = us[..room]
+            .iter()
+            .map(|u| {
+                let x = self.space.values(u);
+                let m = self.space.mission(self.base, &x);
+                (x, m)
+            })
+            .collect();
+        let flier = self.flier();
+        let flown = crate::studies::parallel::map(&candidates, self.threads, |(_, m)| flier.fly(m));
+        let mut merits = Vec::with_capacity(us.len());
+        for ((x, m), f) in candidates.into_iter().zip(flown) {
+            merits.push(if self.exhausted() { f64::NEG_INFINITY } else { self.record(x, m, f) });
+        }
+        merits.resize(us.len(), f64::NEG_INFINITY);
+        merits
+    }
+
+    /// Count and judge a candidate's flight (values `x`, mission `m`); its merit.
+    fn record(&mut self, x: Vec<f64>, m: Mission, (result, peak): (Result<Flight, FlightError>, f64)) -> f64 {
+        self.flown += 1;
         (self.observe)(self.flown);
         if self.step_limit.note(result.as_ref().map(|_| ())) {
             // No more flights: every later `eval` finds the budget spent.
@@ -242,6 +306,7 @@ fn tune_by_observed(
         step_limited: false,
         fly,
         observe,
+        threads: options.threads,
     };
     // Leave the refinement at least a third of the budget.
     let scan_cap = options.max_flights - options.max_flights / 3;
@@ -337,13 +402,12 @@ fn search_plane(s: &mut Search, scan_cap: usize) -> u32 {
     let (nt, na) = SCAN_TURN;
     let (nt, na) = if nt * na <= scan_cap { (nt, na) } else { (2, (scan_cap / 2).max(2)) };
     let mut best = (f64::NEG_INFINITY, vec![0.5, 0.5]);
-    for i in 0..nt {
-        for k in 0..na {
-            let u = vec![i as f64 / (nt - 1) as f64, k as f64 / (na - 1) as f64];
-            let m = s.eval(&u);
-            if m > best.0 {
-                best = (m, u);
-            }
+    let grid: Vec<Vec<f64>> = (0..nt)
+        .flat_map(|i| (0..na).map(move |k| vec![i as f64 / (nt - 1) as f64, k as f64 / (na - 1) as f64]))
+        .collect();
+    for (m, u) in s.eval_all(&grid).into_iter().zip(grid) {
+        if m > best.0 {
+            best = (m, u);
         }
     }
     let step = 1.0 / (na - 1) as f64;
@@ -387,9 +451,8 @@ fn search_table(s: &mut Search, scan_cap: usize) -> u32 {
 fn scan_1d(s: &mut Search, n: usize, point: &dyn Fn(f64) -> Vec<f64>) -> (f64, f64) {
     let n = n.max(3);
     let mut best = (f64::NEG_INFINITY, 0usize);
-    for k in 0..n {
-        let w = k as f64 / (n - 1) as f64;
-        let m = s.eval(&point(w));
+    let points: Vec<Vec<f64>> = (0..n).map(|k| point(k as f64 / (n - 1) as f64)).collect();
+    for (k, m) in s.eval_all(&points).into_iter().enumerate() {
         if m > best.0 {
             best = (m, k);
         }

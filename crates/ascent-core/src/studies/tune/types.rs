@@ -25,6 +25,9 @@ pub struct TuneOptions {
     /// The solver options every candidate is flown with (telemetry off:
     /// the sample interval serves only the acceleration bound).
     pub solver: Options,
+    /// Threads for the flights of the scans, which are independent (1:
+    /// none started). The answer is the same for every count.
+    pub threads: usize,
 }
 
 impl Default for TuneOptions {
@@ -35,6 +38,7 @@ impl Default for TuneOptions {
             reject_dynamic_pressure_pa: None,
             reject_acceleration_g: None,
             solver: Options::default(),
+            threads: 2,
         }
     }
 }
