@@ -220,3 +220,27 @@ fn a_guess_that_falls_is_lifted_into_space() {
     let m = o["end_mass_kg"].as_f64().unwrap();
     assert!(m > 10_000.0 && m < 40_000.0, "{m}");
 }
+
+/// A reachable target is not called out of reach because the step box
+/// collapsed: the Falcon 9 to 400 km at 51.6° with 11.4 t (the tuned start
+/// since 2026-12-25) refuses steps until its box is 1e-7 of a radian, then
+/// crawls with 1.5e-3 of violation left while the box grows back; the
+/// stall watch counted those iterations and ended it "infeasible" at its
+/// 34th. Iterations with the box under a thousandth of its size are not
+/// counted now; the plane out of reach (0° from the Cape) still is.
+#[test]
+fn a_collapsed_box_is_not_taken_for_an_unreachable_target() {
+    let (_, o) = optimize_in_repo(
+        &["vehicles/falcon9.toml", "--target-altitude", "400km", "--inclination", "51.6"],
+        "11400kg",
+    );
+    let opt = &o["optimization"];
+    assert_ne!(opt["end"], "infeasible", "{opt}");
+    let i = o["final_orbit"]["inclination_deg"].as_f64().unwrap();
+    assert!((i - 51.6).abs() < 0.05, "i = {i}");
+    let (_, o) = optimize_in_repo(
+        &["vehicles/falcon9.toml", "--target-altitude", "400km", "--inclination", "0"],
+        "11400kg",
+    );
+    assert_eq!(o["optimization"]["end"], "infeasible", "{}", o["optimization"]);
+}

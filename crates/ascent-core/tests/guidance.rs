@@ -295,7 +295,7 @@ fn the_coast_plan_inserts_into_a_transfer_and_circularises_at_its_apoapsis() {
 /// The library's Falcon 9 (its own pitch table, the closed loop from the
 /// atmosphere's top), with the closed loop's cadence set.
 fn library_falcon(cycle_s: f64, cycle_fraction: f64) -> (Vehicle, Mission) {
-    let f = ascent_core::load_str(include_str!("../../../vehicles/falcon9.toml")).expect("falcon9.toml loads");
+    let f = ascent_core::load_str(include_str!("data/falcon9.toml")).expect("falcon9.toml loads");
     let mut m = f.mission.clone();
     let Upper::ClosedLoop(c) = &mut m.targeting.upper else { panic!("falcon9.toml flies the closed loop") };
     c.cycle_s = cycle_s;

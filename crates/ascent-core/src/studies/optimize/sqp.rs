@@ -286,6 +286,15 @@ pub fn minimise<P: Nlp>(problem: &P, x0: &[f64], s: &SqpSettings) -> Result<SqpR
             trust = (2.0 * trust).min(s.trust);
         }
         it = Iterate { x: xt, point: pt, g: gt, jac: jt };
+        // While the box is a thousandth of its size or less (shrunk by
+        // refused steps, growing back) slow progress is the box's, not a
+        // stall: a Falcon 9 to 51.6° with 11.4 t, reachable, ended
+        // "infeasible" at its 34th iteration with 1.5e-3 left and its box at
+        // 1e-7 of a radian; the planes out of reach stall with the box at a
+        // few hundredths.
+        if trust < 1e-3 * s.trust {
+            continue;
+        }
         if stall.after(mu, &it.point.constraints, inequalities) {
             end = SqpEnd::Infeasible;
             break;
