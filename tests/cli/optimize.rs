@@ -230,17 +230,13 @@ fn a_guess_that_falls_is_lifted_into_space() {
 /// counted now; the plane out of reach (0° from the Cape) still is.
 #[test]
 fn a_collapsed_box_is_not_taken_for_an_unreachable_target() {
-    let (_, o) = optimize_in_repo(
-        &["vehicles/falcon9.toml", "--target-altitude", "400km", "--inclination", "51.6"],
-        "11400kg",
-    );
+    let (_, o) =
+        optimize_in_repo(&["vehicles/falcon9.toml", "--target-altitude", "400km", "--inclination", "51.6"], "11400kg");
     let opt = &o["optimization"];
     assert_ne!(opt["end"], "infeasible", "{opt}");
     let i = o["final_orbit"]["inclination_deg"].as_f64().unwrap();
     assert!((i - 51.6).abs() < 0.05, "i = {i}");
-    let (_, o) = optimize_in_repo(
-        &["vehicles/falcon9.toml", "--target-altitude", "400km", "--inclination", "0"],
-        "11400kg",
-    );
+    let (_, o) =
+        optimize_in_repo(&["vehicles/falcon9.toml", "--target-altitude", "400km", "--inclination", "0"], "11400kg");
     assert_eq!(o["optimization"]["end"], "infeasible", "{}", o["optimization"]);
 }

@@ -508,38 +508,29 @@ fn rotation_and_transfer(s: &mut String, r: &Required) {
         let src = if ro.inclination_given { "given by --inclination" } else { "from the azimuth and the site's speed" };
         let _ = writeln!(s, "    (i {src}; V_P = {:.1} m/s needed at periapsis, S2-4.21)", ro.pericentre_speed_m_s);
     }
-    if ro.dogleg_rad > 0.0 && r.parking_transfer.is_some() {
-        row(
-            s,
-            &format!("plane change to {:.2} deg (at the restart)", target_inclination_deg(ro)),
-            "",
-            &signed(ro.plane_change_m_s),
-            "m/s",
-            "with the restart burn",
-        );
-        let _ = writeln!(
-            s,
-            "    (below the latitude the ascent flies i = {:.2} deg, due {}; the restart burn turns the plane:\n     \
-             sqrt(v1^2 + v2^2 - 2 v1 v2 cos di) less the burn's own dv)",
-            ro.inclination_deg,
-            if ro.inclination_rad < std::f64::consts::FRAC_PI_2 { "east" } else { "west" }
-        );
-    } else if ro.dogleg_rad > 0.0 {
-        row(
-            s,
-            &format!("plane change to {:.2} deg (dogleg)", target_inclination_deg(ro)),
-            "",
-            &signed(ro.plane_change_m_s),
-            "m/s",
-            "impulsive at P",
-        );
-        let _ = writeln!(
-            s,
-            "    (below the latitude no direct launch reaches the plane: the rotation is for i = {:.2} deg,\n     \
-             due {}; 2 V_P sin(di/2) at P is an upper bound: the flight yaws while slower)",
-            ro.inclination_deg,
-            if ro.inclination_rad < std::f64::consts::FRAC_PI_2 { "east" } else { "west" }
-        );
+    if ro.dogleg_rad > 0.0 {
+        // With a parking orbit the restart burn turns the plane; without,
+        // the budget's impulsive change at the periapsis.
+        let (label, how, before, after) = if r.parking_transfer.is_some() {
+            (
+                "at the restart",
+                "with the restart burn",
+                "below the latitude the ascent flies i =",
+                "the restart burn turns the plane:\n     sqrt(v1^2 + v2^2 - 2 v1 v2 cos di) less the burn's own dv",
+            )
+        } else {
+            (
+                "dogleg",
+                "impulsive at P",
+                "below the latitude no direct launch reaches the plane: the rotation is for i =",
+                "2 V_P sin(di/2) at P is an upper bound: the flight yaws while slower",
+            )
+        };
+        let plane = format!("plane change to {:.2} deg ({label})", target_inclination_deg(ro));
+        row(s, &plane, "", &signed(ro.plane_change_m_s), "m/s", how);
+        let due = if ro.inclination_rad < std::f64::consts::FRAC_PI_2 { "east" } else { "west" };
+        let sep = if r.parking_transfer.is_some() { ", " } else { ",\n     " };
+        let _ = writeln!(s, "    ({before} {:.2} deg{sep}due {due}; {after})", ro.inclination_deg);
     }
     if let Some(t) = &r.parking_transfer {
         row(
