@@ -484,7 +484,7 @@ fn plan_of_campaign(c: &CampaignArgs, formats: &Formats, mc: &MonteCarloArgs) ->
 
 fn campaign<V>(c: &CampaignArgs, setup: Setup, variants: V) -> Result<Campaign<V>> {
     let options = campaign_options(c)?;
-    let threads = c.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let threads = threads(c.threads);
     Ok(Campaign {
         setup,
         variants,

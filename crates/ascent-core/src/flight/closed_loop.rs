@@ -181,18 +181,15 @@ impl Sequencer<'_> {
     fn flies_dogleg(&self) -> bool {
         let t = &self.mission.targeting;
         let below = t.inclination_rad.is_some() && self.mission.dogleg_rad() > 0.0;
-        let Some(parking) = t.parking else {
-            return self.node_plane().is_some() || below;
+        let ends_at_node = |p: crate::mission::Parking| {
+            let node = |w: f64| (w.rem_euclid(std::f64::consts::PI) + 1e-9) % std::f64::consts::PI < 2e-9;
+            p.coast_s.is_none() && t.periapsis_argument_rad.is_none_or(node)
         };
-        if self.node_plane().is_some() {
-            return true;
-        }
-        let at_node = parking.coast_s.is_none()
-            && t.periapsis_argument_rad.is_none_or(|w| {
-                (w.rem_euclid(std::f64::consts::PI)).min(std::f64::consts::PI - w.rem_euclid(std::f64::consts::PI))
-                    < 1e-9
-            });
-        below && !self.parking_leg && at_node
+        self.node_plane().is_some()
+            || match t.parking {
+                None => below,
+                Some(p) => below && !self.parking_leg && ends_at_node(p),
+            }
     }
 
     /// The inclination the closed loop steers to when it flies no fixed

@@ -251,19 +251,10 @@ pub fn command_change(old: &Command, new: &Command, t_s: f64, t_go_s: f64) -> f6
         let tau = t - c.t0_s;
         (c.a + c.b * tau, c.e + c.f * tau)
     };
-    let mut worst = (old.normal - new.normal).norm();
-    for t in [t_s, t_s + t_go_s] {
-        let (ro, no) = at(old, t);
-        let (rn, nn) = at(new, t);
-        for d in [(ro - rn).abs(), (no - nn).abs()] {
-            if !d.is_finite() {
-                return f64::INFINITY;
-            }
-            worst = worst.max(d);
-        }
-    }
-    if worst.is_finite() {
-        worst
+    let (r0, n0, r1, n1) = (at(old, t_s), at(new, t_s), at(old, t_s + t_go_s), at(new, t_s + t_go_s));
+    let d = [(old.normal - new.normal).norm(), r0.0 - n0.0, r0.1 - n0.1, r1.0 - n1.0, r1.1 - n1.1];
+    if d.iter().all(|x| x.is_finite()) {
+        d.iter().fold(0.0, |w, x| w.max(x.abs()))
     } else {
         f64::INFINITY
     }
