@@ -153,7 +153,7 @@ fn a_broken_path_constraint_is_not_reached_and_a_parking_mission_gets_no_false_r
     assert!(unmet.iter().any(|u| u["kind"] == "path" && u["constraint"] == "max-q-alpha"), "{unmet:?}");
     assert_eq!(v["verdict"]["remedy"], "optimize");
     // The Falcon 9 GTO reaches its ω since it turns the plane in the
-    // transfer burn (179.99° for 180°; 179.94° before, a miss): a fixed
+    // transfer burn (180.00° for 180°; 179.94° before, a miss): a fixed
     // coast puts the perigee elsewhere, a miss no mode is named for.
     let (_, out, _) = run(&["simulate", "vehicles/falcon9-gto.toml", "--json"]);
     let v: Value = serde_json::from_str(&out).unwrap();

@@ -756,9 +756,11 @@ fn below_the_latitude_a_parking_orbit_turns_the_plane_in_the_transfer_burn() {
     // Combined with the burn's 2.5 km/s the turn is cheap: impulsively
     // sqrt(dv^2 + 2 v1 v2 (1 - cos 1.5 deg)) - dv = 11 m/s with v1 =
     // 7,793 and v2 = 10,252 m/s; the finite burn's plane-change loss was
-    // measured at 45.4 m/s. Flown on the way up instead (the closed loop's
-    // dogleg, before 2026-12-25) the same 1.5 deg cost 472 m/s and the
-    // transfer burn ran dry 15,470 km short of the apogee.
+    // measured at 25.5 m/s (45.4 m/s when the burn steered to the plane
+    // about the parking orbit's nodes, before 2026-12-25's second change).
+    // Flown on the way up instead (the closed loop's dogleg, before
+    // 2026-12-25) the same 1.5 deg cost 472 m/s and the transfer burn ran
+    // dry 15,470 km short of the apogee.
     let f = load("falcon9-gto.toml");
     let fl = fly(&f);
     let o = orbit_of(&fl);
@@ -774,6 +776,46 @@ fn below_the_latitude_a_parking_orbit_turns_the_plane_in_the_transfer_burn() {
     // The parking orbit's inclination is the latitude's: the plane change is
     // the transfer's (its steering loss holds it), the ascent's none of it.
     assert!(transfer.steering_loss_m_s > 0.9 * plane, "{} of {plane} m/s", transfer.steering_loss_m_s);
+}
+
+#[test]
+fn the_transfer_burn_flies_the_same_however_its_perigee_and_coast_are_asked() {
+    // One mission asked three ways: omega = 180 deg, omega = 179.999999 deg,
+    // and the free coast's own length given as a fixed coast. The plane the
+    // transfer burn steered to was chosen by how the coast was asked (about
+    // the parking orbit's nodes only for a free coast and omega exactly 0 or
+    // 180 deg): 261.7 kg left and omega 179.99 deg one way, 343.0 kg and
+    // 179.80 deg (a miss) the other. Now the burn always steers to the
+    // target inclination's plane through the vehicle, and the free coast
+    // ends where a preview of that burn, its sideways drift included (about
+    // 10 km north here), puts the perigee at omega.
+    let exact = load("falcon9-gto.toml");
+    let mut near = exact.clone();
+    near.mission.targeting.periapsis_argument_rad = Some(179.999_999f64.to_radians());
+    let flights = [fly(&exact), fly(&near)];
+    let coast = flights[0].burns[1].start_t_s - flights[0].burns[0].end_t_s;
+    let mut fixed = exact.clone();
+    fixed.mission.targeting.parking.as_mut().unwrap().coast_s = Some(coast);
+    let fixed = fly(&fixed);
+    let left = |f: &ascent_core::Flight| f.stages[1].propellant_left_kg;
+    for f in flights.iter().chain([&fixed]) {
+        let o = orbit_of(f);
+        assert!((o.argument_of_periapsis_deg - 180.0).abs() < 0.05, "omega {}", o.argument_of_periapsis_deg);
+        assert!((o.inclination_deg - 27.0).abs() < 0.05, "inclination {}", o.inclination_deg);
+        assert!((left(f) - left(&flights[0])).abs() < 0.5, "{} against {} kg left", left(f), left(&flights[0]));
+    }
+    // Other perigees from the same parking orbit: the preview puts each
+    // where it is asked (130.5 deg is Betts' Delta III's; its periapsis at
+    // 20.2 deg of latitude, 46 deg of the parking orbit before the node).
+    for w in [0.0, 130.5, 270.0] {
+        let mut m = exact.clone();
+        m.mission.targeting.periapsis_argument_rad = Some(f64::to_radians(w));
+        m.mission.targeting.inclination_rad =
+            if w == 270.0 { Some(35f64.to_radians()) } else { Some(27f64.to_radians()) };
+        let fl = fly(&m);
+        let o = orbit_of(&fl);
+        assert!((o.argument_of_periapsis_deg - w).abs() < 0.05, "omega {} for {w}", o.argument_of_periapsis_deg);
+    }
 }
 
 #[test]

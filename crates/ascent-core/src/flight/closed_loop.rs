@@ -10,7 +10,7 @@ use super::names::{EventName, Phase};
 use super::report::{CutoffReport, GuidanceEnd, GuidanceReport};
 use super::sequencer::Sequencer;
 use crate::dynamics::{flat_field_apoapsis, position, velocity};
-use crate::guidance::peg::{self, Insertion, Start, Stretch, Timeline, Warm};
+use crate::guidance::peg::{self, Insertion, Start, Stretch, Timeline, Warm, FREEZE_T_GO_S};
 use crate::mission::Upper;
 use crate::orbit::Elements;
 use crate::staging::burns;
@@ -21,10 +21,6 @@ use crate::vector::Vec3;
 /// (thrust against a climb that must be stopped), and a cut-off there would
 /// end the burn hundreds of seconds early.
 pub const CUTOFF_WINDOW_S: f64 = 20.0;
-
-/// Below this time to go the solution is frozen (the linear system becomes
-/// singular as T → 0); the last coefficients are flown to the cut-off, s.
-pub const FREEZE_T_GO_S: f64 = 4.0;
 
 /// The time to the next guidance cycle after a solution `new` at `t_s`
 /// (time since lift-off), s, with `last` the solution flown until now and
@@ -127,7 +123,7 @@ impl Sequencer<'_> {
 
     /// The remaining burns as the law plans them: every stage left, in the
     /// staging model's order, without stages that cannot ignite again.
-    fn planned_burns(&self) -> Timeline {
+    pub(super) fn planned_burns(&self) -> Timeline {
         let mut from = self.fuel.to_vec();
         for (k, f) in from.iter_mut().enumerate() {
             let limit = self.vehicle.stages[k].ignitions;
@@ -170,26 +166,19 @@ impl Sequencer<'_> {
     ///
     /// With a parking orbit the plane change is the transfer burn's, with
     /// the burn's Δv (issue 19 item 4), and the ascent flies to the nearest
-    /// plane the site reaches, due east or west. A transfer burn placed to
-    /// end at a node of the parking orbit (the free coast, with no argument
-    /// of periapsis or one of 0° or 180°) steers to the target inclination's
-    /// plane about the parking orbit's line of nodes: the orbit's own motion
-    /// closes the distance to it by the burn's end. Any other burn (a fixed
-    /// coast, another argument) steers to the target inclination's plane
-    /// through the vehicle, as a direct launch does: a plane about the
-    /// parking orbit's nodes would lie tens of kilometres aside there.
-    fn flies_dogleg(&self) -> bool {
+    /// plane the site reaches, due east or west. The transfer burn steers to
+    /// the target inclination's plane through the vehicle, as a direct
+    /// launch does, whatever its coast and argument of periapsis: the
+    /// coast's end, when free, is placed by a preview of that burn
+    /// (`parking.rs`), sideways drift included, so the periapsis lands where
+    /// the argument of periapsis asks. (A plane about the parking orbit's
+    /// line of nodes, the earlier rule for a burn planned to end at a node,
+    /// made the answer jump between ω = 180° and 179.999999°: 261.7 against
+    /// 343.0 kg left on the Falcon 9 GTO.)
+    pub(super) fn flies_dogleg(&self) -> bool {
         let t = &self.mission.targeting;
         let below = t.inclination_rad.is_some() && self.mission.dogleg_rad() > 0.0;
-        let ends_at_node = |p: crate::mission::Parking| {
-            let node = |w: f64| (w.rem_euclid(std::f64::consts::PI) + 1e-9) % std::f64::consts::PI < 2e-9;
-            p.coast_s.is_none() && t.periapsis_argument_rad.is_none_or(node)
-        };
-        self.node_plane().is_some()
-            || match t.parking {
-                None => below,
-                Some(p) => below && !self.parking_leg && ends_at_node(p),
-            }
+        self.node_plane().is_some() || (t.parking.is_none() && below)
     }
 
     /// The inclination the closed loop steers to when it flies no fixed
@@ -209,19 +198,26 @@ impl Sequencer<'_> {
     }
 
     /// The plane the closed loop steers to: the target's when a node is
-    /// named; a dogleg's, chosen once at engagement (the nearest plane of
-    /// the target inclination about the current line of nodes) and kept;
-    /// otherwise the plane of [`Sequencer::leg_inclination`] nearest the
-    /// vehicle, or the current plane when no inclination is asked.
+    /// named; a dogleg's, chosen once at engagement and kept; otherwise
+    /// [`Sequencer::fresh_plane`].
     fn guided_plane(&self, r: &Vec3, v: &Vec3) -> Vec3 {
+        match &self.peg {
+            Some(p) if self.flies_dogleg() && self.node_plane().is_none() => p.command.normal,
+            _ => self.fresh_plane(r, v),
+        }
+    }
+
+    /// The plane a cycle at (`r`, `v`) would choose afresh: the target's when
+    /// a node is named; a dogleg's (the nearest plane of the target
+    /// inclination about the current line of nodes); otherwise the plane of
+    /// [`Sequencer::leg_inclination`] nearest the vehicle, or the current
+    /// plane when no inclination is asked.
+    pub(super) fn fresh_plane(&self, r: &Vec3, v: &Vec3) -> Vec3 {
         if let Some(n) = self.node_plane() {
             return n;
         }
         match self.mission.targeting.inclination_rad {
-            Some(i) if self.flies_dogleg() => match &self.peg {
-                Some(p) => p.command.normal,
-                None => peg::dogleg_plane(r, v, i),
-            },
+            Some(i) if self.flies_dogleg() => peg::dogleg_plane(r, v, i),
             Some(i) => peg::target_plane(r, v, self.leg_inclination(i)),
             None => peg::current_plane(r, v),
         }

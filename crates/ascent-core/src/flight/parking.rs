@@ -16,10 +16,36 @@ use super::names::{EventName, Phase};
 use super::report::{BurnKind, BurnReport};
 use super::sequencer::Sequencer;
 use crate::dynamics::{position, velocity, DRAG, GRAVITY, IDEAL, STEERING};
+use crate::guidance::peg::{self, Insertion};
 use crate::orbit::{Conic, Elements};
 use crate::staging::burn_time_for_dv;
 use crate::vector::Vec3;
 use std::f64::consts::{PI, TAU};
+
+/// The secant steps of the free coast's search after its first (the
+/// preview's miss falls by orders of magnitude a step: a Falcon 9 GTO
+/// from 0.2° to under 1e-4° in two).
+const PREVIEW_ITERATIONS: usize = 6;
+
+/// The free coast's search ends with the previewed end this close to the
+/// aim, rad (1e-4°, a five-hundredth of the verdict's tolerance on ω).
+const PREVIEW_TOLERANCE_RAD: f64 = 1e-4 * PI / 180.0;
+
+/// The state `du` rad of argument of latitude ahead of (`r`, `v`) on its
+/// conic `el`: the radius of the conic at the true anomaly there, the
+/// radial and transverse speeds (μ/h)·e·sin ν and (μ/h)(1 + e·cos ν).
+fn ahead_on_conic(mu: f64, r: &Vec3, v: &Vec3, el: &Elements, du: f64) -> (Vec3, Vec3) {
+    let h = r.cross(v);
+    let x = r.normalize();
+    let y = h.normalize().cross(&x);
+    let (s, c) = du.sin_cos();
+    let up = x * c + y * s;
+    let along = y * c - x * s;
+    let nu = el.true_anomaly_rad + du;
+    let e = el.eccentricity;
+    let k = mu / el.angular_momentum_m2_s;
+    (up * el.radius_at(nu), up * (k * e * nu.sin()) + along * (k * (1.0 + e * nu.cos())))
+}
 
 /// The argument of latitude of (r, v), rad in [0, 2π): the angle from the
 /// ascending node to r in the orbit's plane (from the x axis for an
@@ -60,15 +86,30 @@ impl Sequencer<'_> {
     /// The free coast, s: to where the transfer burn, started there, ends
     /// at u = ω (the target's argument of periapsis; without one, the next
     /// node, which puts the apoapsis over the equator).
+    ///
+    /// A first estimate from the burn's length and angular rates, then a
+    /// secant search on the coast's angle with a preview of the burn
+    /// ([`peg::predict_end`]): the burn's own end, its sideways drift from
+    /// a plane change included, measured in the plane it ends in.
     fn free_coast_s(&self) -> f64 {
         let mu = self.body.mu_m3_s2;
         let (r, v) = (position(&self.y), velocity(&self.y));
         let Ok(el) = Elements::from_state(mu, &r, &v) else { return 0.0 };
-        let radius = self.body.radius_m;
-        let t = self.mission.target;
-        let two_burns = self.mission.targeting.parking.is_some_and(|p| p.two_burns(&t));
-        let ra = radius + t.apoapsis_altitude_m;
-        let rp = if two_burns { r.norm() } else { radius + t.periapsis_altitude_m };
+        let (du, aim) = self.first_coast_angle(&r, &v, &el);
+        let du = self.previewed_coast_angle(&r, &v, &el, du, aim).unwrap_or(du);
+        let Ok(conic) = Conic::from_apsides(el.periapsis_radius_m, el.apoapsis_radius_m) else { return 0.0 };
+        let nu = el.true_anomaly_rad;
+        match (conic.time_since_pericentre(mu, nu + du), conic.time_since_pericentre(mu, nu)) {
+            (Ok(t1), Ok(t0)) if t1 >= t0 => t1 - t0,
+            _ => 0.0,
+        }
+    }
+
+    /// The coast's angle by the burn's length alone, rad, and the argument
+    /// of latitude the burn is to end at.
+    fn first_coast_angle(&self, r: &Vec3, v: &Vec3, el: &Elements) -> (f64, f64) {
+        let mu = self.body.mu_m3_s2;
+        let (rp, ra) = self.transfer_apsides(r.norm());
         // The burn's length by Tsiolkovsky (S0-14) from the speed now to the
         // periapsis speed of the orbit it flies to, v_p = √(2μ r_a / (r_p (r_p + r_a))).
         let vp = (2.0 * mu * ra / (rp * (rp + ra))).sqrt();
@@ -76,18 +117,60 @@ impl Sequencer<'_> {
         // The angle it sweeps: its length times the mean of the angular
         // rates at its ends.
         let swept = 0.5 * burn * (el.angular_momentum_m2_s / r.norm_squared() + vp / rp);
-        let u_now = argument_of_latitude(&r, &v);
+        let u_now = argument_of_latitude(r, v);
         let ahead = |u: f64| (u - swept - u_now).rem_euclid(TAU);
-        let du = match self.mission.targeting.periapsis_argument_rad {
-            Some(w) => ahead(w),
-            None => ahead(0.0).min(ahead(PI)),
-        };
-        let Ok(conic) = Conic::from_apsides(el.periapsis_radius_m, el.apoapsis_radius_m) else { return 0.0 };
-        let nu = el.true_anomaly_rad;
-        match (conic.time_since_pericentre(mu, nu + du), conic.time_since_pericentre(mu, nu)) {
-            (Ok(t1), Ok(t0)) if t1 >= t0 => t1 - t0,
-            _ => 0.0,
+        match self.mission.targeting.periapsis_argument_rad {
+            Some(w) => (ahead(w), w),
+            None if ahead(0.0) <= ahead(PI) => (ahead(0.0), 0.0),
+            None => (ahead(PI), PI),
         }
+    }
+
+    /// The coast's angle from `du`, rad, at which the previewed transfer
+    /// burn ends at the argument of latitude `aim`; `None` when a preview
+    /// fails (the first estimate stands).
+    fn previewed_coast_angle(&self, r: &Vec3, v: &Vec3, el: &Elements, du: f64, aim: f64) -> Option<f64> {
+        let mu = self.body.mu_m3_s2;
+        let tl = self.planned_burns();
+        let cycle_s = self.closed_loop()?.cycle_s;
+        let plane = |r: &Vec3, v: &Vec3| (self.fresh_plane(r, v), self.flies_dogleg());
+        let miss = |du: f64| {
+            let (r1, v1) = ahead_on_conic(mu, r, v, el, du);
+            let (rp, ra) = self.transfer_apsides(r1.norm());
+            let ins = Insertion::at_periapsis(mu, rp, ra);
+            let (re, ve) = peg::predict_end(r1, v1, mu, &tl, &ins, &plane, cycle_s)?;
+            Some((argument_of_latitude(&re, &ve) - aim + PI).rem_euclid(TAU) - PI)
+        };
+        // The end moves about one for one with the coast's angle.
+        let (mut d0, mut m0) = (du, miss(du)?);
+        let mut d1 = du - m0;
+        for _ in 0..PREVIEW_ITERATIONS {
+            let m1 = miss(d1)?;
+            if m1.abs() <= PREVIEW_TOLERANCE_RAD {
+                return Some(d1.rem_euclid(TAU));
+            }
+            let slope = (m1 - m0) / (d1 - d0);
+            let step = if slope.is_finite() && slope > 0.1 { m1 / slope } else { m1 };
+            (d0, m0) = (d1, m1);
+            d1 -= step;
+        }
+        None
+    }
+
+    /// The transfer burn's periapsis and apoapsis radii, m, for a restart at
+    /// radius `r_m`: what [`Sequencer::restart`] will aim at.
+    fn transfer_apsides(&self, r_m: f64) -> (f64, f64) {
+        let radius = self.body.radius_m;
+        let t = self.mission.target;
+        let two_burns = self.mission.targeting.parking.is_some_and(|p| p.two_burns(&t));
+        let mut rp = radius + t.periapsis_altitude_m;
+        if let Some(r) = self.transfer_periapsis_m {
+            rp = rp.min(r);
+        }
+        if two_burns {
+            rp = rp.min(r_m);
+        }
+        (rp, radius + t.apoapsis_altitude_m)
     }
 
     /// Tsiolkovsky's burn time of `dv` at full vacuum thrust (S0-14), s:
