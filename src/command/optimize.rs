@@ -33,9 +33,6 @@ pub fn run(r: &Optimizing) -> Result<()> {
             OptimizeError::Flight(FlightError::Vehicle(e))
             | OptimizeError::Tune(TuneError::Flight(FlightError::Vehicle(e))),
         ) => return bad(format!("{}: {e}", loaded.source)),
-        Err(e @ OptimizeError::ParkingOrbit) => {
-            return bad(format!("{}: {e}: `ascent tune` flies it (and `ascent payload --ascent tune`)", loaded.source))
-        }
         Err(e) => return Err(anyhow::Error::new(e).context("optimisation failed")),
     };
     // The optimum again, as `simulate` flies it (the command's solver

@@ -58,6 +58,16 @@ pub fn text(o: &Optimum) -> String {
     if !path.is_empty() {
         let _ = writeln!(t, "  path constraints: {}", path.join(", "));
     }
+    if let Some(p) = &o.parking_plane {
+        let _ = write!(t, "  parking orbit: the plane turned {}", p.change.words());
+        match p.other {
+            Some(q) => {
+                let how = if q.reached { "reached" } else { "not reached" };
+                let _ = writeln!(t, ", chosen over turning it {} ({:.1} kg, {how})", q.change.words(), q.final_mass_kg);
+            }
+            None => t.push('\n'),
+        }
+    }
     if let Some(orbit) = &o.flight.final_orbit {
         let targeting = &o.mission.targeting;
         for (name, got, want) in [

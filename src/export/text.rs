@@ -210,7 +210,9 @@ fn what_was_flown(s: &mut String, source: &str, vehicle: &Vehicle, m: &Mission) 
         let dogleg = m.dogleg_rad();
         if dogleg > 0.0 {
             let closed = matches!(m.targeting.upper, ascent_core::Upper::ClosedLoop(_));
-            let steer = if closed && m.targeting.parking.is_some() {
+            // A timed cut-off into a parking orbit: the closed loop flies the transfer.
+            let timed = matches!(m.targeting.upper, ascent_core::Upper::Timed(_));
+            let steer = if (closed || timed) && m.targeting.parking.is_some() {
                 "the ascent flies to the parking orbit due east or west and the transfer burn turns the plane"
             } else if closed {
                 "the closed loop turns the plane on the way up"
@@ -235,7 +237,13 @@ fn what_was_flown(s: &mut String, source: &str, vehicle: &Vehicle, m: &Mission) 
         }
     }
     if let Some(upper) = m.targeting.upper.law().caption() {
-        let _ = writeln!(s, "  vacuum phase: {}", caption(&upper));
+        let then = match (m.targeting.upper, m.targeting.parking) {
+            (ascent_core::Upper::Timed(_), Some(_)) => {
+                ", into the parking orbit; the closed loop flies the burns after the restart"
+            }
+            _ => "",
+        };
+        let _ = writeln!(s, "  vacuum phase: {}{then}", caption(&upper));
     }
     let _ = writeln!(
         s,

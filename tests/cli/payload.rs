@@ -182,25 +182,39 @@ fn a_target_missed_only_by_a_path_constraint_names_the_constraint_not_0_m_s() {
 }
 
 #[test]
-fn a_parking_orbit_mission_is_tuned_and_the_optimal_ascent_refuses_it() {
-    // Falcon 9 to GTO by a parking orbit and a restart: `--ascent tune` flies
-    // the same flight as `simulate` (published 8,300 kg at 27 deg; the file
-    // flies 28.5 deg, docs/vehicles.md explains the gap).
+fn a_parking_orbit_mission_is_tuned_and_flown_by_the_optimal_ascent() {
+    // Falcon 9 to GTO by a parking orbit and a restart (published 8,300 kg
+    // at 27 deg; docs/vehicles.md explains the gap: no reserve). Both
+    // methods fly it; until 2026-12-25 the optimal ascent refused it (exit 2).
     let gto = repo("vehicles/falcon9-gto.toml");
     let gto = gto.to_str().unwrap();
-    let p = json(&["payload", "--json", "--ascent", "tune", "--resolution", "100kg", gto]);
-    assert_eq!(p["reached"], true);
-    let kg = p["payload_kg"].as_f64().unwrap();
-    assert!((8_300.0..8_300.0 * 1.15).contains(&kg), "{kg} kg");
-    // The optimal ascent has no coast and restart: refused, not flown without them.
-    for args in [&["payload", gto][..], &["optimize", gto][..]] {
-        ascent()
-            .args(args)
-            .assert()
-            .code(2)
-            .stderr(predicate::str::contains("does not fly a parking orbit"))
-            .stderr(predicate::str::contains("--ascent tune"));
-    }
+    let tuned = json(&["payload", "--json", "--ascent", "tune", "--resolution", "100kg", gto]);
+    assert_eq!(tuned["reached"], true);
+    let tuned_kg = tuned["payload_kg"].as_f64().unwrap();
+    assert!((8_300.0..8_300.0 * 1.15).contains(&tuned_kg), "{tuned_kg} kg");
+    // The optimal ascent to the parking orbit, the closed loop's transfer
+    // after it: more than the closed loop's own ascent carries (9,064.4 kg
+    // against 8,869.6 kg at the default resolution).
+    let optimal = json(&["payload", "--json", "--resolution", "100kg", gto]);
+    assert_eq!(optimal["reached"], true, "{optimal}");
+    let optimal_kg = optimal["payload_kg"].as_f64().unwrap();
+    assert!(optimal_kg > tuned_kg, "{optimal_kg} kg against {tuned_kg} kg tuned");
+    assert!(optimal_kg < 8_300.0 * 1.15, "{optimal_kg} kg");
+    // `optimize` writes a file that flies the same flight: a timed cut-off
+    // into the parking orbit, the restart, the closed loop's transfer.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("optimal.toml");
+    let o = json(&["optimize", gto, "--json", "-o", file.to_str().unwrap()]);
+    assert_eq!(o["verdict"]["reached"], true, "{}", o["verdict"]);
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert!(text.contains("mode = \"timed\"") && text.contains("parking = {"), "{text}");
+    let again = json(&["simulate", file.to_str().unwrap(), "--json"]);
+    assert_eq!(again["end_mass_kg"], o["end_mass_kg"]);
+    let burns: Vec<_> = again["burns"].as_array().unwrap().iter().map(|b| b["burn"].clone()).collect();
+    assert_eq!(burns, ["ascent", "transfer"]);
+    let closed = json(&["simulate", gto, "--json"]);
+    let (opt, cl) = (o["end_mass_kg"].as_f64().unwrap(), closed["end_mass_kg"].as_f64().unwrap());
+    assert!(opt > cl + 100.0, "{opt} kg optimal against {cl} kg by the closed loop");
 }
 
 #[test]

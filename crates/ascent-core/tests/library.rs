@@ -819,6 +819,62 @@ fn the_transfer_burn_flies_the_same_however_its_perigee_and_coast_are_asked() {
 }
 
 #[test]
+fn the_optimal_ascent_flies_a_parking_orbit_and_the_closed_loops_transfer() {
+    // Issue 19 items 4 and 5 with issue 18's optimiser: the ascent to the
+    // parking orbit is the program (with the parking orbit given the
+    // transfer's Δv is fixed, so the most mass there is the most at the
+    // end), a timed cut-off puts the vehicle in it, and the closed loop
+    // flies the transfer burn after the coast. Measured: 14,139.1 kg at the
+    // end against 13,718.0 kg by the file's own closed loop.
+    let f = load("falcon9-gto.toml");
+    let settings = ascent_core::optimize::OptimizeOptions::default();
+    let o = ascent_core::optimize::optimize(&f.vehicle, &f.mission, &settings).expect("an optimum");
+    assert!(o.reached, "{:?}", o.sqp.end);
+    let closed = fly(&f);
+    assert!(
+        o.flight.end_mass_kg > closed.end_mass_kg + 100.0,
+        "{} against {}",
+        o.flight.end_mass_kg,
+        closed.end_mass_kg
+    );
+    let orbit = orbit_of(&o.flight);
+    assert!((orbit.inclination_deg - 27.0).abs() < 0.05, "inclination {}", orbit.inclination_deg);
+    assert!((orbit.argument_of_periapsis_deg - 180.0).abs() < 0.05, "omega {}", orbit.argument_of_periapsis_deg);
+    assert!(matches!(o.mission.targeting.upper, ascent_core::Upper::Timed(_)));
+    assert_eq!(o.mission.targeting.parking, f.mission.targeting.parking);
+    // The program's constraints are the parking orbit's (circular: the
+    // energy and the eccentricity vector), met there.
+    assert!(o.exact);
+    let cutoff = o.flight.burns[0].end_t_s;
+    let at = |n: EventName| o.flight.events.iter().find(|e| e.name == n).map(|e| e.t_s);
+    assert_eq!(at(EventName::CutOff), Some(cutoff));
+    assert!(at(EventName::Restart).is_some_and(|t| t > cutoff + 600.0));
+    let kinds: Vec<_> = o.flight.burns.iter().map(|b| b.burn).collect();
+    assert_eq!(kinds, [ascent_core::BurnKind::Ascent, ascent_core::BurnKind::Transfer]);
+    // 27 deg from 28.5 deg N is reached both ways, and both were solved:
+    // the plane turned at the restart (chosen) or on the way up (a dogleg,
+    // 13,519.6 kg and the target missed).
+    let plane = o.parking_plane.expect("the choice is reported");
+    assert_eq!(plane.change, ascent_core::optimize::PlaneChange::AtTheRestart);
+    let other = plane.other.expect("the dogleg was weighed");
+    assert_eq!(other.change, ascent_core::optimize::PlaneChange::OnTheWayUp);
+    assert!(other.final_mass_kg < o.flight.end_mass_kg || !other.reached, "{other:?}");
+    // A plane the site launches into has one way: no dogleg is weighed.
+    let mut direct = f.mission.clone();
+    direct.targeting.inclination_rad = Some(28.5f64.to_radians());
+    let d = ascent_core::optimize::optimize(&f.vehicle, &direct, &settings).expect("an optimum");
+    assert!(d.reached);
+    assert_eq!(
+        d.parking_plane.map(|p| (p.change, p.other.is_none())),
+        Some((ascent_core::optimize::PlaneChange::AtTheRestart, true))
+    );
+    // The one-program payload has no transfer burn: refused, not answered
+    // for the parking orbit alone.
+    let err = ascent_core::optimize::max_payload(&f.vehicle, &f.mission, &settings, 8_000.0).unwrap_err();
+    assert!(matches!(err, ascent_core::optimize::OptimizeError::ParkingOrbit), "{err}");
+}
+
+#[test]
 fn a_fixed_coast_restarts_on_time_and_reaches_the_apsides() {
     let mut f = load("falcon9-gto.toml");
     f.mission.targeting.parking.as_mut().unwrap().coast_s = Some(600.0);

@@ -484,11 +484,14 @@ fn more_vehicle_payloads_quote_the_binary() {
         kg(pt),
         grouped(fl, 0)
     ));
-    let (pt, _, fl) = payload("falcon9-gto", &tune);
+    let (pt, ..) = payload("falcon9-gto", &tune);
+    let (p, t, fl) = payload("falcon9-gto", &[]);
+    readme.push(format!("| {} kg ({} %: the ascent to the parking orbit optimised", kg(p), pct(p, 8300.0)));
     readme.push(format!("| {} kg ({} %: the plane turned to 27°", kg(pt), pct(pt, 8300.0)));
-    readme.push(format!("| — / {} / ", grouped(fl, 0)));
+    readme.push(format!("| {t} / {} / ", grouped(fl, 0)));
     doc.push(format!("{} kg, {} % over the published 8,300 kg", kg(pt), pct(pt, 8300.0)));
     doc.push(format!("`ascent payload --ascent tune` {} kg ({} %", kg(pt), pct(pt, 8300.0)));
+    doc.push(format!("(`ascent payload vehicles/falcon9-gto.toml`)\n{} kg, {} %", kg(p), pct(p, 8300.0)));
     let (p, t, fl) = payload("delta-iv-heavy", &[]);
     readme.push(format!("| {} kg ({} %: reserves", kg(p), pct(p, 28790.0)));
     readme.push(format!("| not measured | {t} / {} /", grouped(fl, 0)));

@@ -63,10 +63,15 @@ pub fn next_interval(
 pub const AGREEMENT: f64 = 2e-3;
 
 impl Sequencer<'_> {
-    /// The closed loop's settings, when it is selected.
+    /// The closed loop's settings, when it is selected; with a timed
+    /// cut-off into a parking orbit (the optimal ascent's), the default
+    /// closed loop's for the burns after it.
     pub(super) fn closed_loop(&self) -> Option<crate::mission::ClosedLoop> {
         match self.mission.targeting.upper {
             Upper::ClosedLoop(c) => Some(c),
+            Upper::Timed(_) if self.mission.targeting.parking.is_some() && !self.parking_leg => {
+                Some(crate::mission::ClosedLoop::default())
+            }
             Upper::Seed | Upper::Timed(_) => None,
         }
     }
@@ -189,12 +194,7 @@ impl Sequencer<'_> {
         if !(self.parking_leg && self.mission.targeting.parking.is_some()) {
             return i;
         }
-        let change = self.mission.dogleg_rad();
-        if i < 0.5 * std::f64::consts::PI {
-            i + change
-        } else {
-            i - change
-        }
+        self.mission.parking_inclination_rad().unwrap_or(i)
     }
 
     /// The plane the closed loop steers to: the target's when a node is
@@ -291,14 +291,11 @@ impl Sequencer<'_> {
         }
     }
 
-    /// The closed loop takes over from the open-loop program.
-    pub(super) fn engage(&mut self) {
-        let altitude = self.body.height_m(&position(&self.y));
-        self.rebase();
-        self.phase = Phase::ClosedLoop;
-        self.guidance = Some(GuidanceReport {
+    /// The closed loop's report as it takes over now.
+    pub(super) fn engaged_now(&self) -> GuidanceReport {
+        GuidanceReport {
             engaged_at_s: self.t,
-            engaged_altitude_m: altitude,
+            engaged_altitude_m: self.body.height_m(&position(&self.y)),
             cycles: 0,
             converged: false,
             t_go_s: f64::NAN,
@@ -307,7 +304,14 @@ impl Sequencer<'_> {
             periapsis_error_m: None,
             inclination_error_deg: None,
             ended_by: GuidanceEnd::Aborted,
-        });
+        }
+    }
+
+    /// The closed loop takes over from the open-loop program.
+    pub(super) fn engage(&mut self) {
+        self.rebase();
+        self.phase = Phase::ClosedLoop;
+        self.guidance = Some(self.engaged_now());
         if self.closed_loop().is_some_and(|c| c.coast) {
             // The transfer's periapsis: where the ascent is heading anyway (its
             // apoapsis now), not below the atmosphere's top or the vehicle.

@@ -55,9 +55,15 @@ impl Sequencer<'_> {
             Tag::TimedCutoff => {
                 self.rebase();
                 self.engines_on = false;
-                self.phase = Phase::Done;
-                self.record(EventName::CutOff, None);
-                self.outcome = Some(self.classify(false));
+                if self.parking_leg {
+                    // Into the parking orbit: coast, and the closed loop's
+                    // transfer burn after the restart.
+                    self.parking_cutoff();
+                } else {
+                    self.phase = Phase::Done;
+                    self.record(EventName::CutOff, None);
+                    self.outcome = Some(self.classify(false));
+                }
             }
             Tag::Apex => self.record(EventName::Apex, None),
             Tag::MaxQ => {

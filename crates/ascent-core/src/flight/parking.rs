@@ -213,9 +213,14 @@ impl Sequencer<'_> {
         self.open_burn(BurnKind::Transfer);
         self.record(EventName::Restart, None);
         self.peg = None;
-        if let Some(g) = &mut self.guidance {
-            g.ended_by = super::report::GuidanceEnd::Aborted;
-            g.converged = false;
+        match &mut self.guidance {
+            Some(g) => {
+                g.ended_by = super::report::GuidanceEnd::Aborted;
+                g.converged = false;
+            }
+            // After a timed cut-off (the optimal ascent's) the closed loop
+            // takes over here.
+            None => self.guidance = Some(self.engaged_now()),
         }
         self.guidance_cycle();
     }

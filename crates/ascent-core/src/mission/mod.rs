@@ -21,7 +21,7 @@ mod parking;
 mod site;
 mod window;
 
-pub use parking::{Parking, MAX_PARKING_COAST_S};
+pub use parking::{Parking, PlaneChange, MAX_PARKING_COAST_S};
 pub use window::{Raan, Schedule, MAX_WINDOW_S};
 
 /// Target orbit, as altitudes above the body's surface.

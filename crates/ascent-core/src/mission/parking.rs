@@ -49,7 +49,8 @@ pub const MAX_PARKING_COAST_S: f64 = 864_000.0;
 
 impl Mission {
     /// The parking orbit: below the target, above the pad, flown by the
-    /// closed loop without its own coast; a fixed coast not negative.
+    /// closed loop without its own coast (or reached by a timed cut-off);
+    /// a fixed coast not negative.
     pub(super) fn validate_parking(&self) -> Result<(), MissionError> {
         let Some(p) = self.targeting.parking else { return Ok(()) };
         let (peri, apo) = (p.periapsis_altitude_m, p.apoapsis_altitude_m);
@@ -69,13 +70,16 @@ impl Mission {
             non_negative("parking.coast_s", c)?;
             at_most("parking.coast_s", c, MAX_PARKING_COAST_S)?;
         }
+        // A timed cut-off is the optimal ascent's into the parking orbit;
+        // the closed loop flies the burns after it.
         match self.targeting.upper {
             Upper::ClosedLoop(c) if !c.coast => Ok(()),
+            Upper::Timed(_) => Ok(()),
             _ => fail(
                 "parking.apoapsis_m",
                 apo,
                 Problem::Rule(
-                    "needs upper = { mode = \"closed-loop\" } without coast (the closed loop flies each burn)".into(),
+                    "needs upper = { mode = \"closed-loop\" } without coast, or a timed cut-off into it (the closed loop flies each burn after it)".into(),
                 ),
             ),
         }
@@ -98,6 +102,62 @@ impl Mission {
             }),
             _ => Ok(()),
         }
+    }
+}
+
+/// Where a mission with a parking orbit turns to a target inclination the
+/// site cannot launch into (issue 19 item 4): the choices the optimal
+/// ascent weighs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlaneChange {
+    /// The ascent flies to the parking orbit in the nearest plane the site
+    /// reaches, and the transfer burn turns the rest (the closed loop's way).
+    AtTheRestart,
+    /// The ascent yaws into the target's plane (a dogleg), and the parking
+    /// orbit lies in it.
+    OnTheWayUp,
+}
+
+impl PlaneChange {
+    /// In words.
+    pub fn words(self) -> &'static str {
+        match self {
+            PlaneChange::AtTheRestart => "at the restart",
+            PlaneChange::OnTheWayUp => "on the way up (a dogleg)",
+        }
+    }
+}
+
+impl Mission {
+    /// The inclination the ascent to a parking orbit flies, rad: the
+    /// target's, or, when the site cannot launch into it, the nearest the
+    /// site reaches (due east or west), the plane change left to the
+    /// transfer burn (issue 19 item 4). `None` without a target inclination.
+    pub fn parking_inclination_rad(&self) -> Option<f64> {
+        let i = self.targeting.inclination_rad?;
+        let change = self.dogleg_rad();
+        Some(if i < std::f64::consts::FRAC_PI_2 { i + change } else { i - change })
+    }
+
+    /// The ascent to the parking orbit as a mission of its own: the parking
+    /// orbit its target, in the plane `change` puts it in (a targeted node
+    /// kept), no argument of periapsis, no parking orbit. `None` without a
+    /// parking orbit. The optimal ascent solves this one: with the parking
+    /// orbit given, the transfer's Δv is fixed, so the most mass in the
+    /// parking orbit is the most at the end.
+    pub fn to_the_parking_orbit(&self, change: PlaneChange) -> Option<Mission> {
+        let p = self.targeting.parking?;
+        let mut leg = self.clone();
+        leg.target =
+            Target { apoapsis_altitude_m: p.apoapsis_altitude_m, periapsis_altitude_m: p.periapsis_altitude_m };
+        leg.targeting.inclination_rad = match change {
+            PlaneChange::AtTheRestart => self.parking_inclination_rad(),
+            PlaneChange::OnTheWayUp => self.targeting.inclination_rad,
+        };
+        leg.targeting.periapsis_argument_rad = None;
+        leg.targeting.parking = None;
+        Some(leg)
     }
 }
 

@@ -104,12 +104,17 @@ const RETRY_FRACTION: f64 = 0.85;
 /// a lighter start when it ends short of the orbit. The answer is the
 /// last program's; it met the orbit when its optimum is `reached` (as
 /// `tune` judges; [`Optimum::exact`]: to the program's own tolerance).
+/// A mission with a parking orbit is refused
+/// ([`OptimizeError::ParkingOrbit`]): the program has no transfer burn.
 pub fn max_payload(
     vehicle: &Vehicle,
     mission: &Mission,
     settings: &OptimizeOptions,
     start_kg: f64,
 ) -> Result<Capacity, OptimizeError> {
+    if mission.targeting.parking.is_some() {
+        return Err(OptimizeError::ParkingOrbit);
+    }
     let mut p = start_kg.max(0.0);
     let mut spent = (0, 0);
     let mut answer = None;

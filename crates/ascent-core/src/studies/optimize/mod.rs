@@ -24,12 +24,15 @@
 //! | `sqp.rs` | the SQP: damped BFGS, ℓ1 merit and line search, parallel finite differences ([`Nlp`], [`minimise`]) |
 
 mod capacity;
+mod parking;
 mod path;
 mod problem;
 mod qp;
 mod sqp;
 
+pub use crate::mission::PlaneChange;
 pub use capacity::{max_payload, Capacity};
+pub use parking::{ParkingAlternative, ParkingPlane};
 pub use path::PathLimits;
 pub use problem::{Ascent, Constraint, EvalError, MAX_YAW_RAD, MIN_PITCH_RAD, TIME_SCALE_S};
 pub use sqp::{minimise, Nlp, Point, SqpEnd, SqpResult, SqpSettings};
@@ -146,10 +149,12 @@ pub enum OptimizeError {
     /// A flight's final state has no orbit elements.
     #[error("a flight ended with no orbit elements")]
     NoElements,
-    /// The mission has a parking orbit (`[mission.parking]`): the problem's
-    /// phases have no coast and restart yet, and flying the ascent without
-    /// them would answer another mission.
-    #[error("the optimal ascent does not fly a parking orbit and its restart yet ([mission.parking])")]
+    /// The mission has a parking orbit (`[mission.parking]`) and the
+    /// program has no transfer burn: [`max_payload`]'s, whose payload
+    /// would be the most the parking orbit takes, none left to leave it.
+    /// ([`optimize`] flies such a mission since 2026-12-25: the ascent to
+    /// the parking orbit optimised, the closed loop's transfer after it.)
+    #[error("the largest payload as one program does not fly a parking orbit and its restart ([mission.parking])")]
     ParkingOrbit,
 }
 
@@ -175,10 +180,13 @@ pub struct Optimum {
     pub constraint_kinds: Vec<Constraint>,
     /// Where a nearby problem may start ([`optimize_from`]).
     pub warm: WarmStart,
-    /// The SQP's end, iterations and evaluations.
+    /// The SQP's end, iterations and evaluations (with a parking orbit
+    /// weighed both ways, [`Optimum::parking_plane`], the iterations and
+    /// evaluations of both; the end and the point the chosen one's).
     pub sqp: SqpResult,
     /// The initial guess's final mass, kg (a warm start's: the optimum it
-    /// came from).
+    /// came from). With a parking orbit: the guess's mass in the parking
+    /// orbit less the propellant the optimum's transfer burnt.
     pub initial_mass_kg: f64,
     /// Flights flown by the initial guess's tune (0 from a warm start).
     pub tune_flights: usize,
@@ -196,6 +204,9 @@ pub struct Optimum {
     /// from the optimum). `None` when reached, or when the miss is within
     /// the tune's tolerances but not the optimiser's.
     pub shortfall: Option<Shortfall>,
+    /// With a parking orbit, where the plane is turned and the choice it
+    /// was weighed against ([`ParkingPlane`]); `None` without one.
+    pub parking_plane: Option<ParkingPlane>,
 }
 
 /// The optimisation's figures under the JSON documents' names (the
@@ -222,6 +233,10 @@ pub struct Figures {
     pub reached: bool,
     /// How far short, for a target not reached ([`Optimum::shortfall`]).
     pub shortfall: Option<Shortfall>,
+    /// With a parking orbit, where the plane is turned
+    /// ([`Optimum::parking_plane`]; absent without one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub parking_plane: Option<ParkingPlane>,
 }
 
 impl Optimum {
@@ -238,6 +253,7 @@ impl Optimum {
             constraint_names: self.constraint_kinds.iter().map(|k| k.key()).collect(),
             reached: self.reached,
             shortfall: self.shortfall,
+            parking_plane: self.parking_plane,
         }
     }
 }
@@ -306,9 +322,6 @@ fn cold_start<'a>(
     settings: &OptimizeOptions,
     options: Options,
 ) -> Result<Start<'a>, OptimizeError> {
-    if mission.targeting.parking.is_some() {
-        return Err(OptimizeError::ParkingOrbit);
-    }
     let knots = (settings.knots_before.max(1), settings.knots_last.max(1));
     let guess = initial_guess(vehicle, mission, settings.sqp.threads)?;
     let burn_s = vehicle.stages.get(guess.stage).map_or(1.0, |s| s.burn_time());
@@ -429,6 +442,9 @@ pub struct WarmStart {
     burn_s: f64,
     x: Vec<f64>,
     mass_kg: f64,
+    /// With a parking orbit, where the plane is turned (the choice is the
+    /// optimum's, kept by the problems it starts).
+    plane: PlaneChange,
 }
 
 /// [`optimize`], from `warm` when given (no tune for the initial guess;
@@ -440,6 +456,9 @@ pub fn optimize_from(
     settings: &OptimizeOptions,
     warm: Option<&WarmStart>,
 ) -> Result<Optimum, OptimizeError> {
+    if mission.targeting.parking.is_some() {
+        return parking::optimize(vehicle, mission, settings, warm);
+    }
     let start = start(vehicle, mission, settings, warm)?;
     let sqp = solve(&start.problem, &start.x0, &settings.sqp)?;
     finish(&start.problem, sqp, settings, (start.initial_mass_kg, start.tune_flights))
@@ -525,6 +544,7 @@ fn finish(
             burn_s: problem.burn_s,
             x: sqp.x.clone(),
             mass_kg: end_mass_kg,
+            plane: PlaneChange::AtTheRestart,
         },
         sqp,
         initial_mass_kg,
@@ -532,5 +552,6 @@ fn finish(
         reached,
         exact,
         shortfall,
+        parking_plane: None,
     })
 }

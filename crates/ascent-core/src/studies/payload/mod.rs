@@ -297,7 +297,8 @@ pub enum PayloadError {
     /// A tune could not be carried out.
     #[error(transparent)]
     Tune(#[from] TuneError),
-    /// The optimal ascent cannot fly this mission (a parking orbit).
+    /// The optimal ascent cannot fly this mission (kept for code that
+    /// matches it: since 2026-12-25 a parking orbit is flown).
     #[error(transparent)]
     Optimal(OptimizeError),
 }
@@ -432,6 +433,11 @@ impl Search<'_> {
     /// its ascent is where the next optimisation starts, and its payload is
     /// where the search starts.
     fn probe_capacity(&mut self, start: f64) -> Result<Capacity, PayloadError> {
+        // A parking orbit: the program has no transfer burn; the search's
+        // probes (each an optimal ascent and its transfer) answer alone.
+        if self.mission.targeting.parking.is_some() {
+            return Ok(Capacity::None);
+        }
         let c = match optimize::max_payload(self.vehicle, self.mission, &self.options.optimize, start) {
             Ok(c) => c,
             Err(
