@@ -169,4 +169,18 @@ fn a_broken_path_constraint_is_not_reached_and_a_parking_mission_gets_no_false_r
     let v: Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["verdict"]["unmet"][0]["kind"], "periapsis-argument", "{}", v["verdict"]);
     assert!(v["verdict"]["remedy"].is_null(), "{}", v["verdict"]);
+    // A miss of the ascent's own (here max q: 33 kPa flown against 30 kPa
+    // asked) is the optimal ascent's to mend: it flies parking orbits since
+    // 2026-12-25.
+    let strict_q = text.replace(
+        "parking = { altitude_m = 185000.0 }",
+        "parking = { altitude_m = 185000.0 }\npath = { max_q_pa = 30000.0 }",
+    );
+    let path = dir.path().join("falcon9-gto-30kpa.toml");
+    std::fs::write(&path, strict_q).unwrap();
+    let (_, out, _) = run(&["simulate", path.to_str().unwrap(), "--json"]);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let unmet = v["verdict"]["unmet"].as_array().unwrap();
+    assert!(unmet.iter().any(|u| u["kind"] == "path" && u["constraint"] == "max-q"), "{unmet:?}");
+    assert_eq!(v["verdict"]["remedy"], "optimize", "{}", v["verdict"]);
 }

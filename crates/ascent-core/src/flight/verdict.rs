@@ -290,13 +290,16 @@ fn remedy(unmet: &[Unmet], mission: &Mission) -> Option<Remedy> {
     }
     // Only the optimal ascent steers to the node and the argument of
     // periapsis and holds the path constraints; the closed loop reaches the
-    // apsides and the plane. The optimiser flies no parking orbit yet: for
-    // such a mission nothing here names a mode that would.
+    // apsides and the plane. With a parking orbit the optimiser flies the
+    // ascent to it (the transfer is the closed loop's, after the same
+    // coast): it mends the ascent's misses, not an argument of periapsis,
+    // which the coast places; for that alone nothing here names a mode.
     let beyond_the_loop =
         unmet.iter().any(|u| matches!(u, Unmet::Node { .. } | Unmet::PeriapsisArgument { .. } | Unmet::Path { .. }));
+    let only_the_perigee = unmet.iter().all(|u| matches!(u, Unmet::PeriapsisArgument { .. }));
     match mission.targeting.upper {
         Upper::Seed if !beyond_the_loop => Some(Remedy::ClosedLoop),
-        _ if mission.targeting.parking.is_some() => None,
+        _ if mission.targeting.parking.is_some() && only_the_perigee => None,
         _ => Some(Remedy::Optimize),
     }
 }
