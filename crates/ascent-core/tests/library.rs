@@ -868,6 +868,31 @@ fn the_optimal_ascent_flies_a_parking_orbit_and_the_closed_loops_transfer() {
         d.parking_plane.map(|p| (p.change, p.other.is_none())),
         Some((ascent_core::optimize::PlaneChange::AtTheRestart, true))
     );
+    // Perigees away from the node, from the same parking orbit. At 35 deg
+    // with omega 270 deg (the periapsis at the parking orbit's southernmost
+    // point) the optimum missed, omega 267.28 deg, for two reasons: the
+    // ascent alone was launched for the parking orbit's speed and the whole
+    // mission for the GTO's (another azimuth: a parking orbit at 34.85
+    // deg), and at rtol 1e-10 its parking orbit was circular to the last
+    // bits, its apsides crossed by an ulp and the coast was refused (a
+    // restart at the cut-off). At 27 deg with omega 270 deg only the dogleg
+    // reaches (the periapsis at 27 deg of latitude, where the 28.5 deg
+    // parking orbit is 9 deg of heading from a 27 deg plane).
+    for (i, w, change) in [
+        (35.0, 270.0, ascent_core::optimize::PlaneChange::AtTheRestart),
+        (27.0, 270.0, ascent_core::optimize::PlaneChange::OnTheWayUp),
+    ] {
+        let mut m = f.mission.clone();
+        m.targeting.inclination_rad = Some(f64::to_radians(i));
+        m.targeting.periapsis_argument_rad = Some(f64::to_radians(w));
+        let leg = m.to_the_parking_orbit(ascent_core::optimize::PlaneChange::AtTheRestart).unwrap();
+        assert_eq!(m.launch_azimuth(), leg.launch_azimuth());
+        let o = ascent_core::optimize::optimize(&f.vehicle, &m, &settings).expect("an optimum");
+        let orbit = orbit_of(&o.flight);
+        assert!(o.reached, "{i} deg, {w} deg: i {} omega {}", orbit.inclination_deg, orbit.argument_of_periapsis_deg);
+        assert!((orbit.argument_of_periapsis_deg - w).abs() < 0.05, "omega {}", orbit.argument_of_periapsis_deg);
+        assert_eq!(o.parking_plane.map(|p| p.change), Some(change));
+    }
     // The one-program payload has no transfer burn: refused, not answered
     // for the parking orbit alone.
     let err = ascent_core::optimize::max_payload(&f.vehicle, &f.mission, &settings, 8_000.0).unwrap_err();

@@ -97,7 +97,13 @@ impl Sequencer<'_> {
         let Ok(el) = Elements::from_state(mu, &r, &v) else { return 0.0 };
         let (du, aim) = self.first_coast_angle(&r, &v, &el);
         let du = self.previewed_coast_angle(&r, &v, &el, du, aim).unwrap_or(du);
-        let Ok(conic) = Conic::from_apsides(el.periapsis_radius_m, el.apoapsis_radius_m) else { return 0.0 };
+        // On an orbit circular to the last bits the two apsides' formulas
+        // (h²/μ(1 + e) and a(1 + e), e clamped at 0) can cross by an ulp:
+        // refused as apsides, that gave no coast at all (the optimal
+        // ascent's parking orbit of a Falcon 9 GTO at 35° flown at rtol
+        // 1e-10 restarted at its cut-off, ω 74.9° for 180°).
+        let (rp, ra) = (el.periapsis_radius_m, el.apoapsis_radius_m);
+        let Ok(conic) = Conic::from_apsides(rp.min(ra), ra.max(rp)) else { return 0.0 };
         let nu = el.true_anomaly_rad;
         match (conic.time_since_pericentre(mu, nu + du), conic.time_since_pericentre(mu, nu)) {
             (Ok(t1), Ok(t0)) if t1 >= t0 => t1 - t0,

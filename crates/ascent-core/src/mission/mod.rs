@@ -661,7 +661,8 @@ impl Mission {
     /// "Launch azimuth from the target inclination"): the inertial azimuth
     /// sin β_i = cos i / cos φ, northerly or southerly, then the surface
     /// azimuth whose velocity, added to the surface's eastward speed, points
-    /// along β_i at the target's periapsis speed.
+    /// along β_i at the target's periapsis speed (the parking orbit's, with
+    /// one: the ascent flies to it).
     ///
     /// An inclination below the site's latitude (or above 180° − latitude)
     /// cannot be flown directly: the azimuth is then due east (due west),
@@ -684,8 +685,16 @@ impl Mission {
             LaunchDirection::Southerly => std::f64::consts::PI - beta_i,
         };
         let b = &self.body;
-        let rp = b.radius_m + self.target.periapsis_altitude_m;
-        let ra = b.radius_m + self.target.apoapsis_altitude_m;
+        // The orbit the ascent flies to: with a parking orbit, that one (the
+        // transfer burn leaves it later). The target's speed there instead
+        // launched a Falcon 9 GTO at 35° on another azimuth than its ascent
+        // to the parking orbit alone (the parking orbit at 34.85°).
+        let (peri, apo) = match self.targeting.parking {
+            Some(p) => (p.periapsis_altitude_m, p.apoapsis_altitude_m),
+            None => (self.target.periapsis_altitude_m, self.target.apoapsis_altitude_m),
+        };
+        let rp = b.radius_m + peri;
+        let ra = b.radius_m + apo;
         let v_orbit = (2.0 * b.mu_m3_s2 * ra / (rp * (ra + rp))).sqrt();
         let v_surface = b.rotation_rate_rad_s * (b.radius_m + self.launch.altitude_m) * phi.cos();
         let east = v_orbit * beta_i.sin() - v_surface;
