@@ -194,7 +194,7 @@ fn a_parking_orbit_mission_is_tuned_and_flown_by_the_optimal_ascent() {
     assert!((8_300.0..8_300.0 * 1.15).contains(&tuned_kg), "{tuned_kg} kg");
     // The optimal ascent to the parking orbit, the closed loop's transfer
     // after it: more than the closed loop's own ascent carries (9,102.3 kg
-    // against 8,869.6 kg at the default resolution).
+    // against 8,944.2 kg at the default resolution).
     let optimal = json(&["payload", "--json", "--resolution", "100kg", gto]);
     assert_eq!(optimal["reached"], true, "{optimal}");
     let optimal_kg = optimal["payload_kg"].as_f64().unwrap();
