@@ -36,11 +36,10 @@ pub const MAX_RADIAL_FRACTION: f64 = 0.95;
 pub const MAX_NORMAL_FRACTION: f64 = 0.7;
 /// Secant iterations for the time to go, per solution.
 pub const MAX_ITERATIONS: usize = 24;
-/// Simpson intervals per burn stretch.
 /// Below this time to go the solution is frozen (the linear system becomes
 /// singular as T → 0); the last coefficients are flown to the cut-off, s.
 pub const FREEZE_T_GO_S: f64 = 4.0;
-
+/// Simpson intervals per burn stretch.
 const NODES: usize = 16;
 
 mod preview;

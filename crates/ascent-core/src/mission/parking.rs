@@ -47,6 +47,30 @@ impl Parking {
 /// upper stage's life, and inside the flight's time limit's range).
 pub const MAX_PARKING_COAST_S: f64 = 864_000.0;
 
+/// Where a mission with a parking orbit turns to a target inclination the
+/// site cannot launch into (issue 19 item 4): the choices the optimal
+/// ascent weighs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlaneChange {
+    /// The ascent flies to the parking orbit in the nearest plane the site
+    /// reaches, and the transfer burn turns the rest (the closed loop's way).
+    AtTheRestart,
+    /// The ascent yaws into the target's plane (a dogleg), and the parking
+    /// orbit lies in it.
+    OnTheWayUp,
+}
+
+impl PlaneChange {
+    /// In words.
+    pub fn words(self) -> &'static str {
+        match self {
+            PlaneChange::AtTheRestart => "at the restart",
+            PlaneChange::OnTheWayUp => "on the way up (a dogleg)",
+        }
+    }
+}
+
 impl Mission {
     /// The parking orbit: below the target, above the pad, flown by the
     /// closed loop without its own coast (or reached by a timed cut-off);
@@ -103,33 +127,7 @@ impl Mission {
             _ => Ok(()),
         }
     }
-}
 
-/// Where a mission with a parking orbit turns to a target inclination the
-/// site cannot launch into (issue 19 item 4): the choices the optimal
-/// ascent weighs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum PlaneChange {
-    /// The ascent flies to the parking orbit in the nearest plane the site
-    /// reaches, and the transfer burn turns the rest (the closed loop's way).
-    AtTheRestart,
-    /// The ascent yaws into the target's plane (a dogleg), and the parking
-    /// orbit lies in it.
-    OnTheWayUp,
-}
-
-impl PlaneChange {
-    /// In words.
-    pub fn words(self) -> &'static str {
-        match self {
-            PlaneChange::AtTheRestart => "at the restart",
-            PlaneChange::OnTheWayUp => "on the way up (a dogleg)",
-        }
-    }
-}
-
-impl Mission {
     /// The inclination the ascent to a parking orbit flies, rad: the
     /// target's, or, when the site cannot launch into it, the nearest the
     /// site reaches (due east or west), the plane change left to the
