@@ -1104,3 +1104,32 @@ fn ariane5_boosters_fly_their_thrust_curve_to_its_end() {
     let inc = fl.final_orbit.as_ref().unwrap().inclination_deg;
     assert!((inc - 6.0).abs() < 0.05, "{inc}");
 }
+
+/// The Saturn V's closed loop: its plan knows that the S-II's centre engine
+/// is off (the staging walk placed the file's `cutoff` since 2026-12-25:
+/// before, the plan burnt five J-2s to the S-II's burnout, its time to go
+/// fell 0.81 s a second after the cut-off, and the cycles kept disagreeing),
+/// and it keeps the target plane once the S-IVB nears the plane's vertex
+/// (the plane through the vehicle turned there by up to 0.12 a cycle). The
+/// flight reaches the same orbit in fewer cycles than a fixed 1 s cycle
+/// would take by a factor of 6.7 (61 against 409; 137 before these fixes,
+/// a factor of 3), with the end masses within 3.2 kg (2.7 kg before).
+#[test]
+fn the_saturn_v_plans_its_centre_engine_cut_off_and_keeps_its_plane_at_the_vertex() {
+    let f = load("saturn-v.toml");
+    let mut fixed = f.mission.clone();
+    let ascent_core::Upper::ClosedLoop(c) = &mut fixed.targeting.upper else { panic!("the closed loop") };
+    c.cycle_fraction = 0.0;
+    let opts = Options::default();
+    let adaptive = ascent_core::simulate(&f.vehicle, &f.mission, &opts).expect("flies");
+    let fixed = ascent_core::simulate(&f.vehicle, &fixed, &opts).expect("flies");
+    for flight in [&adaptive, &fixed] {
+        let o = flight.final_orbit.as_ref().expect("an orbit");
+        assert!((o.apoapsis_altitude_m - 170e3).abs() < 1.0 && (o.periapsis_altitude_m - 170e3).abs() < 1.0, "{o:?}");
+        assert!((o.inclination_deg - 30.0).abs() < 1e-6, "{}", o.inclination_deg);
+    }
+    let cycles = |x: &ascent_core::Flight| x.guidance.as_ref().expect("guided").cycles;
+    assert!(5 * cycles(&adaptive) < cycles(&fixed), "{} / {} cycles", cycles(&adaptive), cycles(&fixed));
+    let dm = (adaptive.end_mass_kg - fixed.end_mass_kg).abs();
+    assert!(dm < 5.0, "{} / {} kg", adaptive.end_mass_kg, fixed.end_mass_kg);
+}

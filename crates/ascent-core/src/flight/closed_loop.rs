@@ -30,10 +30,20 @@ pub const CUTOFF_WINDOW_S: f64 = 20.0;
 /// reach the insertion). Otherwise a cycle whose command agrees with the
 /// last one's, carried to now ([`peg::command_change`] at most
 /// [`AGREEMENT`]), doubles the interval, up to `cycle_fraction` × the time
-/// to go, and never past the opening of the cut-off's window (the cut-off
-/// is armed by the cycle there); one that disagrees goes back to `cycle_s`.
-/// The interval follows the solutions alone, never the integrator's steps,
-/// so a flight converges as the tolerance tightens.
+/// to go and never past the opening of the cut-off's window (the cut-off
+/// is armed by the cycle there); inside the window, up to the freeze
+/// ([`FREEZE_T_GO_S`] before the end). One that disagrees by at most twice
+/// the agreement halves the interval (the solutions drift apart slowly:
+/// the interval was too long, not the solution wrong); one that disagrees
+/// more goes back to `cycle_s`. The interval follows the solutions alone,
+/// never the integrator's steps, so a flight converges as the tolerance
+/// tightens.
+///
+/// (The two rules after the first: inside the window the cycles ran at
+/// `cycle_s`, 16 of them for commands that agreed to 1e-6, and every
+/// disagreement went back to `cycle_s`, so a burn whose solutions drift
+/// by 2e-4 a second, the Saturn V's S-II, climbed 1, 2, 4, 8, 16 s again
+/// after each. BENCHMARKS.md, "The plan's engine cut-offs".)
 pub fn next_interval(
     c: &crate::mission::ClosedLoop,
     last: Option<(&peg::Solution, f64)>,
@@ -47,10 +57,17 @@ pub fn next_interval(
         return c.cycle_s;
     }
     let change = peg::command_change(&last.command, &new.command, t_s, new.t_go_s);
-    if change > AGREEMENT {
+    if change > 2.0 * AGREEMENT {
         return c.cycle_s;
     }
-    let longest = (c.cycle_fraction * new.t_go_s).min(new.t_go_s - CUTOFF_WINDOW_S);
+    if change > AGREEMENT {
+        return (0.5 * interval).max(c.cycle_s);
+    }
+    let longest = if new.t_go_s <= CUTOFF_WINDOW_S {
+        new.t_go_s - FREEZE_T_GO_S
+    } else {
+        (c.cycle_fraction * new.t_go_s).min(new.t_go_s - CUTOFF_WINDOW_S)
+    };
     (2.0 * interval).min(longest).max(c.cycle_s)
 }
 
@@ -61,6 +78,20 @@ pub fn next_interval(
 /// PSLV-XL 417 against 240) for the same misses and end masses within
 /// 2.5 kg.
 pub const AGREEMENT: f64 = 2e-3;
+
+/// The plane through the vehicle of the target inclination is kept fixed
+/// once its normal's east component falls below this (the plane's heading
+/// at the vehicle within about 6° of due east or west: the vehicle within
+/// 0.5° of latitude of the vertex for a 30° plane). Near the vertex that
+/// plane turns fast with the vehicle's latitude (its east component is
+/// √(1 − (cos i / cos φ)²)), so each cycle steered to a different plane:
+/// the Saturn V's S-IVB solutions jumped by up to 0.12 between cycles 1 s
+/// apart, and the Delta II's (launched at 28.5° into 28.7°) disagreed all
+/// through its burn. Kept: the Saturn V's jumps under 1e-5, and its cycles
+/// and the Delta II's 123 → 44 with 5 kg more at the end (BENCHMARKS.md,
+/// "The plan's engine cut-offs"). At 0.2 and 0.3 the Saturn V kept its
+/// plane from the engagement on and lost 17 kg.
+pub const VERTEX_EAST_COMPONENT: f64 = 0.1;
 
 impl Sequencer<'_> {
     /// The closed loop's settings, when it is selected; with a timed
@@ -139,10 +170,12 @@ impl Sequencer<'_> {
                 f.propellant_kg = 0.0;
             }
         }
+        let since = |t: f64| t - self.t_liftoff;
         let pieces: Vec<Stretch> = burns(self.vehicle, &from)
-            .since_liftoff(self.t - self.t_liftoff)
+            .since_liftoff(since(self.t))
             .jettisoned(&self.jettisons_dropped())
-            .take(4 * self.vehicle.stages.len() + 2)
+            .engines(|i, j| self.ev.is_cut(i, j), |i| self.times[i].ignition.map(since))
+            .take(crate::staging::most_burns(self.vehicle, self.vehicle.stages.len()))
             .map(|b| Stretch {
                 thrust_n: b.thrust_vac_n,
                 mass_flow_kg_s: b.mass_flow_kg_s,
@@ -223,6 +256,29 @@ impl Sequencer<'_> {
         }
     }
 
+    /// The plane of a cycle (`normal`, flown as a fixed plane when `fixed`)
+    /// once the vehicle nears the vertex of the target inclination's plane
+    /// through it: that plane is kept from then on, a fixed plane whose
+    /// distance is nulled with the out-of-plane speed, as a dogleg's (see
+    /// [`VERTEX_EAST_COMPONENT`]). Only for a target inclination flown as
+    /// the plane through the vehicle, without a parking orbit.
+    fn kept_at_the_vertex(&mut self, r: &Vec3, normal: Vec3, fixed: bool) -> (Vec3, bool) {
+        let t = &self.mission.targeting;
+        if fixed || t.parking.is_some() || t.inclination_rad.is_none() {
+            return (normal, fixed);
+        }
+        if let Some(n) = self.vertex_plane {
+            return (n, true);
+        }
+        let east = Vec3::z().cross(r);
+        let en = east.norm();
+        if en > 1e-9 * r.norm() && (normal.dot(&east) / en).abs() < VERTEX_EAST_COMPONENT {
+            self.vertex_plane = Some(normal);
+            return (normal, true);
+        }
+        (normal, false)
+    }
+
     /// Solve a guidance cycle from the current state; keeps the last
     /// solution when none is found.
     pub(super) fn guidance_cycle(&mut self) {
@@ -231,8 +287,7 @@ impl Sequencer<'_> {
         self.rebase();
         let r = position(&self.y);
         let v = velocity(&self.y);
-        let normal = self.guided_plane(&r, &v);
-        let dogleg = self.flies_dogleg();
+        let (normal, dogleg) = self.kept_at_the_vertex(&r, self.guided_plane(&r, &v), self.flies_dogleg());
         let start = Start { t_s: self.t - self.t_liftoff, r, v, mu: self.body.mu_m3_s2, normal, dogleg };
         let tl = self.planned_burns();
         let warm = self.peg.as_ref().map_or(Warm { t_go_s: 0.0, slope: f64::NAN }, |p| Warm {
@@ -445,13 +500,23 @@ mod tests {
         assert_eq!(w, 1.5, "the next cycle is at the window's opening");
         let closing = solution(102.0, -0.2 + 2e-3, 1e-3, 20.5);
         assert_eq!(next_interval(&ADAPTIVE, Some((&last, 8.0)), Some(&closing), 102.0), 1.0);
+        // Inside the window: doubling on, up to the freeze.
+        let inside = solution(102.0, -0.2 + 2e-3, 1e-3, 19.0);
+        assert_eq!(next_interval(&ADAPTIVE, Some((&last, 4.0)), Some(&inside), 102.0), 8.0);
+        assert_eq!(next_interval(&ADAPTIVE, Some((&last, 16.0)), Some(&inside), 102.0), 19.0 - FREEZE_T_GO_S);
+        let last_seconds = solution(102.0, -0.2 + 2e-3, 1e-3, FREEZE_T_GO_S + 0.5);
+        assert_eq!(next_interval(&ADAPTIVE, Some((&last, 16.0)), Some(&last_seconds), 102.0), 1.0);
     }
 
     #[test]
-    fn a_disagreeing_or_doubtful_solution_goes_back_to_cycle_s() {
+    fn a_disagreeing_or_doubtful_solution_shortens_the_cycle() {
         let last = solution(100.0, -0.2, 1e-3, 302.0);
         let turned = solution(102.0, -0.2 + 2e-3 + 3.0 * AGREEMENT, 1e-3, 300.0);
         assert_eq!(next_interval(&ADAPTIVE, Some((&last, 8.0)), Some(&turned), 102.0), 1.0);
+        // A drift just past the agreement halves the interval instead.
+        let drifted = solution(102.0, -0.2 + 2e-3 + 1.5 * AGREEMENT, 1e-3, 300.0);
+        assert_eq!(next_interval(&ADAPTIVE, Some((&last, 8.0)), Some(&drifted), 102.0), 4.0);
+        assert_eq!(next_interval(&ADAPTIVE, Some((&last, 1.0)), Some(&drifted), 102.0), 1.0);
         let mut short = solution(102.0, -0.2 + 2e-3, 1e-3, 300.0);
         short.reachable = false;
         assert_eq!(next_interval(&ADAPTIVE, Some((&last, 8.0)), Some(&short), 102.0), 1.0);

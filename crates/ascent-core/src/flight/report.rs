@@ -385,7 +385,13 @@ impl Flight {
     /// The staging walk from the end state (`end_fuel`, with the jettisons
     /// the flight dropped gone): what the propellant left is worth.
     pub fn end_walk<'a>(&self, v: &'a Vehicle) -> Burns<'a> {
-        burns(v, &self.end_fuel()).jettisoned(&self.jettisoned)
+        let off = |i: usize, j: usize| {
+            let item = format!("engine {}", j + 1);
+            self.events.iter().any(|e| {
+                e.name == EventName::EngineCutoff && e.stage_index == Some(i) && e.item.as_deref() == Some(&item)
+            })
+        };
+        burns(v, &self.end_fuel()).jettisoned(&self.jettisoned).engines(off, |_| None)
     }
 
     /// The state of each stage at the end, for a staging walk from there

@@ -20,8 +20,8 @@ pub struct ClosedLoop {
     /// often with `cycle_fraction`).
     pub cycle_s: f64,
     /// While two cycles' commands agree, the cycle doubles, up to this
-    /// fraction of the time to go (0: every cycle is `cycle_s`). The last
-    /// seconds before the cut-off always run at `cycle_s`.
+    /// fraction of the time to go (0: every cycle is `cycle_s`); in the
+    /// last 20 s, up to the freeze 4 s before the cut-off.
     pub cycle_fraction: f64,
     /// Insert into a transfer orbit instead (periapsis where the ascent is
     /// heading: its apoapsis at engage, not below the atmosphere's top or the

@@ -48,9 +48,11 @@
 //! burnout or separation trigger at that event. An altitude cannot be known
 //! ahead: **the walk lights an altitude-triggered strap-on at the first
 //! burnout of another stage of its burn group** (its ground-lit partners'
-//! burnout, where such sets are lit). Every burn empties a stage or passes
-//! a timed trigger, so a vehicle of n stages gives at most 3n burns: the
-//! walk is O(n²) in time at worst and needs no cap. The Δv of a burn is
+//! burnout, where such sets are lit). An engine group's `cutoff` ends its
+//! stretch too, and the stage burns on with its other groups (`engines.rs`).
+//! Every burn empties a stage or passes a timed trigger or a cut-off, so a
+//! vehicle of n stages gives at most 3n burns and one more per cut-off
+//! ([`most_burns`]): the walk is O(n²) in time at worst and needs no cap. The Δv of a burn is
 //! Tsiolkovsky's ΔV = V_e·ln(m_0/m_1) (S0-14, S2-1.9) with V_e the
 //! thrust-weighted vacuum exhaust velocity of the burning engines (S2-1.14).
 //!
@@ -59,6 +61,7 @@
 
 use std::ops::Range;
 
+mod engines;
 mod jettison;
 
 use crate::vehicle::trigger::{core_of, group_start, Trigger};
@@ -288,6 +291,8 @@ pub struct Burns<'a> {
     clock_s: f64,
     /// Per jettison: dropped already (see `jettison.rs`).
     gone: Vec<bool>,
+    /// Engine groups shut down early (see `engines.rs`).
+    engines: engines::Engines,
 }
 
 /// Walks the staging rules from `from` at full throttle in vacuum (see the
@@ -311,7 +316,8 @@ pub fn burns<'a>(v: &'a Vehicle, from: &[StageFuel]) -> Burns<'a> {
             s.burnt_out = true;
         }
     }
-    Burns { vehicle: v, state, time_s: 0.0, clock_s: 0.0, gone: vec![false; v.sequence.jettisons.len()] }
+    let gone = vec![false; v.sequence.jettisons.len()];
+    Burns { vehicle: v, state, time_s: 0.0, clock_s: 0.0, gone, engines: engines::Engines::of(v) }
 }
 
 impl Burns<'_> {
@@ -424,15 +430,20 @@ impl Iterator for Burns<'_> {
             self.drop_due(self.now(), false);
         }
         let stages: Vec<usize> = (0..self.state.len()).filter(|&i| self.state[i].is_burning()).collect();
-        let to_trigger = self.to_next_trigger();
-        let mass_flow: f64 = stages.iter().map(|&i| v.stages[i].mass_flow()).sum();
-        let thrust: f64 = stages.iter().map(|&i| v.stages[i].thrust(0.0, 0.0)).sum();
+        for &i in &stages {
+            self.note_ignition(i);
+        }
         let m0 = attached_mass_kg(v, &self.state) - if jettisons { self.dropped_mass_kg() } else { 0.0 };
+        let all_thrust: f64 = stages.iter().map(|&i| self.vacuum_thrust(i)).sum();
+        self.cut_due(&stages, m0, all_thrust);
+        let mass_flow: f64 = stages.iter().map(|&i| self.flow(i)).sum();
+        let thrust: f64 = stages.iter().map(|&i| self.vacuum_thrust(i)).sum();
+        let to_trigger = self.to_next_trigger().min(self.to_next_cutoff(&stages, m0, thrust, mass_flow));
         // The first to run dry; it is burnt out whatever rounding leaves.
         let mut first = stages[0];
         let mut dt = f64::INFINITY;
         for &i in &stages {
-            let t = self.state[i].propellant_kg / v.stages[i].mass_flow();
+            let t = self.state[i].propellant_kg / self.flow(i);
             if t < dt {
                 dt = t;
                 first = i;
@@ -445,8 +456,8 @@ impl Iterator for Burns<'_> {
         }
         let mut burned = 0.0;
         for &i in &stages {
+            let b = self.flow(i) * dt;
             let s = &mut self.state[i];
-            let b = v.stages[i].mass_flow() * dt;
             let left = s.propellant_kg - b;
             if (i == first && !by_trigger) || left <= BURNT_OUT_RELATIVE * v.stages[i].propellant_kg {
                 burned += s.propellant_kg;
@@ -484,6 +495,14 @@ impl Iterator for Burns<'_> {
     }
 }
 
+/// A bound on the burns of a walk over `n` stages of `v`: every burn empties
+/// a stage or passes a timed trigger or an engine group's cut-off, so 3n + 1
+/// plus one per cut-off always suffice.
+pub fn most_burns(v: &Vehicle, n: usize) -> usize {
+    let cutoffs: usize = (0..n).filter_map(|i| v.sequence.stage(i)).map(|e| e.cutoffs.len()).sum();
+    4 * n + 2 + cutoffs
+}
+
 /// Burn time of `dv_m_s` in vacuum at full throttle through the stages left
 /// in `from` (Tsiolkovsky, S0-14), s; `None` when their propellant is not
 /// enough (or `dv_m_s` is NaN). A Δv ≤ 0 takes no time.
@@ -491,8 +510,7 @@ pub fn burn_time_for_dv(v: &Vehicle, from: &[StageFuel], dv_m_s: f64) -> Option<
     let mut walk = burns(v, from);
     let mut remaining = dv_m_s;
     let mut time = 0.0;
-    // Every burn empties a stage or passes a timed trigger: 3n + 1 rounds always suffice.
-    for _ in 0..4 * len(v, from) + 2 {
+    for _ in 0..most_burns(v, len(v, from)) {
         if remaining <= 0.0 {
             return Some(time);
         }

@@ -354,3 +354,84 @@ fn a_walk_from_mid_flight_knows_what_is_gone() {
     let told_nothing: Vec<Burn> = burns(&v, &s).since_liftoff(75.0).collect();
     assert_relative_eq!(told_nothing[0].mass_start_kg, 100.0 + 200.0 + 780.0 + 30.0, max_relative = 1e-12);
 }
+
+/// A core of five equal engines (a group of four and a centre one, 100 kg/s
+/// each, V_e 3,000 m/s in vacuum) whose centre one shuts down at `at`, then
+/// an upper stage.
+fn centre_engine_cut(at: crate::vehicle::sequence::CutoffAt) -> Vehicle {
+    use crate::vehicle::sequence::{EngineCutoff, StageEvents};
+    let centre = vec![engine(4, 100.0, 2500.0, 3000.0), engine(1, 100.0, 2500.0, 3000.0)];
+    let mut v = vehicle(
+        vec![
+            stage("core", 1000.0, 20000.0, centre, false),
+            stage("upper", 200.0, 1000.0, vec![engine(1, 10.0, 1000.0, 3300.0)], false),
+        ],
+        100.0,
+    );
+    let core = StageEvents { cutoffs: vec![EngineCutoff { engine: 1, at }], ..Default::default() };
+    v.sequence.stages = vec![core, StageEvents::default()];
+    v
+}
+
+#[test]
+fn the_walk_burns_on_without_an_engine_group_cut_off_at_a_time() {
+    use crate::vehicle::sequence::CutoffAt;
+    let v = centre_engine_cut(CutoffAt::Time(20.0));
+    let walk: Vec<Burn> = burns(&v, &pad_state(&v)).collect();
+    assert_eq!(walk.len(), 3, "{walk:?}");
+    // Five engines for 20 s (10,000 kg), then four for the other 10,000 kg.
+    assert_relative_eq!(walk[0].duration_s, 20.0, max_relative = 1e-12);
+    assert_relative_eq!(walk[0].mass_flow_kg_s, 500.0, max_relative = 1e-12);
+    assert_relative_eq!(walk[1].duration_s, 25.0, max_relative = 1e-12);
+    assert_relative_eq!(walk[1].mass_flow_kg_s, 400.0, max_relative = 1e-12);
+    assert_relative_eq!(walk[1].thrust_vac_n, 400.0 * 3000.0, max_relative = 1e-12);
+    assert_eq!(walk[1].separated, 0..1);
+    // Equal exhaust velocities: the core's Δv is the uncut core's.
+    let m0: f64 = 22_300.0;
+    assert_relative_eq!(
+        walk[0].dv_vac_m_s + walk[1].dv_vac_m_s,
+        3000.0 * (m0 / (m0 - 20_000.0)).ln(),
+        max_relative = 1e-12
+    );
+    assert_relative_eq!(walk[2].duration_s, 100.0, max_relative = 1e-12);
+    // Burn time for a Δv counts the slower second stretch.
+    let dv_core = walk[0].dv_vac_m_s + walk[1].dv_vac_m_s;
+    assert_relative_eq!(burn_time_for_dv(&v, &pad_state(&v), dv_core).unwrap(), 45.0, max_relative = 1e-9);
+}
+
+#[test]
+fn the_walk_cuts_an_engine_group_where_the_acceleration_reaches_its_value() {
+    use crate::vehicle::sequence::CutoffAt;
+    // F/m = 1.5e6 N / m reaches 100 m/s² at m = 15,000 kg: 14.6 s in.
+    let v = centre_engine_cut(CutoffAt::AccelerationG(100.0 / crate::body::G0));
+    let walk: Vec<Burn> = burns(&v, &pad_state(&v)).collect();
+    assert_eq!(walk.len(), 3, "{walk:?}");
+    assert_relative_eq!(walk[0].duration_s, 14.6, max_relative = 1e-12);
+    assert_relative_eq!(walk[0].mass_end_kg, 15_000.0, max_relative = 1e-12);
+    assert_relative_eq!(walk[1].duration_s, 12_700.0 / 400.0, max_relative = 1e-12);
+}
+
+#[test]
+fn a_walk_from_mid_flight_knows_which_engine_groups_are_off() {
+    use crate::vehicle::sequence::CutoffAt;
+    let v = centre_engine_cut(CutoffAt::Time(20.0));
+    let mut s = pad_state(&v);
+    s[0].ignited = true;
+    s[0].propellant_kg = 8000.0;
+    // Told that the centre engine is off: four engines to the burnout.
+    let off: Vec<Burn> = burns(&v, &s).since_liftoff(30.0).engines(|i, j| (i, j) == (0, 1), |_| Some(0.0)).collect();
+    assert_relative_eq!(off[0].duration_s, 20.0, max_relative = 1e-12);
+    assert_relative_eq!(off[0].mass_flow_kg_s, 400.0, max_relative = 1e-12);
+    // At 10 s, ignited at 0: five engines to 20 s, then four.
+    let on: Vec<Burn> = burns(&v, &s).since_liftoff(10.0).engines(|_, _| false, |_| Some(0.0)).collect();
+    assert_relative_eq!(on[0].duration_s, 10.0, max_relative = 1e-12);
+    assert_relative_eq!(on[1].duration_s, 3000.0 / 400.0, max_relative = 1e-12);
+    // Not told when it ignited, the walk counts from its own start.
+    let untold: Vec<Burn> = burns(&v, &s).since_liftoff(10.0).collect();
+    assert_relative_eq!(untold[0].duration_s, 16.0, max_relative = 1e-12);
+    // A vehicle without cut-offs walks as before.
+    let plain = boosters_and_core();
+    let a: Vec<Burn> = burns(&plain, &pad_state(&plain)).collect();
+    let b: Vec<Burn> = burns(&plain, &pad_state(&plain)).engines(|_, _| true, |_| Some(5.0)).collect();
+    assert_eq!(a, b);
+}
