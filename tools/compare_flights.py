@@ -4,7 +4,10 @@ compare every output: the JSON summary and the CSV telemetry numerically (to a
 relative tolerance), the text summary and budget byte for byte.
 
 Used when restructuring: behaviour must stay the same on many flights, not
-only on the tests.
+only on the tests. The corpus: generated vehicles on several missions and
+flag sets (the seed's sequence and the closed loop), and every file of
+`vehicles/` on its own mission (added 2026-12-25: until then no case flew
+the closed loop, the library's default).
 
     tools/compare_flights.py OLD_BINARY NEW_BINARY [--rtol 1e-9] [--keep DIR] [--ignore-work]
 
@@ -17,6 +20,7 @@ nothing else. The steps, accepted and rejected, are still compared.
 
 import argparse
 import csv
+import glob
 import io
 import json
 import math
@@ -135,7 +139,14 @@ FLAG_SETS = [
     ["--tau", "60s", "--target-altitude", "100km"],
     ["--body", "earth", "--target-altitude", "200km"],
     ["--max-accel", "3", "--drag"],
+    ["--upper", "closed-loop"],
+    ["--upper", "closed-loop", "--rotation", "--latitude", "28.5", "--inclination", "40"],
 ]
+
+# The library's launchers, each on its own mission (the closed loop, parking
+# orbits, doglegs, engine cut-offs, thrust curves): flown as the files say,
+# and at a looser tolerance.
+LIBRARY_FLAGS = [[], ["--rtol", "1e-7"]]
 
 
 def run(binary, args, cwd):
@@ -238,11 +249,13 @@ def main():
                 f.write(vtext + mtext)
             files.append(path)
     flag_sets = FLAG_SETS[:3] if args.quick else FLAG_SETS
+    library = sorted(glob.glob(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "vehicles", "*.toml")))
+    runs = [(path, flag_sets) for path in [None] + files] + [(path, LIBRARY_FLAGS) for path in library]
     cases = 0
     failed = 0
-    for path in [None] + files:
+    for path, sets in runs:
         vehicle = [] if path is None else [path]
-        for flags in flag_sets:
+        for flags in sets:
             for cmd in ("simulate", "budget"):
                 if cmd == "budget" and any(f in flags for f in ("--integrator", "--cutoff", "--rtol", "--guidance",
                                                                  "--tau", "--max-q", "--max-accel")):

@@ -355,3 +355,31 @@ fn cycles_lengthen_while_the_solutions_agree_and_the_flight_is_the_same() {
     let (ta, tf) = (adaptive.cutoff.unwrap().t_s, fixed.cutoff.unwrap().t_s);
     assert!((ta - tf).abs() < 1e-3, "cut-off at {ta} / {tf} s");
 }
+
+#[test]
+fn a_plan_short_of_the_insertion_lengthens_its_cycles_as_any_other() {
+    // Near its payload's edge the Falcon 9's plan is short for most of the
+    // upper stage's burn (the shortfall falls to nothing on the way), with
+    // commands that agree to 1e-7; such cycles ran at cycle_s: 92 at
+    // 23,300 kg (reached with 146 kg left) and 301 at 23,600 kg (dry at a
+    // periapsis of 129.6 km), now 39 and 34 with the same orbits.
+    for (payload_kg, reached) in [(23_300.0, true), (23_600.0, false)] {
+        let flights: Vec<Flight> = [0.0, ascent_core::DEFAULT_CYCLE_FRACTION]
+            .into_iter()
+            .map(|fraction| {
+                let (mut v, m) = library_falcon(1.0, fraction);
+                v.payload_kg = payload_kg;
+                ascent_core::simulate(&v, &m, &options()).expect("flies")
+            })
+            .collect();
+        let (fixed, adaptive) = (&flights[0], &flights[1]);
+        let (of, oa) = (fixed.final_orbit.as_ref().expect("orbit"), adaptive.final_orbit.as_ref().expect("orbit"));
+        assert!((of.periapsis_altitude_m - oa.periapsis_altitude_m).abs() < 10.0, "{of:?} / {oa:?}");
+        assert!((of.apoapsis_altitude_m - oa.apoapsis_altitude_m).abs() < 10.0, "{of:?} / {oa:?}");
+        assert!((fixed.end_mass_kg - adaptive.end_mass_kg).abs() < 0.1);
+        let reach = |f: &Flight| (f.final_orbit.as_ref().unwrap().periapsis_altitude_m - 200e3).abs() < 1e3;
+        assert_eq!((reach(fixed), reach(adaptive)), (reached, reached), "{payload_kg} kg");
+        let cycles = |f: &Flight| f.guidance.as_ref().expect("guided").cycles;
+        assert!(2 * cycles(adaptive) < cycles(fixed), "{} / {} cycles", cycles(adaptive), cycles(fixed));
+    }
+}

@@ -26,8 +26,9 @@ pub const CUTOFF_WINDOW_S: f64 = 20.0;
 /// (time since lift-off), s, with `last` the solution flown until now and
 /// the interval it was flown for.
 ///
-/// `cycle_s` with `cycle_fraction` = 0 (or no solution, or one that cannot
-/// reach the insertion). Otherwise a cycle whose command agrees with the
+/// `cycle_s` with `cycle_fraction` = 0 (or no solution, one that did not
+/// converge, or one whose reach differs from the last one's: a plan that
+/// became reachable or stopped being). Otherwise a cycle whose command agrees with the
 /// last one's, carried to now ([`peg::command_change`] at most
 /// [`AGREEMENT`]), doubles the interval, up to `cycle_fraction` × the time
 /// to go and never past the opening of the cut-off's window (the cut-off
@@ -38,6 +39,14 @@ pub const CUTOFF_WINDOW_S: f64 = 20.0;
 /// more goes back to `cycle_s`. The interval follows the solutions alone,
 /// never the integrator's steps, so a flight converges as the tolerance
 /// tightens.
+///
+/// Two solutions that both cannot reach the insertion (the burns left fly
+/// to their end, the rest reported short) follow the same rule: at a
+/// payload's edge the plan is short for most of the burn, by a shortfall
+/// that falls to nothing as the burn goes on, with commands that agree to
+/// 1e-7; at `cycle_s` there a Falcon 9 at its tuned payload took 290
+/// cycles, now 38, with the same orbit and 0.01 kg less at the end, and
+/// `payload --ascent tune` 3.3 times less CPU.
 ///
 /// (The two rules after the first: inside the window the cycles ran at
 /// `cycle_s`, 16 of them for commands that agreed to 1e-6, and every
@@ -53,7 +62,7 @@ pub fn next_interval(
     let (Some(new), Some((last, interval))) = (new, last) else {
         return c.cycle_s;
     };
-    if !(c.cycle_fraction > 0.0 && new.reachable && new.converged && last.reachable) {
+    if !(c.cycle_fraction > 0.0 && new.converged && new.reachable == last.reachable) {
         return c.cycle_s;
     }
     let change = peg::command_change(&last.command, &new.command, t_s, new.t_go_s);
@@ -520,6 +529,12 @@ mod tests {
         let mut short = solution(102.0, -0.2 + 2e-3, 1e-3, 300.0);
         short.reachable = false;
         assert_eq!(next_interval(&ADAPTIVE, Some((&last, 8.0)), Some(&short), 102.0), 1.0);
+        // Short and short again, agreeing: the cycle lengthens as any other.
+        let mut last_short = last;
+        last_short.reachable = false;
+        assert_eq!(next_interval(&ADAPTIVE, Some((&last_short, 8.0)), Some(&short), 102.0), 16.0);
+        let reached = solution(102.0, -0.2 + 2e-3, 1e-3, 300.0);
+        assert_eq!(next_interval(&ADAPTIVE, Some((&last_short, 8.0)), Some(&reached), 102.0), 1.0);
         let mut unconverged = solution(102.0, -0.2 + 2e-3, 1e-3, 300.0);
         unconverged.converged = false;
         assert_eq!(next_interval(&ADAPTIVE, Some((&last, 8.0)), Some(&unconverged), 102.0), 1.0);
