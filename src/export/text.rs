@@ -210,10 +210,14 @@ fn what_was_flown(s: &mut String, source: &str, vehicle: &Vehicle, m: &Mission) 
         let dogleg = m.dogleg_rad();
         if dogleg > 0.0 {
             let closed = matches!(m.targeting.upper, ascent_core::Upper::ClosedLoop(_));
-            // A timed cut-off into a parking orbit: the closed loop flies the transfer.
+            // A timed cut-off into a parking orbit (the optimal ascent's):
+            // its program may yaw on the way up (the optimiser's dogleg
+            // choice) or not; the closed loop's transfer turns the rest.
             let timed = matches!(m.targeting.upper, ascent_core::Upper::Timed(_));
-            let steer = if (closed || timed) && m.targeting.parking.is_some() {
+            let steer = if closed && m.targeting.parking.is_some() {
                 "the ascent flies to the parking orbit due east or west and the transfer burn turns the plane"
+            } else if timed && m.targeting.parking.is_some() {
+                "the ascent flies its program (and [mission.yaw]) to the parking orbit and the transfer burn turns the rest of the plane"
             } else if closed {
                 "the closed loop turns the plane on the way up"
             } else if !m.yaw.is_empty() {

@@ -48,7 +48,7 @@ pub const CUTOFF_WINDOW_S: f64 = 20.0;
 /// cycles, now 38, with the same orbit and 0.01 kg less at the end, and
 /// `payload --ascent tune` 3.3 times less CPU.
 ///
-/// (The two rules after the first: inside the window the cycles ran at
+/// (Before 2026-12-25 inside the window the cycles ran at
 /// `cycle_s`, 16 of them for commands that agreed to 1e-6, and every
 /// disagreement went back to `cycle_s`, so a burn whose solutions drift
 /// by 2e-4 a second, the Saturn V's S-II, climbed 1, 2, 4, 8, 16 s again
@@ -240,9 +240,13 @@ impl Sequencer<'_> {
     }
 
     /// The plane the closed loop steers to: the target's when a node is
-    /// named; a dogleg's, chosen once at engagement and kept; otherwise
+    /// named; a dogleg's, chosen once at engagement and kept, or the plane
+    /// kept at its vertex; otherwise
     /// [`Sequencer::fresh_plane`].
     fn guided_plane(&self, r: &Vec3, v: &Vec3) -> Vec3 {
+        if let Some(n) = self.kept_plane {
+            return n;
+        }
         match &self.peg {
             Some(p) if self.flies_dogleg() && self.node_plane().is_none() => p.command.normal,
             _ => self.fresh_plane(r, v),
@@ -265,27 +269,28 @@ impl Sequencer<'_> {
         }
     }
 
-    /// The plane of a cycle (`normal`, flown as a fixed plane when `fixed`)
-    /// once the vehicle nears the vertex of the target inclination's plane
-    /// through it: that plane is kept from then on, a fixed plane whose
-    /// distance is nulled with the out-of-plane speed, as a dogleg's (see
-    /// [`VERTEX_EAST_COMPONENT`]). Only for a target inclination flown as
-    /// the plane through the vehicle, without a parking orbit.
-    fn kept_at_the_vertex(&mut self, r: &Vec3, normal: Vec3, fixed: bool) -> (Vec3, bool) {
+    /// Whether the closed loop flies a fixed plane, nulling the distance
+    /// from it with the out-of-plane speed: a dogleg's ([`Sequencer::flies_dogleg`]),
+    /// or the plane through the vehicle once it was kept at its vertex
+    /// ([`Sequencer::keep_at_the_vertex`]).
+    fn fixed_plane(&self) -> bool {
+        self.flies_dogleg() || self.kept_plane.is_some()
+    }
+
+    /// Keep the plane `normal` of this cycle from now on when the vehicle
+    /// nears its vertex (see [`VERTEX_EAST_COMPONENT`]); it is then flown
+    /// as a fixed plane, as a dogleg's. Only for a target inclination flown
+    /// as the plane through the vehicle, without a parking orbit.
+    fn keep_at_the_vertex(&mut self, r: &Vec3, normal: &Vec3) {
         let t = &self.mission.targeting;
-        if fixed || t.parking.is_some() || t.inclination_rad.is_none() {
-            return (normal, fixed);
-        }
-        if let Some(n) = self.vertex_plane {
-            return (n, true);
+        if self.fixed_plane() || t.parking.is_some() || t.inclination_rad.is_none() {
+            return;
         }
         let east = Vec3::z().cross(r);
         let en = east.norm();
         if en > 1e-9 * r.norm() && (normal.dot(&east) / en).abs() < VERTEX_EAST_COMPONENT {
-            self.vertex_plane = Some(normal);
-            return (normal, true);
+            self.kept_plane = Some(*normal);
         }
-        (normal, false)
     }
 
     /// Solve a guidance cycle from the current state; keeps the last
@@ -296,7 +301,9 @@ impl Sequencer<'_> {
         self.rebase();
         let r = position(&self.y);
         let v = velocity(&self.y);
-        let (normal, dogleg) = self.kept_at_the_vertex(&r, self.guided_plane(&r, &v), self.flies_dogleg());
+        let normal = self.guided_plane(&r, &v);
+        self.keep_at_the_vertex(&r, &normal);
+        let dogleg = self.fixed_plane();
         let start = Start { t_s: self.t - self.t_liftoff, r, v, mu: self.body.mu_m3_s2, normal, dogleg };
         let tl = self.planned_burns();
         let warm = self.peg.as_ref().map_or(Warm { t_go_s: 0.0, slope: f64::NAN }, |p| Warm {

@@ -185,6 +185,13 @@ pub(super) enum Tag {
     Restart,
 }
 
+/// The `item` of an engine cut-off's event: its group, 1-based (`engine 2`).
+/// A walk from the end of a flight reads the groups off again by it
+/// ([`crate::Flight::end_walk`]).
+pub(crate) fn engine_item(group: usize) -> String {
+    format!("engine {}", group + 1)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -317,7 +317,7 @@ impl Sequencer<'_> {
                     self.rebase();
                     self.record(EventName::EngineCutoff, Some(i));
                     if let Some(e) = self.events.last_mut() {
-                        e.item = Some(format!("engine {}", c.engine + 1));
+                        e.item = Some(super::names::engine_item(c.engine));
                     }
                 }
             }

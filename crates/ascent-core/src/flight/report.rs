@@ -386,7 +386,7 @@ impl Flight {
     /// the flight dropped gone): what the propellant left is worth.
     pub fn end_walk<'a>(&self, v: &'a Vehicle) -> Burns<'a> {
         let off = |i: usize, j: usize| {
-            let item = format!("engine {}", j + 1);
+            let item = super::names::engine_item(j);
             self.events.iter().any(|e| {
                 e.name == EventName::EngineCutoff && e.stage_index == Some(i) && e.item.as_deref() == Some(&item)
             })

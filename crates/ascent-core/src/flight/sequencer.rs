@@ -79,9 +79,9 @@ pub(super) struct Sequencer<'a> {
     /// Time from the last guidance cycle to the next, s: `cycle_s`, or
     /// longer while the solutions agree (`cycle_fraction`).
     pub cycle_interval_s: f64,
-    /// The target plane kept once the vehicle neared its vertex (see
-    /// `closed_loop.rs`, `VERTEX_EAST_COMPONENT`).
-    pub vertex_plane: Option<crate::vector::Vec3>,
+    /// The plane the closed loop keeps, the vehicle having neared its
+    /// vertex (see `closed_loop.rs`, `VERTEX_EAST_COMPONENT`).
+    pub kept_plane: Option<crate::vector::Vec3>,
     /// What the flight does beyond the ascent (`simulate_extended`).
     pub extras: super::Extras,
     /// The items dropped so far, at separation (with `drop_zones`).
@@ -164,7 +164,7 @@ impl<'a> Sequencer<'a> {
             transfer_periapsis_m: None,
             last_cycle_t: 0.0,
             cycle_interval_s: 0.0,
-            vertex_plane: None,
+            kept_plane: None,
             extras: super::Extras::default(),
             separated: Vec::new(),
             falling: false,

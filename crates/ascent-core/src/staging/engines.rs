@@ -92,24 +92,26 @@ impl Burns<'_> {
         }
     }
 
+    /// Stage `i`'s engine groups still running.
+    fn running(&self, i: usize) -> impl Iterator<Item = &crate::vehicle::Engine> + '_ {
+        let e = &self.engines;
+        self.vehicle.stages[i].engines.iter().enumerate().filter(move |(j, _)| !e.is_off(i, *j)).map(|(_, g)| g)
+    }
+
     /// Stage `i`'s full-throttle mass flow with its running groups, kg/s.
     pub(super) fn flow(&self, i: usize) -> f64 {
-        let st = &self.vehicle.stages[i];
         if !self.engines.tracked() {
-            return st.mass_flow();
+            return self.vehicle.stages[i].mass_flow();
         }
-        let e = &self.engines;
-        st.engines.iter().enumerate().filter(|(j, _)| !e.is_off(i, *j)).map(|(_, g)| g.total_mass_flow()).sum()
+        self.running(i).map(|g| g.total_mass_flow()).sum()
     }
 
     /// Stage `i`'s vacuum thrust with its running groups, N.
     pub(super) fn vacuum_thrust(&self, i: usize) -> f64 {
-        let st = &self.vehicle.stages[i];
         if !self.engines.tracked() {
-            return st.thrust(0.0, 0.0);
+            return self.vehicle.stages[i].thrust(0.0, 0.0);
         }
-        let e = &self.engines;
-        st.engines.iter().enumerate().filter(|(j, _)| !e.is_off(i, *j)).map(|(_, g)| g.thrust(0.0, 0.0)).sum()
+        self.running(i).map(|g| g.thrust(0.0, 0.0)).sum()
     }
 
     /// The cut-offs of the burning stages that are due now, at mass `m_kg`

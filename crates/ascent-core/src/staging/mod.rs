@@ -434,10 +434,12 @@ impl Iterator for Burns<'_> {
             self.note_ignition(i);
         }
         let m0 = attached_mass_kg(v, &self.state) - if jettisons { self.dropped_mass_kg() } else { 0.0 };
-        let all_thrust: f64 = stages.iter().map(|&i| self.vacuum_thrust(i)).sum();
-        self.cut_due(&stages, m0, all_thrust);
+        let thrust_of = |w: &Self| -> f64 { stages.iter().map(|&i| w.vacuum_thrust(i)).sum() };
+        let mut thrust = thrust_of(self);
+        if self.cut_due(&stages, m0, thrust) {
+            thrust = thrust_of(self);
+        }
         let mass_flow: f64 = stages.iter().map(|&i| self.flow(i)).sum();
-        let thrust: f64 = stages.iter().map(|&i| self.vacuum_thrust(i)).sum();
         let to_trigger = self.to_next_trigger().min(self.to_next_cutoff(&stages, m0, thrust, mass_flow));
         // The first to run dry; it is burnt out whatever rounding leaves.
         let mut first = stages[0];
